@@ -1,0 +1,1 @@
+"""Learners the autonomous agent is measured against, and two reference controllers."""

@@ -1,0 +1,111 @@
+"""A hand-written controller from the world's geometry, and a random-motor floor.
+
+The scripted controller proves the evaluation tasks solvable and the evaluator right.
+For the goal direction g it works in the block's frame: `behind` = (hand - block) . (-g)
+(how far the hand is on the side it must push from) and `across` = the perpendicular
+offset. It goes round the block (out sideways, back along -g), lines up, and strikes
+with full force along g. It touches the block only in the strike.
+"""
+
+from __future__ import annotations
+
+import torch
+
+from devlearn.learner import Learner, LearnerContext
+from devlearn.world import perception
+
+_HAND = perception.indices(["hx", "hy"])
+_BLOCK = perception.indices(["bx", "by"])
+
+
+def force_towards(error: torch.Tensor, dead_zone: float, gain: float, tolerance: float, high: float) -> torch.Tensor:
+    """Force that moves the hand by `error` (per axis): past the dead zone, proportional."""
+    force = torch.sign(error) * (dead_zone + gain * error.abs()).clamp(max=high)
+    return torch.where(error.abs() > tolerance, force, torch.zeros_like(force))
+
+
+class ScriptedController(Learner):
+    name = "scripted"
+
+    def __init__(self, context: LearnerContext, stand_off: float = 0.5, line_up: float = 0.3,
+                 clearance: float = 0.7, gain: float = 700.0, tolerance: float = 0.05):
+        super().__init__(context)
+        self.stand_off = stand_off  # how far behind the face the hand lines up
+        self.line_up = line_up  # |across| below this counts as level with the block
+        self.clearance = clearance  # sideways gap kept while going round the block
+        self.gain, self.tolerance = gain, tolerance
+        self.directions = torch.tensor([g.direction for g in context.goals], dtype=torch.float64)
+
+    def act(self, variables: torch.Tensor, goals: torch.Tensor, explore: bool = False) -> torch.Tensor:
+        geometry = self.context.geometry
+        touch = geometry.contact_distance
+        g = self.directions[goals]  # [N, 2]
+        perpendicular = torch.stack([-g[:, 1], g[:, 0]], dim=1)
+        hand, block = variables[:, _HAND], variables[:, _BLOCK]
+        relative = hand - block
+        behind = (relative * -g).sum(dim=1)
+        across = (relative * perpendicular).sum(dim=1)
+
+        # Which side to pass the block on: the hand's own side, unless reach forbids it.
+        side = torch.where(across >= 0, 1.0, -1.0)
+        low = torch.tensor(geometry.reach_low, dtype=torch.float64)
+        high = torch.tensor(geometry.reach_high, dtype=torch.float64)
+        # Aim past the `clear_sideways` threshold by twice the tolerance, so the hand stops
+        # (within tolerance of its aim) on the far side of the threshold.
+        passing = touch + self.clearance + 2 * self.tolerance
+        waypoint = block + passing * side[:, None] * perpendicular
+        blocked = ((waypoint < low) | (waypoint > high)).any(dim=1)
+        side = torch.where(blocked, -side, side)
+
+        in_position = behind >= touch + 0.5 * self.stand_off
+        level = across.abs() <= self.line_up
+        clear_sideways = across.abs() >= touch + self.clearance
+
+        target_behind = torch.where(in_position | clear_sideways, touch + self.stand_off, behind)
+        target_across = torch.where(in_position, torch.zeros_like(across),
+                                    torch.where(clear_sideways, across, side * passing))
+        # Going round: first sideways (keep `behind`), then back along -g (keep `across`).
+        error_behind = target_behind - behind
+        error_across = target_across - across
+        error_behind = torch.where(~in_position & ~clear_sideways, torch.zeros_like(error_behind), error_behind)
+        along, sideways = -g * error_behind[:, None], perpendicular * error_across[:, None]
+        move = along + sideways
+        motors = force_towards(move, geometry.dead_zone, self.gain, self.tolerance, geometry.motor_high)
+        # Once lined up, keep striking until contact: the strike itself shrinks `behind`.
+        strike = level & (behind >= 0.5 * touch)
+        motors = torch.where(strike[:, None], g * geometry.motor_high, motors)
+        return motors
+
+
+class RandomMotors(Learner):
+    """The floor: uniform random motor forces, each held for `hold` timesteps."""
+
+    name = "random"
+
+    def __init__(self, context: LearnerContext, hold: int = 10):
+        super().__init__(context)
+        if hold < 1:
+            raise ValueError(f"hold must be >= 1, got {hold}")
+        self.hold = hold
+        self.generator = torch.Generator().manual_seed(context.seed)
+        self.motors: torch.Tensor | None = None
+        self.age: torch.Tensor | None = None
+
+    def reset(self, worlds: torch.Tensor) -> None:
+        if self.age is not None and len(self.age) == len(worlds):
+            self.age[worlds] = self.hold  # draw afresh at the next act
+        else:
+            self.motors, self.age = None, None
+
+    def act(self, variables: torch.Tensor, goals: torch.Tensor, explore: bool = False) -> torch.Tensor:
+        n = len(variables)
+        geometry = self.context.geometry
+        if self.motors is None:
+            self.motors = torch.zeros(n, 2, dtype=torch.float64)
+            self.age = torch.full((n,), self.hold, dtype=torch.long)
+        fresh = self.age >= self.hold
+        draw = geometry.motor_low + (geometry.motor_high - geometry.motor_low) * torch.rand(
+            n, 2, generator=self.generator, dtype=torch.float64)
+        self.motors = torch.where(fresh[:, None], draw, self.motors)
+        self.age = torch.where(fresh, torch.ones_like(self.age), self.age + 1)
+        return self.motors.clone()

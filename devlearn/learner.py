@@ -1,0 +1,69 @@
+"""The one protocol every learner implements; the training loop and evaluator know only this.
+
+Worlds run in batches of N. A learner sees the [N, 17] variables (order: perception.NAMES)
+and, when a task is set, each world's goal as an index into the configured goals; it
+answers with [N, 2] motor forces. It never touches the physics.
+"""
+
+from __future__ import annotations
+
+import abc
+from dataclasses import dataclass
+from typing import Any, ClassVar, Sequence
+
+import torch
+
+from devlearn.world.physics import Geometry
+
+
+@dataclass(frozen=True)
+class Goal:
+    """A task goal as data: the target event and the block motions that count as wrong.
+
+    An event (variable, sign) fires when sign * variable exceeds the evaluator's motion
+    threshold, e.g. ("bx_dot", -1): the block moves left.
+    """
+
+    name: str
+    target: tuple[str, int]
+    wrong: tuple[tuple[str, int], ...]
+
+    @property
+    def direction(self) -> tuple[float, float]:
+        """Unit vector of the block motion the goal asks for (for geometric predicates)."""
+        variable, sign = self.target
+        axes = {"bx_dot": (1.0, 0.0), "by_dot": (0.0, 1.0)}
+        if variable not in axes:
+            raise ValueError(
+                f"goal {self.name!r}: geometric filters need a block-motion target (bx_dot or by_dot), got {variable!r}"
+            )
+        return (sign * axes[variable][0], sign * axes[variable][1])
+
+
+@dataclass(frozen=True)
+class LearnerContext:
+    """What a learner may know of its world before acting: sizes and the goal list."""
+
+    geometry: Geometry
+    goals: Sequence[Goal]
+    seed: int = 0
+
+
+class Learner(abc.ABC):
+    name: ClassVar[str]
+
+    def __init__(self, context: LearnerContext):
+        self.context = context
+
+    def reset(self, worlds: torch.Tensor) -> None:
+        """Episodes (or trials) begin anew in the worlds where `worlds` [N] bool is True."""
+
+    @abc.abstractmethod
+    def act(self, variables: torch.Tensor, goals: torch.Tensor, explore: bool = False) -> torch.Tensor:
+        """[N, 17] variables and [N] goal indices -> [N, 2] motor forces."""
+
+    def state_dict(self) -> dict[str, Any]:
+        return {}
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        pass

@@ -1,0 +1,95 @@
+"""Perception: the 17 variables of paper Fig. 4, one named table, computed in batch.
+
+`VARIABLES` is the single source of truth for names, order and kinds; every other part
+of the project (learners, evaluator, environments, configs) indexes variables through
+`index(name)`. Perception is a pure function of the physics positions, the motor command
+and the previous step's values (for the direction-of-change variables).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+
+from devlearn.world.physics import BLOCK_X, BLOCK_Y, BLOCK_Z, HAND_X, HAND_Y, Geometry
+
+
+@dataclass(frozen=True)
+class Variable:
+    name: str  # identifier used in code, configs and observation keys
+    symbol: str  # the paper's notation
+    kind: str  # motor | continuous | boolean | direction
+    meaning: str
+
+
+VARIABLES: tuple[Variable, ...] = (
+    Variable("ux", "ux", "motor", "force command on the hand's x joint, in [-1000, 1000]"),
+    Variable("uy", "uy", "motor", "force command on the hand's y joint, in [-1000, 1000]"),
+    Variable("hx", "hx", "continuous", "hand position, x (left - / right +)"),
+    Variable("hy", "hy", "continuous", "hand position, y (toward - / away +)"),
+    Variable("bx", "bx", "continuous", "block position, x"),
+    Variable("by", "by", "continuous", "block position, y"),
+    Variable("ba", "ba", "boolean", "block in view (1) or fallen off the tray (0)"),
+    Variable("cx", "cx", "continuous", "hand centre in the block's frame, x (hx - bx)"),
+    Variable("cy", "cy", "continuous", "hand centre in the block's frame, y (hy - by)"),
+    Variable("d", "d", "continuous", "distance between hand and block squares, 0 when touching"),
+    Variable("hx_dot", "hx'", "direction", "per-step change of hx"),
+    Variable("hy_dot", "hy'", "direction", "per-step change of hy"),
+    Variable("bx_dot", "bx'", "direction", "per-step change of bx"),
+    Variable("by_dot", "by'", "direction", "per-step change of by"),
+    Variable("cx_dot", "cx'", "direction", "per-step change of cx"),
+    Variable("cy_dot", "cy'", "direction", "per-step change of cy"),
+    Variable("d_dot", "d'", "direction", "per-step change of d"),
+)
+
+NAMES: tuple[str, ...] = tuple(v.name for v in VARIABLES)
+N_VARIABLES = len(VARIABLES)
+_INDEX = {v.name: i for i, v in enumerate(VARIABLES)}
+CONTINUOUS: tuple[str, ...] = tuple(v.name for v in VARIABLES if v.kind == "continuous")
+MOTORS: tuple[str, ...] = ("ux", "uy")
+# Each direction-of-change variable follows the continuous variable it differentiates.
+DIRECTION_OF: dict[str, str] = {f"{name}_dot": name for name in CONTINUOUS}
+
+
+def index(name: str) -> int:
+    """Column of a variable in the [N, 17] tensor; a clear error for an unknown name."""
+    try:
+        return _INDEX[name]
+    except KeyError:
+        raise KeyError(f"unknown variable {name!r}; the variables are {', '.join(NAMES)}") from None
+
+
+def indices(names) -> list[int]:
+    return [index(n) for n in names]
+
+
+def perceive(
+    qpos: torch.Tensor,
+    motors: torch.Tensor,
+    previous: torch.Tensor | None,
+    geometry: Geometry,
+) -> torch.Tensor:
+    """All 17 variables of N worlds as a [N, 17] float64 tensor.
+
+    qpos: [N, 5] physics positions; motors: [N, 2] commands applied this step;
+    previous: last step's [N, 17] variables, or None at a reset (changes are then 0).
+    """
+    hx, hy = qpos[:, HAND_X], qpos[:, HAND_Y]
+    bx, by = qpos[:, BLOCK_X], qpos[:, BLOCK_Y]
+    # The block is out of view once it has dropped its own height below the tray top.
+    in_view = (qpos[:, BLOCK_Z] > -geometry.block_height).to(qpos.dtype)
+    cx, cy = hx - bx, hy - by
+    gap_x = (cx.abs() - geometry.contact_distance).clamp(min=0.0)
+    gap_y = (cy.abs() - geometry.contact_distance).clamp(min=0.0)
+    distance = torch.sqrt(gap_x * gap_x + gap_y * gap_y)
+    levels = torch.stack([hx, hy, bx, by, cx, cy, distance], dim=1)
+    if previous is None:
+        changes = torch.zeros_like(levels)
+    else:
+        changes = levels - previous[:, _CONTINUOUS_COLUMNS]
+    return torch.cat([motors.to(qpos.dtype), levels[:, :4], in_view[:, None], levels[:, 4:], changes], dim=1)
+
+
+_CONTINUOUS_COLUMNS = indices(CONTINUOUS)
+assert NAMES[: 2] == MOTORS and [f"{c}_dot" for c in CONTINUOUS] == list(NAMES[10:])

@@ -1,0 +1,130 @@
+"""N arm/block worlds as the learners see them: motors in, the 17 variables out.
+
+`ArmBlockWorld` joins the batched physics, perception and the world's rules: where the
+block and hand are placed, motor commands checked and clipped, and (during autonomous
+training) the block reset when it falls off, leaves reach, or lies idle too long
+(paper section 5). Every environment wrapper, the evaluator and the training loop step
+through this one class.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from devlearn.world import perception
+from devlearn.world.physics import BLOCK_X, BLOCK_Y, BatchedPhysics, Geometry
+from devlearn.world.placement import Placement
+
+_BA = perception.index("ba")
+_BLOCK_CHANGE = perception.indices(["bx_dot", "by_dot"])
+
+
+def clip_motors(motors, geometry: Geometry, n_worlds: int) -> torch.Tensor:
+    """Motor commands as the world applies them: NaN or infinity is rejected (nothing is
+    stepped); values outside [-1000, 1000] are clipped, as MuJoCo's ctrlrange would."""
+    motors = torch.as_tensor(motors, dtype=torch.float64)
+    if motors.shape != (n_worlds, 2):
+        raise ValueError(f"motors must have shape ({n_worlds}, 2), got {tuple(motors.shape)}")
+    if not torch.isfinite(motors).all():
+        raise ValueError("motor command contains NaN or infinity; nothing was stepped")
+    return motors.clamp(geometry.motor_low, geometry.motor_high)
+
+
+@dataclass
+class WorldConfig:
+    """Knobs of the world (conf/env/arm_block.yaml documents each)."""
+
+    control_timestep: float = 0.05
+    threads: int | None = None
+    placement_margin: float = 1.0
+    start_gap: float = 1.0
+    block_resets: bool = False
+    out_of_reach_margin: float = 1.0
+    idle_steps: int = 1200
+    idle_motion: float = 1e-3
+
+
+class ArmBlockWorld:
+    """N independent worlds stepped in one call; variables are a [N, 17] float64 tensor."""
+
+    def __init__(self, n_worlds: int, config: WorldConfig | None = None, seed: int = 0):
+        self.config = config or WorldConfig()
+        self.physics = BatchedPhysics(n_worlds, self.config.control_timestep, self.config.threads)
+        self.geometry: Geometry = self.physics.geometry
+        self.n_worlds = n_worlds
+        self.generator = torch.Generator().manual_seed(seed)
+        self.placement = Placement(self.geometry, self.config.placement_margin, self.config.start_gap)
+        self.variables = torch.zeros(n_worlds, perception.N_VARIABLES, dtype=torch.float64)
+        self.idle = torch.zeros(n_worlds, dtype=torch.long)
+        self.resets = torch.zeros(n_worlds, dtype=torch.bool)  # block reset at the last step
+
+    def reset(
+        self,
+        worlds: torch.Tensor | None = None,
+        hand_xy: torch.Tensor | None = None,
+        block_xy: torch.Tensor | None = None,
+    ) -> torch.Tensor:
+        """Place hand and block in the given worlds (all by default); random where not given."""
+        worlds = torch.arange(self.n_worlds) if worlds is None else torch.as_tensor(worlds).reshape(-1)
+        if worlds.dtype == torch.bool:
+            worlds = worlds.nonzero().reshape(-1)
+        if len(worlds) == 0:
+            return self.variables
+        if hand_xy is None and block_xy is None:
+            hand_xy, block_xy = self.placement.draw(len(worlds), self.generator)
+        elif block_xy is None:
+            block_xy = self.placement.block_for(torch.as_tensor(hand_xy, dtype=torch.float64), self.generator)
+        elif hand_xy is None:
+            hand_xy = self.placement.hand_for(torch.as_tensor(block_xy, dtype=torch.float64), self.generator)
+        hand_xy = torch.as_tensor(hand_xy, dtype=torch.float64).reshape(len(worlds), 2)
+        block_xy = torch.as_tensor(block_xy, dtype=torch.float64).reshape(len(worlds), 2)
+        self.physics.place(worlds.numpy(), hand_xy.numpy(), block_xy.numpy())
+        self._perceive_reset(worlds, torch.zeros(len(worlds), 2, dtype=torch.float64))
+        self.idle[worlds] = 0
+        return self.variables
+
+    def _perceive_reset(self, worlds: torch.Tensor, motors: torch.Tensor) -> None:
+        qpos = torch.from_numpy(self.physics.qpos[worlds.numpy()])
+        self.variables[worlds] = perception.perceive(qpos, motors, None, self.geometry)
+
+    # ----------------------------------------------------------------- stepping
+    def step(self, motors: torch.Tensor) -> torch.Tensor:
+        """Apply [N, 2] motor forces for one control timestep; returns the [N, 17] variables."""
+        motors = clip_motors(motors, self.geometry, self.n_worlds)
+        self.physics.step(motors.numpy())
+        qpos = torch.from_numpy(self.physics.qpos)
+        self.variables = perception.perceive(qpos, motors, self.variables, self.geometry)
+        moved = self.variables[:, _BLOCK_CHANGE].abs().amax(dim=1) > self.config.idle_motion
+        self.idle = torch.where(moved, torch.zeros_like(self.idle), self.idle + 1)
+        self.resets = torch.zeros(self.n_worlds, dtype=torch.bool)
+        if self.config.block_resets:
+            self._reset_blocks(motors)
+        return self.variables
+
+    def needs_block_reset(self) -> torch.Tensor:
+        """Worlds whose block fell off, left reach, or has not moved for `idle_steps`."""
+        qpos = torch.from_numpy(self.physics.qpos)
+        block = qpos[:, BLOCK_X : BLOCK_Y + 1]
+        low = torch.tensor(self.geometry.reach_low, dtype=torch.float64) - self.config.out_of_reach_margin
+        high = torch.tensor(self.geometry.reach_high, dtype=torch.float64) + self.config.out_of_reach_margin
+        out_of_reach = ((block < low) | (block > high)).any(dim=1)
+        fell = self.variables[:, _BA] < 0.5
+        return fell | out_of_reach | (self.idle >= self.config.idle_steps)
+
+    def _reset_blocks(self, motors: torch.Tensor) -> None:
+        worlds = self.needs_block_reset().nonzero().reshape(-1)
+        if len(worlds) == 0:
+            return
+        hand = torch.from_numpy(self.physics.qpos[worlds.numpy(), :2].copy())
+        block = self.placement.block_for(hand, self.generator)
+        self.physics.place(worlds.numpy(), None, block.numpy())
+        # A teleported block has no direction of change: the reset step reads as rest.
+        self._perceive_reset(worlds, motors[worlds])
+        self.idle[worlds] = 0
+        self.resets[worlds] = True
+
+    def close(self) -> None:
+        self.physics.close()
