@@ -130,6 +130,7 @@ def make_trials(
 class EvaluationResult:
     outcome: torch.Tensor  # [n] +1 success, -1 wrong direction first, 0 time ran out
     steps: torch.Tensor  # [n] timestep of the outcome (the time limit for time-outs)
+    block_motion: torch.Tensor  # [n, 2] block displacement from its start at the outcome (or the end)
     trials: Trials
 
     @property
@@ -198,6 +199,9 @@ def evaluate(
     outcome = torch.zeros(n, dtype=torch.long)
     when = torch.full((n,), steps, dtype=torch.long)
     done = torch.zeros(n, dtype=torch.bool)
+    block_columns = perception.indices(["bx", "by"])
+    block_start = variables[:, block_columns].clone()
+    block_motion = torch.zeros(n, 2, dtype=torch.float64)
     for t in range(1, steps + 1):
         motors = learner.act(variables.clone(), trials.goal, explore=False)
         motors = torch.where(done[:, None], torch.zeros_like(motors), motors)
@@ -205,7 +209,9 @@ def evaluate(
         now = block_outcomes(variables, trials.goal, trials.goals, motion_threshold)
         fresh = (~done) & (now != 0)
         outcome[fresh], when[fresh] = now[fresh], t
+        live = ~done
+        block_motion[live] = variables[live][:, block_columns] - block_start[live]
         done |= fresh
         if done.all():
             break
-    return EvaluationResult(outcome, when, trials)
+    return EvaluationResult(outcome, when, block_motion, trials)

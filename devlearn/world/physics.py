@@ -2,22 +2,20 @@
 
 The asset (`arm_block.xml`) is the single source of truth for sizes, reach and motor
 range; `Geometry` reads them off the compiled model so no number is written twice.
-`BatchedPhysics` keeps the full physics state of N independent worlds in one array and
-advances them with MuJoCo's threaded `rollout`, one C call per control step.
+`BatchedPhysics` keeps N independent worlds (one MjData each, so each keeps its own solver
+warm start and matches a lone dm_control environment bit for bit) and advances them one
+control step at a time; positions come back as one [N, 5] array.
 """
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
 import mujoco
 import numpy as np
-from mujoco import rollout
 
 ASSET_PATH = Path(__file__).with_name("arm_block.xml")
-STATE_SPEC = mujoco.mjtState.mjSTATE_FULLPHYSICS
 # qpos layout fixed by the asset: hand_x, hand_y, block_x, block_y, block_z.
 HAND_X, HAND_Y, BLOCK_X, BLOCK_Y, BLOCK_Z = range(5)
 
@@ -67,14 +65,10 @@ class Geometry:
         )
 
 
-def default_threads() -> int:
-    return max(1, min(4, os.cpu_count() or 1))
-
-
 class BatchedPhysics:
     """N independent arm/block worlds, advanced together one control step at a time."""
 
-    def __init__(self, n_worlds: int, control_timestep: float = 0.05, threads: int | None = None):
+    def __init__(self, n_worlds: int, control_timestep: float = 0.05):
         if n_worlds < 1:
             raise ValueError(f"n_worlds must be >= 1, got {n_worlds}")
         self.model = load_model()
@@ -87,47 +81,35 @@ class BatchedPhysics:
             )
         self.n_worlds = n_worlds
         self.substeps = int(round(substeps))
-        self.threads = min(threads or default_threads(), n_worlds)
-        self._scratch = [mujoco.MjData(self.model) for _ in range(self.threads)]
-        self._rollout = rollout.Rollout(nthread=self.threads) if self.threads > 1 else None
-        initial = mujoco.MjData(self.model)
-        state = np.empty(mujoco.mj_stateSize(self.model, STATE_SPEC))
-        mujoco.mj_getState(self.model, initial, state, STATE_SPEC)
-        self.state = np.tile(state, (n_worlds, 1))
-        self._qpos = slice(1, 1 + self.model.nq)  # FULLPHYSICS = [time, qpos, qvel, act]
-        self._qvel = slice(1 + self.model.nq, 1 + self.model.nq + self.model.nv)
+        self.datas = [mujoco.MjData(self.model) for _ in range(n_worlds)]
+        self.qpos = np.zeros((n_worlds, self.model.nq))
+        self._refresh(range(n_worlds))
 
-    @property
-    def qpos(self) -> np.ndarray:
-        """[N, 5] positions: hand_x, hand_y, block_x, block_y, block_z (a view)."""
-        return self.state[:, self._qpos]
+    def _refresh(self, worlds) -> None:
+        for i in worlds:
+            self.qpos[i] = self.datas[i].qpos
 
-    @property
-    def qvel(self) -> np.ndarray:
-        return self.state[:, self._qvel]
-
-    def place(self, worlds: np.ndarray, hand_xy: np.ndarray | None, block_xy: np.ndarray | None) -> None:
-        """Teleport hand and/or block of the given worlds; velocities are zeroed."""
-        worlds = np.asarray(worlds)
-        qpos, qvel = self.qpos, self.qvel
-        if hand_xy is not None:
-            qpos[worlds, HAND_X : HAND_Y + 1] = hand_xy
-            qvel[worlds, HAND_X : HAND_Y + 1] = 0.0
-        if block_xy is not None:
-            qpos[worlds, BLOCK_X : BLOCK_Y + 1] = block_xy
-            qpos[worlds, BLOCK_Z] = 0.0  # the slide joint is measured from the resting height
-            qvel[worlds, BLOCK_X : BLOCK_Z + 1] = 0.0
-        self.state[:, self._qpos] = qpos
-        self.state[:, self._qvel] = qvel
+    def place(self, worlds, hand_xy: np.ndarray | None, block_xy: np.ndarray | None) -> None:
+        """Teleport hand and/or block of the given worlds; their velocities are zeroed."""
+        for row, i in enumerate(np.asarray(worlds).reshape(-1)):
+            data = self.datas[i]
+            if hand_xy is not None:
+                data.qpos[HAND_X : HAND_Y + 1] = hand_xy[row]
+                data.qvel[HAND_X : HAND_Y + 1] = 0.0
+            if block_xy is not None:
+                data.qpos[BLOCK_X : BLOCK_Y + 1] = block_xy[row]
+                data.qpos[BLOCK_Z] = 0.0  # the slide joint is measured from the resting height
+                data.qvel[BLOCK_X : BLOCK_Z + 1] = 0.0
+            data.qacc_warmstart[:] = 0.0
+            mujoco.mj_forward(self.model, data)
+            self.qpos[i] = data.qpos
 
     def step(self, motors: np.ndarray) -> None:
         """Hold the motor forces [N, 2] for one control timestep in every world."""
-        control = np.ascontiguousarray(motors, dtype=np.float64).reshape(self.n_worlds, 1, 2)
-        run = self._rollout.rollout if self._rollout is not None else rollout.rollout
-        states, _ = run(self.model, self._scratch, self.state, control, nstep=self.substeps)
-        self.state = np.ascontiguousarray(states[:, -1])
+        for i, data in enumerate(self.datas):
+            data.ctrl[:] = motors[i]
+            mujoco.mj_step(self.model, data, nstep=self.substeps)
+            self.qpos[i] = data.qpos
 
     def close(self) -> None:
-        if self._rollout is not None:
-            self._rollout.close()
-            self._rollout = None
+        self.datas = []

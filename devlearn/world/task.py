@@ -50,6 +50,7 @@ class ArmBlockTask(base.Task):
             physics.data.qpos[BLOCK_Z] = 0.0
         self._motors = np.zeros(2)
         self._previous = None
+        self._previous = self._variables(physics)  # at a reset the changes read 0
 
     def before_step(self, action, physics: Physics) -> None:
         self._motors = clip_motors(np.asarray(action).reshape(1, 2), self._geometry, 1)[0].numpy()
@@ -64,7 +65,7 @@ class ArmBlockTask(base.Task):
         return perception.perceive(qpos, motors, self._previous, self._geometry)
 
     def get_observation(self, physics: Physics):
-        values = self._previous if self._previous is not None else self._variables(physics)
+        values = self._previous  # the variables of the step just taken
         return collections.OrderedDict(
             (name, np.array([values[0, i].item()])) for i, name in enumerate(perception.NAMES)
         )

@@ -38,7 +38,6 @@ class WorldConfig:
     """Knobs of the world (conf/env/arm_block.yaml documents each)."""
 
     control_timestep: float = 0.05
-    threads: int | None = None
     placement_margin: float = 1.0
     start_gap: float = 1.0
     block_resets: bool = False
@@ -52,7 +51,7 @@ class ArmBlockWorld:
 
     def __init__(self, n_worlds: int, config: WorldConfig | None = None, seed: int = 0):
         self.config = config or WorldConfig()
-        self.physics = BatchedPhysics(n_worlds, self.config.control_timestep, self.config.threads)
+        self.physics = BatchedPhysics(n_worlds, self.config.control_timestep)
         self.geometry: Geometry = self.physics.geometry
         self.n_worlds = n_worlds
         self.generator = torch.Generator().manual_seed(seed)
@@ -87,7 +86,7 @@ class ArmBlockWorld:
         return self.variables
 
     def _perceive_reset(self, worlds: torch.Tensor, motors: torch.Tensor) -> None:
-        qpos = torch.from_numpy(self.physics.qpos[worlds.numpy()])
+        qpos = torch.from_numpy(self.physics.qpos[worlds.numpy()].copy())
         self.variables[worlds] = perception.perceive(qpos, motors, None, self.geometry)
 
     # ----------------------------------------------------------------- stepping
@@ -95,7 +94,7 @@ class ArmBlockWorld:
         """Apply [N, 2] motor forces for one control timestep; returns the [N, 17] variables."""
         motors = clip_motors(motors, self.geometry, self.n_worlds)
         self.physics.step(motors.numpy())
-        qpos = torch.from_numpy(self.physics.qpos)
+        qpos = torch.from_numpy(self.physics.qpos.copy())
         self.variables = perception.perceive(qpos, motors, self.variables, self.geometry)
         moved = self.variables[:, _BLOCK_CHANGE].abs().amax(dim=1) > self.config.idle_motion
         self.idle = torch.where(moved, torch.zeros_like(self.idle), self.idle + 1)
@@ -106,7 +105,7 @@ class ArmBlockWorld:
 
     def needs_block_reset(self) -> torch.Tensor:
         """Worlds whose block fell off, left reach, or has not moved for `idle_steps`."""
-        qpos = torch.from_numpy(self.physics.qpos)
+        qpos = torch.from_numpy(self.physics.qpos.copy())
         block = qpos[:, BLOCK_X : BLOCK_Y + 1]
         low = torch.tensor(self.geometry.reach_low, dtype=torch.float64) - self.config.out_of_reach_margin
         high = torch.tensor(self.geometry.reach_high, dtype=torch.float64) + self.config.out_of_reach_margin

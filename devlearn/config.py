@@ -1,0 +1,74 @@
+"""From the Hydra config to the project's objects: world config, goals, trials, learner."""
+
+from __future__ import annotations
+
+import sys
+from contextlib import contextmanager
+from pathlib import Path
+
+from omegaconf import DictConfig, OmegaConf
+
+from devlearn.evaluation import Trials, goals_from_config, make_trials, select_goals
+from devlearn.learner import Goal, LearnerContext
+from devlearn.world.physics import Geometry, load_model
+from devlearn.world.world import WorldConfig
+
+
+def world_config(cfg: DictConfig) -> WorldConfig:
+    return WorldConfig(**OmegaConf.to_container(cfg.env, resolve=True))
+
+
+def goals(cfg: DictConfig) -> list[Goal]:
+    return select_goals(goals_from_config(OmegaConf.to_container(cfg.eval.goals, resolve=True)), cfg.eval.goal_names)
+
+
+def geometry() -> Geometry:
+    return Geometry.from_model(load_model())
+
+
+def learner_context(cfg: DictConfig) -> LearnerContext:
+    return LearnerContext(geometry(), goals(cfg), int(cfg.seed))
+
+
+def trials(cfg: DictConfig, regime: str | None = None) -> Trials:
+    return make_trials(
+        int(cfg.seed),
+        regime or cfg.eval.regime,
+        int(cfg.eval.trials),
+        goals(cfg),
+        geometry(),
+        world_config(cfg),
+        float(cfg.eval.approach_margin),
+    )
+
+
+@contextmanager
+def one_line_errors():
+    """Bad input ends the program with one clear line on stderr and exit status 2."""
+    try:
+        yield
+    except (ValueError, KeyError, FileNotFoundError, TypeError) as error:
+        message = error.args[0] if isinstance(error, KeyError) and error.args else error
+        print(f"error: {message}", file=sys.stderr)
+        sys.exit(2)
+
+
+CONF_DIR = Path(__file__).resolve().parent.parent / "conf"
+
+
+def check_group_choices(argv: list[str]) -> None:
+    """Refuse `group=choice` overrides naming no file in conf/group/, in one line.
+
+    Hydra would print a page (search path and all); users need only the choices.
+    """
+    for argument in argv:
+        if "=" not in argument or argument.startswith("-"):
+            continue
+        key, value = argument.split("=", 1)
+        group = key.lstrip("+~")
+        if group.startswith("override ") or "." in group or not (CONF_DIR / group).is_dir():
+            continue
+        choices = sorted(p.stem for p in (CONF_DIR / group).glob("*.yaml"))
+        if value and value not in choices and "," not in value:
+            print(f"error: unknown {group} {value!r}; the choices are {', '.join(choices)}", file=sys.stderr)
+            sys.exit(2)
