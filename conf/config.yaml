@@ -4,8 +4,20 @@
 defaults:
   - env: arm_block
   - eval: default
-  - agent: scripted
+  - task: hit_block
+  - train: default
+  - agent: tile_sarsa
   - _self_
 
-seed: 0            # one seed drives everything: trials, world resets, the learner
-checkpoint: null   # a saved learner to evaluate (devlearn.evaluate)
+seed: 0              # one seed drives everything: trials, world resets, the learner
+checkpoint: null     # a saved learner to evaluate (devlearn.evaluate)
+experiment_name: default  # names the run directory; set by +experiment=...
+
+hydra:
+  run:
+    dir: ${train.run_dir}
+  sweep:
+    dir: runs/${experiment_name}/multirun
+    subdir: ${agent.name}/seed_${seed}
+  job:
+    chdir: false

@@ -94,22 +94,20 @@ class Trials:
         return len(self.goal)
 
 
-def make_trials(
-    seed: int,
+def draw_trials(
+    generator: torch.Generator,
     regime: str,
     n: int,
     goals: Sequence[Goal],
     geometry: Geometry,
-    world_config: WorldConfig,
+    placement: Placement,
     approach_margin: float,
-) -> Trials:
-    """The trial set for (seed, regime, n): identical for every learner and every call."""
+) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+    """n trials (hand [n, 2], block [n, 2], goal [n]) of `regime`, drawn from `generator`."""
     if regime not in REGIMES:
         raise ValueError(f"unknown regime {regime!r}; the regimes are {', '.join(REGIMES)}")
     if n <= 0:
         raise ValueError(f"the number of trials must be positive, got {n}")
-    generator = torch.Generator().manual_seed(int(seed) * 1_000_003 + zlib.crc32(regime.encode()))
-    placement = Placement(geometry, world_config.placement_margin, world_config.start_gap)
     hands, blocks, chosen = [], [], []
     count = 0
     while count < n:
@@ -123,7 +121,23 @@ def make_trials(
         keep = allowed.any(dim=1)
         hands.append(hand[keep]), blocks.append(block[keep]), chosen.append(goal[keep])
         count += int(keep.sum())
-    return Trials(torch.cat(hands)[:n], torch.cat(blocks)[:n], torch.cat(chosen)[:n], list(goals), regime, seed)
+    return torch.cat(hands)[:n], torch.cat(blocks)[:n], torch.cat(chosen)[:n]
+
+
+def make_trials(
+    seed: int,
+    regime: str,
+    n: int,
+    goals: Sequence[Goal],
+    geometry: Geometry,
+    world_config: WorldConfig,
+    approach_margin: float,
+) -> Trials:
+    """The trial set for (seed, regime, n): identical for every learner and every call."""
+    generator = torch.Generator().manual_seed(int(seed) * 1_000_003 + zlib.crc32(regime.encode()))
+    placement = Placement(geometry, world_config.placement_margin, world_config.start_gap)
+    hand, block, goal = draw_trials(generator, regime, n, goals, geometry, placement, approach_margin)
+    return Trials(hand, block, goal, list(goals), regime, seed)
 
 
 @dataclass

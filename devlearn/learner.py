@@ -49,6 +49,39 @@ class LearnerContext:
     seed: int = 0
 
 
+@dataclass(frozen=True)
+class TrainingSetup:
+    """What a training session is built from (devlearn.train fills it from the config)."""
+
+    world_config: Any  # devlearn.world.world.WorldConfig
+    task_config: Any  # devlearn.hit_task.TaskConfig: rewards, for learners trained on the task
+    seed: int = 0
+
+
+class TrainingSession(abc.ABC):
+    """A learner's own way of gathering experience, advanced in chunks by devlearn.train."""
+
+    @abc.abstractmethod
+    def advance(self, steps: int) -> dict[str, Any]:
+        """Run `steps` environment timesteps (summed over worlds); return running statistics."""
+
+    def end_episodes(self) -> None:
+        """Called at each checkpoint: close running episodes so a resumed run continues alike."""
+
+    def state_dict(self) -> dict[str, Any]:
+        return {}
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        pass
+
+    def training_session(self, setup: TrainingSetup) -> TrainingSession:
+        """How this learner trains; learners that do not learn refuse."""
+        raise ValueError(f"agent {self.name!r} does not learn: evaluate it with devlearn.evaluate")
+
+    def close(self) -> None:
+        pass
+
+
 class Learner(abc.ABC):
     name: ClassVar[str]
 
@@ -67,3 +100,7 @@ class Learner(abc.ABC):
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         pass
+
+    def training_session(self, setup: TrainingSetup) -> TrainingSession:
+        """How this learner trains; learners that do not learn refuse."""
+        raise ValueError(f"agent {self.name!r} does not learn: evaluate it with devlearn.evaluate")

@@ -10,6 +10,7 @@ from devlearn.learner import Learner, LearnerContext
 REGISTRY: dict[str, str] = {
     "scripted": "baselines.scripted:ScriptedController",
     "random": "baselines.scripted:RandomMotors",
+    "tile_sarsa": "baselines.tile_coding:TileSarsa",
 }
 
 

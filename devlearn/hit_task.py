@@ -1,0 +1,105 @@
+"""The evaluation task as a batched RL problem, for learners trained on the task itself.
+
+N worlds each run episodes: at an episode's start a regime is drawn at random (paper 5:
+"a goal selection regime was randomly chosen at the beginning of each episode"), then a
+trial of that regime (block, hand start, goal) exactly as the evaluator draws them. The
+episode ends as a trial does: success (the block first moves in the goal direction),
+failure (a wrong direction first) or the time limit (a truncation, not a terminal state).
+Rewards come from conf/task. The tile coder, PPO and the gymnasium `HitBlock` environment
+all use this one class.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Sequence
+
+import torch
+
+from devlearn.evaluation import REGIMES, block_outcomes, draw_trials
+from devlearn.learner import Goal
+from devlearn.world.physics import Geometry
+from devlearn.world.placement import Placement
+from devlearn.world.world import ArmBlockWorld, WorldConfig
+
+
+@dataclass
+class TaskConfig:
+    success_reward: float = 1.0
+    wrong_reward: float = -1.0
+    step_reward: float = 0.0
+    regimes: tuple[str, ...] = REGIMES
+    steps: int = 300  # the evaluator's trial length
+    motion_threshold: float = 0.02
+    approach_margin: float = 0.5
+
+
+@dataclass
+class TaskStep:
+    variables: torch.Tensor  # [N, 17] after the step
+    reward: torch.Tensor  # [N] float64
+    terminated: torch.Tensor  # [N] bool: success or wrong direction
+    truncated: torch.Tensor  # [N] bool: the time limit, not terminated
+    outcome: torch.Tensor  # [N] +1 / -1 / 0 this step
+
+
+class HitBlockTask:
+    def __init__(self, n_worlds: int, world_config: WorldConfig, goals: Sequence[Goal], config: TaskConfig, seed: int = 0):
+        for regime in config.regimes:
+            if regime not in REGIMES:
+                raise ValueError(f"unknown regime {regime!r}; the regimes are {', '.join(REGIMES)}")
+        world_config = WorldConfig(**{**world_config.__dict__, "block_resets": False})
+        self.world = ArmBlockWorld(n_worlds, world_config, seed=seed)
+        self.geometry: Geometry = self.world.geometry
+        self.goals, self.config, self.n_worlds = list(goals), config, n_worlds
+        self.generator = torch.Generator().manual_seed(seed + 7919)
+        self.placement = Placement(self.geometry, world_config.placement_margin, world_config.start_gap)
+        self.goal = torch.zeros(n_worlds, dtype=torch.long)
+        self.regime = torch.zeros(n_worlds, dtype=torch.long)  # index into config.regimes
+        self.elapsed = torch.zeros(n_worlds, dtype=torch.long)
+
+    @property
+    def variables(self) -> torch.Tensor:
+        return self.world.variables
+
+    def reset(self, worlds: torch.Tensor | None = None, trial: dict | None = None) -> torch.Tensor:
+        """Start new episodes in `worlds` ([N] bool; all by default). `trial` may fix them:
+        {"hand": [k, 2], "block": [k, 2], "goal": [k]} for the k worlds reset."""
+        worlds = torch.ones(self.n_worlds, dtype=torch.bool) if worlds is None else worlds
+        rows = worlds.nonzero().reshape(-1)
+        if len(rows) == 0:
+            return self.variables
+        if trial is not None:
+            hand, block, goal = (torch.as_tensor(trial[k]) for k in ("hand", "block", "goal"))
+        else:
+            regime = torch.randint(len(self.config.regimes), (len(rows),), generator=self.generator)
+            hand = torch.empty(len(rows), 2, dtype=torch.float64)
+            block, goal = torch.empty_like(hand), torch.empty(len(rows), dtype=torch.long)
+            for r, name in enumerate(self.config.regimes):
+                mine = regime == r
+                if mine.any():
+                    hand[mine], block[mine], goal[mine] = draw_trials(
+                        self.generator, name, int(mine.sum()), self.goals, self.geometry,
+                        self.placement, self.config.approach_margin)
+            self.regime[rows] = regime
+        self.goal[rows] = goal.long()
+        self.elapsed[rows] = 0
+        return self.world.reset(rows, hand_xy=hand, block_xy=block)
+
+    def step(self, motors: torch.Tensor) -> TaskStep:
+        variables = self.world.step(motors)
+        self.elapsed += 1
+        outcome = block_outcomes(variables, self.goal, self.goals, self.config.motion_threshold)
+        reward = torch.full((self.n_worlds,), self.config.step_reward, dtype=torch.float64)
+        reward = torch.where(outcome == 1, self.config.success_reward, reward)
+        reward = torch.where(outcome == -1, self.config.wrong_reward, reward)
+        terminated = outcome != 0
+        truncated = (~terminated) & (self.elapsed >= self.config.steps)
+        return TaskStep(variables, reward, terminated, truncated, outcome)
+
+    def state_dict(self) -> dict:
+        return {"generator": self.generator.get_state(), "world_generator": self.world.generator.get_state()}
+
+    def load_state_dict(self, state: dict) -> None:
+        self.generator.set_state(state["generator"])
+        self.world.generator.set_state(state["world_generator"])

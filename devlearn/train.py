@@ -1,0 +1,161 @@
+"""`python -m devlearn.train [+experiment=hard] [agent=NAME] [seed=K] [train.steps=N]`
+
+The one training loop for every learner. The learner's own `training_session` gathers
+experience (on the task for the baselines, in the open world for the autonomous agent);
+this loop advances it in chunks, and at every checkpoint (every 20,000 timesteps) saves
+the learner's knowledge atomically, evaluates it with the shared evaluator under each
+regime, and rewrites the curve file. A run restarted with the same config resumes from its
+last checkpoint. The run directory holds config.yaml, curve.csv, checkpoints/, summary.json
+and curve.png.
+"""
+
+from __future__ import annotations
+
+import json
+import platform
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import hydra
+import torch
+from omegaconf import DictConfig, OmegaConf
+from tqdm import tqdm
+
+from devlearn import config as project_config
+from devlearn.checkpoints import atomic_write_text, read_checkpoint, save_checkpoint
+from devlearn.evaluation import evaluate
+from devlearn.hit_task import TaskConfig
+from devlearn.learner import TrainingSetup
+from devlearn.learners import make_learner
+from devlearn.results import write_curve
+
+
+def task_config(cfg: DictConfig) -> TaskConfig:
+    return TaskConfig(
+        success_reward=float(cfg.task.success_reward),
+        wrong_reward=float(cfg.task.wrong_reward),
+        step_reward=float(cfg.task.step_reward),
+        regimes=tuple(cfg.task.regimes),
+        steps=int(cfg.eval.steps),
+        motion_threshold=float(cfg.eval.motion_threshold),
+        approach_margin=float(cfg.eval.approach_margin),
+    )
+
+
+def provenance() -> dict:
+    """Git commit and package versions, recorded in every run directory."""
+    try:
+        commit = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
+                                cwd=Path(__file__).parent, timeout=10).stdout.strip() or None
+    except (OSError, subprocess.SubprocessError):
+        commit = None
+    versions = {}
+    for package in ("torch", "torchrl", "tensordict", "mujoco", "dm_control", "gymnasium", "hydra", "numpy"):
+        try:
+            versions[package] = __import__(package).__version__
+        except Exception:  # a missing or oddly packaged module only loses its line
+            versions[package] = None
+    return {"git_commit": commit, "python": platform.python_version(), "packages": versions}
+
+
+def check(cfg: DictConfig) -> None:
+    if int(cfg.train.steps) <= 0:
+        raise ValueError(f"train.steps must be positive, got {cfg.train.steps}")
+    if int(cfg.train.checkpoint_every) <= 0:
+        raise ValueError(f"train.checkpoint_every must be positive, got {cfg.train.checkpoint_every}")
+    for regime in cfg.train.regimes:
+        if regime not in ("uniform", "hard"):
+            raise ValueError(f"unknown regime {regime!r} in train.regimes; the regimes are uniform, hard")
+
+
+def run(cfg: DictConfig) -> dict:
+    check(cfg)
+    torch.manual_seed(int(cfg.seed))
+    run_dir = Path(cfg.train.run_dir)
+    checkpoints = run_dir / "checkpoints"
+    world_config = project_config.world_config(cfg)
+    learner = make_learner(cfg.agent, project_config.learner_context(cfg))
+    session = learner.training_session(TrainingSetup(world_config, task_config(cfg), int(cfg.seed)))
+    trial_sets = {regime: project_config.trials(cfg, regime) for regime in cfg.train.regimes}
+    total, every = int(cfg.train.steps), int(cfg.train.checkpoint_every)
+
+    step, curve, stats, train_seconds = 0, [], {}, 0.0
+    latest = checkpoints / "latest.json"
+    if cfg.train.resume and latest.exists():
+        payload = read_checkpoint(checkpoints / json.loads(latest.read_text())["file"])
+        if payload["agent"] != learner.name:
+            raise ValueError(f"{run_dir} holds a {payload['agent']!r} run, not {learner.name!r}")
+        learner.load_state_dict(payload["learner"])
+        session.load_state_dict(payload["extra"]["session"])
+        step, curve = payload["extra"]["step"], payload["extra"]["curve"]
+        stats, train_seconds = payload["extra"]["stats"], payload["extra"]["train_seconds"]
+    else:
+        run_dir.mkdir(parents=True, exist_ok=True)
+        atomic_write_text(run_dir / "config.yaml", OmegaConf.to_yaml(cfg, resolve=True))
+        atomic_write_text(run_dir / "provenance.json", json.dumps(provenance(), indent=2))
+
+    def checkpoint_and_evaluate(at: int) -> None:
+        for regime, trials in trial_sets.items():
+            result = evaluate(learner, trials, world_config, int(cfg.eval.steps), float(cfg.eval.motion_threshold))
+            curve.append({"timestep": at, "regime": regime, "successes": result.successes,
+                          "trials": len(trials), "success_rate": result.success_rate})
+        extra = {"step": at, "curve": curve, "stats": stats, "train_seconds": train_seconds,
+                 "session": session.state_dict()}
+        name = f"step_{at:07d}.pt"
+        save_checkpoint(checkpoints / name, learner, extra)
+        atomic_write_text(latest, json.dumps({"file": name, "step": at}))
+        write_curve(run_dir / "curve.csv", curve)
+
+    if step == 0 and not curve and cfg.train.evaluate_at_start:
+        checkpoint_and_evaluate(0)
+
+    def latest_rates() -> str:
+        last = [row for row in curve if row["timestep"] == curve[-1]["timestep"]] if curve else []
+        return " ".join(f"{row['regime']}={row['success_rate']:.2f}" for row in last)
+
+    bar = tqdm(total=total, initial=step, disable=not cfg.train.progress, unit="step", dynamic_ncols=True,
+               desc=f"{learner.name} seed {cfg.seed}")
+    while step < total:
+        chunk = min(every - step % every, total - step)
+        start = time.perf_counter()
+        stats = session.advance(chunk)
+        session.end_episodes()
+        train_seconds += time.perf_counter() - start
+        step += chunk
+        checkpoint_and_evaluate(step)
+        bar.update(chunk)
+        bar.set_postfix_str(f"episodes={stats.get('episodes', '-')} {latest_rates()}")
+    bar.close()
+    session.close()
+
+    final = {row["regime"]: row["success_rate"] for row in curve if row["timestep"] == step}
+    summary = {"agent": learner.name, "seed": int(cfg.seed), "steps": step, "final_success_rate": final,
+               "train_seconds": round(train_seconds, 2),
+               "train_steps_per_second": round(step / train_seconds, 1) if train_seconds else None,
+               "stats": stats, "run_dir": str(run_dir), "curve": str(run_dir / "curve.csv"),
+               "checkpoints": str(checkpoints)}
+    try:
+        from devlearn.plot import plot_run
+
+        summary["figure"] = str(plot_run(run_dir / "curve.csv", run_dir / "curve.png", title=f"{learner.name}, seed {cfg.seed}"))
+    except ImportError:
+        summary["figure"] = None
+    atomic_write_text(run_dir / "summary.json", json.dumps(summary, indent=2))
+    return summary
+
+
+@hydra.main(version_base="1.3", config_path="../conf", config_name="config")
+def main(cfg: DictConfig) -> None:
+    with project_config.one_line_errors():
+        summary = run(cfg)
+    print(f"curve:       {summary['curve']}")
+    print(f"checkpoints: {summary['checkpoints']}")
+    print(f"figure:      {summary['figure']}")
+    print(json.dumps({k: summary[k] for k in ("agent", "seed", "steps", "final_success_rate", "train_steps_per_second")}))
+
+
+if __name__ == "__main__":
+    project_config.check_group_choices(sys.argv[1:])
+    main()
