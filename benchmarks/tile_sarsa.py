@@ -1,0 +1,58 @@
+"""`python -m benchmarks.tile_sarsa`: training speed of the tile-coding Sarsa(lambda) learner.
+
+Reports environment timesteps per second (summed over the training worlds) for training
+alone and for one evaluation of 100 trials, and where the training time goes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import cProfile
+import pstats
+import time
+
+import torch
+from hydra import compose, initialize_config_dir
+
+from devlearn import config as project_config
+from devlearn.config import CONF_DIR
+from devlearn.evaluation import evaluate
+from devlearn.learner import TrainingSetup
+from devlearn.learners import make_learner
+from devlearn.train import task_config
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--steps", type=int, default=20_000)
+    parser.add_argument("--profile", action="store_true", help="print the top functions by cumulative time")
+    parser.add_argument("overrides", nargs="*", help="Hydra overrides, e.g. agent.training_worlds=32")
+    args = parser.parse_args()
+    torch.set_num_threads(1)
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=["agent=tile_sarsa", *args.overrides])
+    learner = make_learner(cfg.agent, project_config.learner_context(cfg))
+    session = learner.training_session(TrainingSetup(project_config.world_config(cfg), task_config(cfg), 0))
+    session.advance(1_000)  # warm up
+    profiler = cProfile.Profile() if args.profile else None
+    start = time.perf_counter()
+    if profiler:
+        profiler.enable()
+    session.advance(args.steps)
+    if profiler:
+        profiler.disable()
+    train_rate = args.steps / (time.perf_counter() - start)
+    trials = project_config.trials(cfg, "uniform")
+    start = time.perf_counter()
+    result = evaluate(learner, trials, project_config.world_config(cfg))
+    seconds = time.perf_counter() - start
+    print(f"training: {train_rate:,.0f} timesteps/s ({cfg.agent.training_worlds} worlds)")
+    print(f"one evaluation, 100 trials x up to 300 steps: {seconds:.2f} s "
+          f"({int(result.steps.max()) * len(trials) / seconds:,.0f} timesteps/s)")
+    print(f"a 340,000-step run with 18 x 2 evaluations: about {340_000 / train_rate + 36 * seconds:.0f} s")
+    if profiler:
+        pstats.Stats(profiler).sort_stats("cumulative").print_stats(15)
+
+
+if __name__ == "__main__":
+    main()

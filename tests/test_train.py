@@ -1,0 +1,86 @@
+"""The shared training loop: checkpoints, curve, resume after a stop, and clear errors."""
+
+import json
+import subprocess
+import sys
+
+import torch
+from hydra import compose, initialize_config_dir
+
+from devlearn.checkpoints import read_checkpoint, save_checkpoint
+from devlearn.config import CONF_DIR
+from devlearn.results import read_curve
+from devlearn.train import run
+
+TINY = ["agent.training_worlds=4", "eval.trials=10", "train.checkpoint_every=400", "train.progress=false"]
+
+
+def config(run_dir, *overrides):
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        return compose(config_name="config", overrides=[*TINY, f"train.run_dir={run_dir}", *overrides])
+
+
+def test_training_writes_checkpoints_curve_and_summary(tmp_path):
+    summary = run(config(tmp_path, "train.steps=800"))
+    curve = read_curve(tmp_path / "curve.csv")
+    assert [(r["timestep"], r["regime"]) for r in curve] == [
+        (t, regime) for t in (0, 400, 800) for regime in ("hard", "uniform")]
+    assert all(r["trials"] == 10 for r in curve)
+    assert (tmp_path / "checkpoints" / "step_0000800.pt").exists()
+    assert json.loads((tmp_path / "summary.json").read_text())["steps"] == 800
+    assert summary["figure"] and (tmp_path / "curve.png").exists()
+    assert json.loads((tmp_path / "provenance.json").read_text())["packages"]["torch"]
+
+
+def test_a_stopped_run_resumes_and_ends_like_an_uninterrupted_one(tmp_path):
+    whole = tmp_path / "whole"
+    run(config(whole, "train.steps=1200"))
+    parted = tmp_path / "parted"
+    run(config(parted, "train.steps=400"))  # stopped after its first checkpoint
+    run(config(parted, "train.steps=1200"))  # restarted: resumes from step 400
+    a = read_checkpoint(whole / "checkpoints" / "step_0001200.pt")
+    b = read_checkpoint(parted / "checkpoints" / "step_0001200.pt")
+    assert torch.equal(a["learner"]["weights"], b["learner"]["weights"])
+    assert read_curve(whole / "curve.csv") == read_curve(parted / "curve.csv")
+
+
+def test_same_seed_same_curve_other_seed_other_weights(tmp_path):
+    run(config(tmp_path / "a", "train.steps=400", "train.evaluate_at_start=false"))
+    run(config(tmp_path / "b", "train.steps=400", "train.evaluate_at_start=false"))
+    run(config(tmp_path / "c", "train.steps=400", "train.evaluate_at_start=false", "seed=1"))
+    weights = [read_checkpoint(tmp_path / x / "checkpoints" / "step_0000400.pt")["learner"]["weights"] for x in "abc"]
+    assert torch.equal(weights[0], weights[1]) and not torch.equal(weights[0], weights[2])
+
+
+def cli(module, *arguments):
+    return subprocess.run([sys.executable, "-m", module, *arguments], capture_output=True, text=True)
+
+
+def test_bad_input_gives_one_clear_line(tmp_path, context):
+    from baselines.scripted import ScriptedController
+
+    checks = [
+        (cli("devlearn.train", "agent=nobody"), "unknown agent 'nobody'"),
+        (cli("devlearn.train", "train.steps=-5", f"train.run_dir={tmp_path}/neg"), "train.steps must be positive"),
+        (cli("devlearn.train", "agent=scripted", f"train.run_dir={tmp_path}/s"), "does not learn"),
+    ]
+    other = tmp_path / "scripted.pt"
+    save_checkpoint(other, ScriptedController(context))
+    checks.append((cli("devlearn.evaluate", "agent=tile_sarsa", f"checkpoint={other}"), "holds a 'scripted' learner"))
+    corrupt = tmp_path / "corrupt.pt"
+    corrupt.write_bytes(b"\x00not a checkpoint")
+    checks.append((cli("devlearn.evaluate", "agent=tile_sarsa", f"checkpoint={corrupt}"), "corrupt"))
+    checks.append((cli("devlearn.evaluate", "agent=tile_sarsa", f"checkpoint={tmp_path}/missing.pt"), "no checkpoint"))
+    for done, message in checks:
+        assert done.returncode == 2, done.stderr
+        lines = done.stderr.strip().splitlines()
+        assert len(lines) == 1 and message in lines[0], done.stderr
+
+
+def test_evaluate_reads_a_trained_checkpoint(tmp_path):
+    run(config(tmp_path, "train.steps=400"))
+    done = cli("devlearn.evaluate", "agent=tile_sarsa", f"checkpoint={tmp_path}/checkpoints/step_0000400.pt",
+               "eval.regime=hard", "eval.trials=10")
+    assert done.returncode == 0, done.stderr
+    record = json.loads(done.stdout)
+    assert record["agent"] == "tile_sarsa" and record["trials"] == 10 and record["regime"] == "hard"
