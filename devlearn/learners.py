@@ -11,6 +11,7 @@ REGISTRY: dict[str, str] = {
     "scripted": "baselines.scripted:ScriptedController",
     "random": "baselines.scripted:RandomMotors",
     "tile_sarsa": "baselines.tile_coding:TileSarsa",
+    "tile_sarsa_paper": "baselines.tile_coding:TileSarsa",
 }
 
 
@@ -26,6 +27,8 @@ def make_learner(agent: Mapping, context: LearnerContext) -> Learner:
     arguments = {k: v for k, v in dict(agent).items() if k != "name"}
     cls = learner_class(str(agent["name"]))
     try:
-        return cls(context, **arguments)
+        learner = cls(context, **arguments)
     except TypeError as error:
         raise ValueError(f"agent {agent['name']!r}: bad arguments ({error})") from None
+    learner.name = str(agent["name"])  # one class may serve several configs (tile_sarsa_paper)
+    return learner

@@ -29,3 +29,119 @@ def plot_run(curve_path: str | Path, out_path: str | Path, title: str = "") -> P
     figure.savefig(out_path, dpi=100)
     plt.close(figure)
     return out_path
+
+
+# ---------------------------------------------------------------------------- sweeps
+FIGURES = {"hard": "figure5_hard", "uniform": "figure6_uniform"}
+
+
+def collect(sweep_dir: str | Path) -> dict[str, dict[int, list[dict]]]:
+    """{agent: {seed: curve rows}} for every run directory (one with curve.csv) under sweep_dir."""
+    import json
+
+    runs: dict[str, dict[int, list[dict]]] = {}
+    for curve_path in sorted(Path(sweep_dir).rglob("curve.csv")):
+        run_dir = curve_path.parent
+        summary_path = run_dir / "summary.json"
+        if not summary_path.exists():
+            continue  # unfinished run
+        summary = json.loads(summary_path.read_text())
+        runs.setdefault(summary["agent"], {})[int(summary["seed"])] = read_curve(curve_path)
+    return runs
+
+
+def aggregate(curves: dict[int, list[dict]], regime: str):
+    """timesteps, mean success rate, standard error over seeds (n - 1 in the deviation)."""
+    import numpy as np
+
+    by_step: dict[int, list[float]] = {}
+    for rows in curves.values():
+        for row in rows:
+            if row["regime"] == regime:
+                by_step.setdefault(row["timestep"], []).append(row["success_rate"])
+    steps = sorted(by_step)
+    means = np.array([np.mean(by_step[s]) for s in steps])
+    errors = np.array([np.std(by_step[s], ddof=1) / np.sqrt(len(by_step[s])) if len(by_step[s]) > 1 else 0.0
+                       for s in steps])
+    return steps, means, errors
+
+
+def plot_sweep(sweep_dir: str | Path, out_dir: str | Path | None = None) -> list[Path]:
+    """Figures 5 and 6 (PNG and PDF) and a table of final success rates (markdown)."""
+    import numpy as np
+    from scipy import stats
+
+    runs = collect(sweep_dir)
+    if not runs:
+        raise ValueError(f"no finished runs (curve.csv + summary.json) under {sweep_dir}")
+    out_dir = Path(out_dir or sweep_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written = []
+    for regime, stem in FIGURES.items():
+        figure, axes = plt.subplots(figsize=(6.5, 4.2))
+        for agent, curves in sorted(runs.items()):
+            steps, means, errors = aggregate(curves, regime)
+            if steps:
+                axes.errorbar(steps, means, yerr=errors, marker="o", markersize=3, capsize=3,
+                              label=f"{agent} (n={len(curves)})")
+        axes.set_xlabel("timesteps")
+        axes.set_ylabel("success rate")
+        axes.set_ylim(0, 1)
+        axes.set_title(f"{regime} goal selection (mean ± standard error over seeds)")
+        axes.grid(alpha=0.3)
+        axes.legend()
+        figure.tight_layout()
+        for suffix in (".png", ".pdf"):
+            path = out_dir / f"{stem}{suffix}"
+            figure.savefig(path, dpi=110)
+            written.append(path)
+        plt.close(figure)
+    lines = ["| learner | regime | seeds | final success rate (mean ± s.e.) |", "|---|---|---|---|"]
+    finals: dict[tuple[str, str], list[float]] = {}
+    for agent, curves in sorted(runs.items()):
+        for regime in FIGURES:
+            values = []
+            for rows in curves.values():
+                mine = [r for r in rows if r["regime"] == regime]
+                if mine:
+                    values.append(max(mine, key=lambda r: r["timestep"])["success_rate"])
+            if values:
+                finals[(agent, regime)] = values
+                error = np.std(values, ddof=1) / np.sqrt(len(values)) if len(values) > 1 else 0.0
+                lines.append(f"| {agent} | {regime} | {len(values)} | {np.mean(values):.3f} ± {error:.3f} |")
+    agents = sorted(runs)
+    tests = []
+    for regime in FIGURES:
+        for i, a in enumerate(agents):
+            for b in agents[i + 1:]:
+                x, y = finals.get((a, regime), []), finals.get((b, regime), [])
+                if len(x) > 1 and len(y) > 1:
+                    result = stats.ttest_ind(x, y, equal_var=False)
+                    tests.append(f"| {a} vs {b} | {regime} | {result.statistic:.2f} | {result.pvalue:.3g} |")
+    if tests:
+        lines += ["", "Welch's two-sample t-test on final success rates:", "",
+                  "| pair | regime | t | p |", "|---|---|---|---|", *tests]
+    table = out_dir / "final_success_rates.md"
+    from devlearn.checkpoints import atomic_write_text
+
+    atomic_write_text(table, "\n".join(lines) + "\n")
+    written.append(table)
+    return written
+
+
+def main() -> None:
+    import argparse
+
+    parser = argparse.ArgumentParser(description="Figures 5 and 6 from a directory of runs")
+    parser.add_argument("sweep_dir")
+    parser.add_argument("--out", default=None, help="where to write (default: the sweep directory)")
+    args = parser.parse_args()
+    try:
+        for path in plot_sweep(args.sweep_dir, args.out):
+            print(path)
+    except ValueError as error:
+        raise SystemExit(f"error: {error}")
+
+
+if __name__ == "__main__":
+    main()

@@ -13,8 +13,11 @@ action_hold: 10           # paper 5.1: a new action every 10 timesteps (0.5 s), 
 motor_bins: 10            # paper 5.1: ux, uy each 10 equal-width bins; actions are the 10 x 10 bin centres
 direction_threshold: 0.05 # paper 5.1: direction-of-change bins (-inf,-0.05), [-0.05,0.05], (0.05,inf)
 training_worlds: 16       # our choice: episodes run side by side during training (speed; same total timesteps)
-# paper 5.1: every variable is an input (the learner is not told which matter); the goal is added.
-state_variables: [ux, uy, hx, hy, bx, by, ba, cx, cy, d, hx_dot, hy_dot, bx_dot, by_dot, cx_dot, cy_dot, d_dot]
+# Inputs tiled jointly (with the goal and the action). Our choice, a deviation from paper 5.1
+# (docs/interpretation.md): the paper's learner takes all 17 variables (agent=tile_sarsa_paper),
+# which on our world stays at the random floor for 340,000 steps; the hand-to-block relation
+# (cx, cy) makes the strong yardstick the comparison needs.
+state_variables: [cx, cy]
 # Groups of variables tiled jointly, each by its own 16 tilings (null = one group of all
 # state_variables, the paper's learner). Values of several groups add up.
 tile_groups: null

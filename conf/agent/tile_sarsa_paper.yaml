@@ -1,0 +1,10 @@
+# The paper's hand-built learner read literally (paper 5.1): every one of the 17 variables is an
+# input, tiled jointly with the goal and the action (motors 10 bins, direction-of-change 3
+# bins, the rest continuous). Measured: it does not rise above the random floor in 340,000
+# timesteps on our world (docs/interpretation.md); kept for the record and for comparison.
+defaults:
+  - tile_sarsa
+  - _self_
+
+name: tile_sarsa_paper
+state_variables: [ux, uy, hx, hy, bx, by, ba, cx, cy, d, hx_dot, hy_dot, bx_dot, by_dot, cx_dot, cy_dot, d_dot]

@@ -1,0 +1,318 @@
+"""The learned abstraction, online (paper section 2; DESIGN 5), read top to bottom:
+
+  observe(rows)      the stream of all variables, whoever chose the motors; buffered and
+                     processed a chunk at a time (a few tensor ops per chunk).
+  _update()          codes -> atomic events -> contingency counts; rule activations and
+                     whether each succeeded -> the rules' activation memories.
+  learn()            for each rule with enough new activations: a Fayyad-Irani landmark
+                     (which remaps every table over its variable), then a greedy context
+                     and best reliability; drop rules that stay unreliable; turn
+                     contingencies into rules (clearly above base rate, enough evidence,
+                     and E1 a motor event or reliably predicted by a rule) so learning
+                     spreads outward from the motors.
+
+The motor columns of a row are the command issued at that timestep (its effect shows from
+the next one), so "ux -> (0, inf) => hx' -> (0, inf)" has the motor event first.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+from typing import Sequence
+
+import torch
+
+from devlearn.model.contingency import ContingencyTable, EventIndex
+from devlearn.model.rules import RuleSet
+from devlearn.qualitative.cutpoint import best_cutpoints
+from devlearn.qualitative.quantity_space import QuantitySpaces
+from devlearn.world import perception
+
+
+@dataclass
+class AbstractionConfig:
+    """Every threshold; conf/agent/autonomous.yaml gives each one's source."""
+
+    window: int = 5
+    memory: int = 200
+    theta_sr: float = 0.6
+    min_occurrences: int = 25
+    min_cooccurrences: int = 5
+    margin: float = 0.05
+    min_z: float = 3.0
+    predicted_reliability: float = 0.6
+    context_min_activations: int = 30
+    context_min_gain: float = 0.05
+    context_min_count: int = 5
+    max_context: int = 3
+    search_every: int = 20
+    drop_reliability: float = 0.3
+    drop_after: int = 200
+    max_rules: int = 400
+    max_new_rules: int = 10
+    max_landmarks: int = 16
+    tolerance_fraction: float = 1e-3
+    direction_dead_band: float = 0.005
+    landmark_separation_fraction: float = 0.02
+    chunk: int = 100
+    variable_ranges: dict = field(default_factory=dict)
+
+
+def default_ranges(geometry) -> dict[str, float]:
+    """Span of each variable in the arm/block world, for tolerances and landmark spacing."""
+    reach = max(h - l for l, h in zip(geometry.reach_low, geometry.reach_high))
+    tray = 2 * max(geometry.tray_half)
+    ranges = {"ux": geometry.motor_high - geometry.motor_low, "uy": geometry.motor_high - geometry.motor_low,
+              "hx": reach, "hy": reach, "bx": tray, "by": tray, "ba": 1.0, "cx": reach + tray, "cy": reach + tray,
+              "d": (2 ** 0.5) * (reach + tray)}
+    for name, source in perception.DIRECTION_OF.items():
+        ranges[name] = ranges[source]
+    return ranges
+
+
+class Abstraction:
+    def __init__(self, config: AbstractionConfig, variables: Sequence[perception.Variable] = perception.VARIABLES):
+        self.config = config
+        self.variables = list(variables)
+        self.names = [v.name for v in self.variables]
+        self.kinds = [v.kind for v in self.variables]
+        n = len(self.variables)
+        ranges = torch.tensor([float(config.variable_ranges.get(name, 1.0)) for name in self.names], dtype=torch.float64)
+        tolerances = ranges * config.tolerance_fraction
+        for i, kind in enumerate(self.kinds):
+            if kind == "direction":  # "0 with a small dead band" (DESIGN 5)
+                tolerances[i] = config.direction_dead_band
+        self.separation = ranges * config.landmark_separation_fraction
+        self.spaces = QuantitySpaces(n, tolerances, config.max_landmarks)
+        for i, kind in enumerate(self.kinds):  # initial landmarks (docs/interpretation.md)
+            if kind in ("motor", "direction") or self.names[i] == "d":
+                self.spaces.insert(i, 0.0)
+            elif kind == "boolean":
+                self.spaces.insert(i, 0.5)
+        self.table = ContingencyTable(EventIndex(self.spaces.n_values()), config.window)
+        self.rules = RuleSet(n, config.memory, config.max_context)
+        self.motor = torch.tensor([k == "motor" for k in self.kinds])
+        self.carry = torch.zeros(0, n, dtype=torch.float64)  # last window + 1 rows, unresolved
+        self.buffer: list[torch.Tensor] = []
+        self.buffered = 0
+        self.timestep = 0
+        self.rejected: set[tuple] = set()
+        self.history: list[dict] = []  # landmarks and rules as they appear, with their timestep
+
+    # ------------------------------------------------------------------ the stream
+    def observe(self, rows: torch.Tensor) -> None:
+        """One [V] row or a [T, V] block of real values (motors = the command issued then)."""
+        rows = rows.reshape(-1, len(self.variables)).to(torch.float64)
+        chunk = self.config.chunk
+        while len(rows):
+            room = chunk - self.buffered
+            self.buffer.append(rows[:room])
+            self.buffered += len(rows[:room])
+            rows = rows[room:]
+            if self.buffered >= chunk:
+                self.flush()
+
+    def flush(self) -> None:
+        """Process buffered rows now, then learn."""
+        if self.buffer:
+            self._update(torch.cat(self.buffer))
+            self.buffer, self.buffered = [], 0
+            self.learn()
+
+    def _update(self, rows: torch.Tensor) -> None:
+        window = self.config.window
+        values = torch.cat([self.carry, rows])
+        self.timestep += len(rows)
+        if len(values) < 2:
+            self.carry = values
+            return
+        codes = self.spaces.code(values)
+        occurrences = self.table.index.occurrences(codes)  # rows 1.. of values
+        # rows whose window [t, t + window] is complete; the rest wait in the carry
+        resolvable = max(0, len(occurrences) - window)
+        self.table.add(occurrences, resolvable)
+        if len(self.rules) and resolvable:
+            activated = RuleSet.entered(codes, self.rules.e1)
+            consequent = RuleSet.entered(codes, self.rules.e2).to(torch.float64)
+            cumulative = torch.cat([torch.zeros(1, consequent.shape[1], dtype=torch.float64), consequent.cumsum(0)])
+            steps = torch.arange(resolvable)
+            succeeded = (cumulative[steps + window + 1] - cumulative[steps]) > 0
+            self.rules.record(activated[:resolvable], succeeded, values[1:][:resolvable])
+        self.carry = values[resolvable:]
+
+    # ------------------------------------------------------------------ learning
+    def learn(self) -> None:
+        config = self.config
+        sensors = [i for i in range(len(self.variables)) if not self.motor[i]]
+        every = list(range(len(self.variables)))
+        due = ((self.rules.since_search >= config.search_every)
+               & (self.rules.stored >= config.context_min_activations)).nonzero().reshape(-1).tolist()
+        for rule in due:
+            found = self._landmark_for(rule, every)
+            if found is not None:
+                self.insert_landmark(*found, rule)
+            exclude = {int(self.rules.e1[rule, 0]), int(self.rules.e2[rule, 0])}
+            self.rules.learn_context(rule, self.spaces, [v for v in sensors if v not in exclude],
+                                     config.context_min_count, config.context_min_gain)
+            self.rules.since_search[rule] = 0
+        self._drop_rules()
+        self._new_rules()
+
+    def _landmark_for(self, rule: int, candidates: list[int], tries: int = 3):
+        """A new landmark from the rule's activations, or None.
+
+        Fayyad-Irani proposes the best cut per variable over all stored activations; a
+        proposal is kept only if it also passes the MDL test on the activations inside the
+        interval it would split (the recursive Fayyad-Irani step), so a boundary the
+        quantity space already draws is not drawn again a little to one side.
+        """
+        values, success = self.rules.samples(rule)
+        for _, variable, value in self.rules.cutpoint(rule, candidates)[:tries]:
+            code = int(self.spaces.code(torch.full((1, len(self.variables)), value, dtype=torch.float64))[0, variable])
+            inside = self.spaces.code(values)[:, variable] == code
+            if code % 2 == 1 or int(inside.sum()) < 2:
+                continue
+            sub_success = success[inside]
+            if sub_success.all() or not sub_success.any():
+                continue
+            cut, _, accepted = best_cutpoints(values[inside][:, [variable]], sub_success)
+            if accepted[0] and self.spaces.can_insert(variable, float(cut[0]), float(self.separation[variable])):
+                return variable, float(cut[0])
+        return None
+
+    def insert_landmark(self, variable: int, value: float, rule: int | None = None) -> None:
+        insertion = self.spaces.insert(variable, value)
+        index, matrix = self.table.index.split_matrix(insertion)
+        self.table.remap(index, matrix)
+        self.rules.remap(insertion)
+        self.rejected = {(tuple(self._remap_event(e1, insertion)), tuple(self._remap_event(e2, insertion)))
+                         for e1, e2 in self.rejected}
+        self.history.append({"timestep": self.timestep, "kind": "landmark", "variable": self.names[variable],
+                             "value": value, "from_rule": None if rule is None else self.describe_rule(rule)})
+
+    @staticmethod
+    def _remap_event(event, insertion):
+        variable, low, high = event
+        if variable != insertion.variable:
+            return event
+        return (variable, *insertion.new_range(low, high))
+
+    def _drop_rules(self) -> None:
+        rules, config = self.rules, self.config
+        drop = (rules.activations >= config.drop_after) & (rules.best_reliability < config.drop_reliability)
+        if drop.any():
+            for r in drop.nonzero().reshape(-1).tolist():
+                self.rejected.add((tuple(rules.e1[r].tolist()), tuple(rules.e2[r].tolist())))
+            rules.keep(~drop)
+
+    def predicted(self) -> torch.Tensor:
+        """[E] bool: events some rule reliably predicts (best reliability >= threshold)."""
+        index, rules = self.table.index, self.rules
+        result = torch.zeros(index.n_events, dtype=torch.bool)
+        reliable = (rules.best_reliability >= self.config.predicted_reliability).nonzero().reshape(-1)
+        for r in reliable.tolist():
+            variable, low, high = rules.e2[r].tolist()
+            result[index.offsets[variable] + low: index.offsets[variable] + high + 1] = True
+        return result
+
+    def _new_rules(self) -> None:
+        config, table, index = self.config, self.table, self.table.index
+        room = min(config.max_new_rules, config.max_rules - len(self.rules))
+        if room <= 0:
+            return
+        base = table.base_rate()[None, :]
+        lift = table.conditional() - base
+        # "clearly above base rate": the margin, and a one-sided binomial z-score over the
+        # E1 occurrences, so a handful of chance co-occurrences makes no rule
+        spread = torch.sqrt(base * (1 - base) / table.event_counts[:, None].clamp(min=1)).clamp(min=1e-12)
+        significant = lift / spread >= config.min_z
+        antecedent_ok = (self.motor[index.variable_of] | self.predicted()) & (table.event_counts >= config.min_occurrences)
+        consequent_ok = ~self.motor[index.variable_of]
+        different = index.variable_of[:, None] != index.variable_of[None, :]
+        candidate = (antecedent_ok[:, None] & consequent_ok[None, :] & different
+                     & (lift > config.margin) & significant & (table.pair_counts >= config.min_cooccurrences))
+        if not candidate.any():
+            return
+        existing = {(tuple(a), tuple(b)) for a, b in zip(self.rules.e1.tolist(), self.rules.e2.tolist())}
+        pairs = candidate.nonzero()
+        order = lift[pairs[:, 0], pairs[:, 1]].argsort(descending=True)
+        new_e1, new_e2 = [], []
+        for first, second in pairs[order].tolist():
+            e1 = (int(index.variable_of[first]), int(index.code_of[first]), int(index.code_of[first]))
+            e2 = (int(index.variable_of[second]), int(index.code_of[second]), int(index.code_of[second]))
+            if (e1, e2) in existing or (e1, e2) in self.rejected:
+                continue
+            new_e1.append(e1), new_e2.append(e2)
+            existing.add((e1, e2))
+            if len(new_e1) >= room:
+                break
+        if new_e1:
+            first = len(self.rules)
+            self.rules.add(torch.tensor(new_e1), torch.tensor(new_e2), self.timestep)
+            for r in range(first, len(self.rules)):
+                self.history.append({"timestep": self.timestep, "kind": "rule", "rule": self.describe_rule(r)})
+
+    # ------------------------------------------------------------------ reading the knowledge
+    def describe_event(self, event) -> str:
+        variable, low, high = (int(x) for x in event)
+        return f"{self.variables[variable].symbol} -> {self.spaces.describe_range(variable, low, high)}"
+
+    def describe_rule(self, rule: int) -> str:
+        context = ", ".join(self.variables[v].symbol for v in self.rules.context_of(rule))
+        return f"<{{{context}}} : {self.describe_event(self.rules.e1[rule])} => {self.describe_event(self.rules.e2[rule])}>"
+
+    def find_rules(self, e1: tuple[str, int] | None = None, e2: tuple[str, int] | None = None) -> list[int]:
+        """Rules whose events lie on the named variables (optionally containing a code)."""
+        found = []
+        for r in range(len(self.rules)):
+            ok = True
+            for want, event in ((e1, self.rules.e1[r]), (e2, self.rules.e2[r])):
+                if want is None:
+                    continue
+                name, code = want
+                ok &= self.names[int(event[0])] == name and (code is None or int(event[1]) <= code <= int(event[2]))
+            if ok:
+                found.append(r)
+        return found
+
+    def knowledge(self) -> dict:
+        """Everything learned, as plain data (devlearn.inspect prints it)."""
+        rules = []
+        for r in range(len(self.rules)):
+            context = self.rules.context_of(r)
+            good = self.rules.good(r, self.spaces, self.config.theta_sr, self.config.context_min_count)
+            rules.append({
+                "rule": self.describe_rule(r),
+                "context": [self.names[v] for v in context],
+                "best_reliability": round(float(self.rules.best_reliability[r]), 4),
+                "activations": int(self.rules.activations[r]),
+                "successes": int(self.rules.successes[r]),
+                "born": int(self.rules.born[r]),
+                "good": [[self.spaces.describe(v, c, "") for v, c in zip(context, cell)] for cell in good],
+            })
+        return {
+            "timestep": self.timestep,
+            "landmarks": {name: self.spaces.values(i) for i, name in enumerate(self.names)},
+            "events": self.table.index.n_events,
+            "contingency_pairs": int((self.table.pair_counts > 0).sum()),
+            "rules": rules,
+            "history": self.history,
+        }
+
+    def state_dict(self) -> dict:
+        self.flush()
+        return {"config": asdict(self.config), "names": self.names, "spaces": self.spaces.state_dict(),
+                "table": self.table.state_dict(), "rules": self.rules.state_dict(), "carry": self.carry.clone(),
+                "timestep": self.timestep, "rejected": sorted(self.rejected), "history": list(self.history)}
+
+    def load_state_dict(self, state: dict) -> None:
+        if state["names"] != self.names:
+            raise ValueError("the checkpoint's abstraction was learned over other variables")
+        self.spaces.load_state_dict(state["spaces"])
+        self.table.load_state_dict(state["table"])
+        self.rules.load_state_dict(state["rules"])
+        self.carry = state["carry"].clone()
+        self.timestep = state["timestep"]
+        self.rejected = {tuple(tuple(e) for e in pair) for pair in state["rejected"]}
+        self.history = list(state["history"])
+        self.buffer, self.buffered = [], 0

@@ -1,0 +1,106 @@
+"""Quantity spaces: sorted landmarks per variable, and the qualitative values they induce.
+
+With landmarks l_0 < ... < l_{L-1}, a variable has 2L + 1 qualitative values, coded
+  2i     the open interval (l_{i-1}, l_i)   (l_{-1} = -inf, l_L = +inf)
+  2i + 1 the landmark l_i                   (the value lies within `tolerance` of it)
+(paper 2: Q(v) = {(-inf, v1*), v1*, (v1*, v2*), v2*, (v2*, +inf)}). Inserting a landmark into
+the interval coded 2j splits it into 2j, 2j + 1, 2j + 2 and shifts every code above by 2;
+`insert` returns that map so every table over the variable can be remapped.
+
+All variables are coded at once: landmarks live in one [V, max_landmarks] tensor padded
+with +inf, so coding N observations is two comparisons and a sum.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+
+
+@dataclass(frozen=True)
+class Insertion:
+    """What a new landmark did to its variable's codes."""
+
+    variable: int
+    value: float
+    split_code: int  # the old interval code that was split
+    # old code c -> new codes: c if c < split_code; split_code -> split_code..split_code + 2; c + 2 above
+
+    def new_range(self, low: int, high: int) -> tuple[int, int]:
+        """Remap an inclusive range of old codes to the new codes covering the same values."""
+        new_low = low if low < self.split_code else (low if low == self.split_code else low + 2)
+        new_high = high if high < self.split_code else high + 2
+        return new_low, new_high
+
+
+class QuantitySpaces:
+    def __init__(self, n_variables: int, tolerances: torch.Tensor, max_landmarks: int = 16):
+        self.n_variables = n_variables
+        self.max_landmarks = max_landmarks
+        self.tolerances = tolerances.to(torch.float64).clone()  # [V]: "at a landmark" within this
+        self.landmarks = torch.full((n_variables, max_landmarks), float("inf"), dtype=torch.float64)
+        self.counts = torch.zeros(n_variables, dtype=torch.long)
+
+    # -- reading
+    def values(self, variable: int) -> list[float]:
+        return self.landmarks[variable, : self.counts[variable]].tolist()
+
+    def n_values(self, variable: int | None = None):
+        """2L + 1 qualitative values (all variables as a [V] tensor when variable is None)."""
+        counts = self.counts if variable is None else self.counts[variable]
+        return 2 * counts + 1
+
+    def code(self, observations: torch.Tensor) -> torch.Tensor:
+        """[..., V] real values -> [..., V] long codes."""
+        # code = 2 x (landmarks clearly below) + (1 if within tolerance of a landmark)
+        values = observations.to(torch.float64)[..., None]  # [..., V, 1]
+        tolerance = self.tolerances[:, None]
+        below = (self.landmarks < values - tolerance).sum(dim=-1)
+        near = ((self.landmarks - values).abs() <= tolerance).any(dim=-1)
+        return 2 * below + near.long()
+
+    def describe(self, variable: int, code: int, name: str) -> str:
+        """Human-readable qualitative value, e.g. '(300, inf)' or '2.0'."""
+        marks = self.values(variable)
+        if code % 2 == 1:
+            return f"{marks[code // 2]:.4g}"
+        i = code // 2
+        low = "-inf" if i == 0 else f"{marks[i - 1]:.4g}"
+        high = "inf" if i == len(marks) else f"{marks[i]:.4g}"
+        return f"({low}, {high})"
+
+    def describe_range(self, variable: int, low: int, high: int) -> str:
+        if low == high:
+            return self.describe(variable, low, "")
+        marks = self.values(variable)
+        lo = "-inf" if low == 0 else (f"{marks[low // 2 - 1]:.4g}" if low % 2 == 0 else f"[{marks[low // 2]:.4g}")
+        hi = "inf" if high == 2 * len(marks) else (f"{marks[high // 2]:.4g}" if high % 2 == 0 else f"{marks[high // 2]:.4g}]")
+        left = "(" if not lo.startswith("[") else ""
+        right = ")" if not hi.endswith("]") else ""
+        return f"{left}{lo}, {hi}{right}"
+
+    # -- growing
+    def can_insert(self, variable: int, value: float, min_separation: float) -> bool:
+        if self.counts[variable] >= self.max_landmarks:
+            return False
+        marks = self.landmarks[variable, : self.counts[variable]]
+        return bool(((marks - value).abs() > max(min_separation, 2 * float(self.tolerances[variable]))).all())
+
+    def insert(self, variable: int, value: float) -> Insertion:
+        marks = self.values(variable)
+        j = sum(1 for m in marks if m < value)
+        marks.insert(j, float(value))
+        self.landmarks[variable, : len(marks)] = torch.tensor(marks, dtype=torch.float64)
+        self.counts[variable] = len(marks)
+        return Insertion(variable, float(value), 2 * j)
+
+    def state_dict(self) -> dict:
+        return {"landmarks": self.landmarks.clone(), "counts": self.counts.clone(), "tolerances": self.tolerances.clone()}
+
+    def load_state_dict(self, state: dict) -> None:
+        if state["landmarks"].shape != self.landmarks.shape:
+            raise ValueError("quantity spaces in the checkpoint have another shape (max_landmarks or variables)")
+        self.landmarks.copy_(state["landmarks"])
+        self.counts.copy_(state["counts"])
+        self.tolerances.copy_(state["tolerances"])

@@ -1,0 +1,115 @@
+"""Planted-truth tests of the learned abstraction: cutpoints, contingencies, contexts."""
+
+import torch
+
+from devlearn.model import Abstraction, AbstractionConfig
+from devlearn.model.abstraction import default_ranges
+from devlearn.qualitative import QuantitySpaces, best_cutpoints
+from devlearn.world.perception import Variable
+
+
+def test_cutpoint_lands_where_success_flips():
+    generator = torch.Generator().manual_seed(0)
+    values = torch.rand(200, 1, generator=generator, dtype=torch.float64) * 8 - 2
+    cut, gain, accepted = best_cutpoints(values, values[:, 0] > 2.0)
+    assert accepted[0] and abs(float(cut[0]) - 2.0) < 0.1
+
+
+def test_mdl_rejects_cuts_on_independent_labels():
+    generator = torch.Generator().manual_seed(1)
+    rejected = 0
+    for _ in range(200):
+        values = torch.rand(200, 1, generator=generator, dtype=torch.float64)
+        labels = torch.rand(200, generator=generator) < 0.5
+        rejected += int(not best_cutpoints(values, labels)[2][0])
+    assert rejected >= 190  # at least 95% of 200 draws
+
+
+def test_quantity_space_codes_and_insertion_map():
+    spaces = QuantitySpaces(1, torch.tensor([1e-3]), max_landmarks=4)
+    spaces.insert(0, 0.0)
+    insertion = spaces.insert(0, 2.0)
+    codes = spaces.code(torch.tensor([[-1.0], [0.0005], [1.0], [2.0], [3.0]], dtype=torch.float64))
+    assert codes[:, 0].tolist() == [0, 1, 2, 3, 4]
+    assert insertion.split_code == 2
+    assert insertion.new_range(0, 0) == (0, 0) and insertion.new_range(2, 2) == (2, 4)
+    assert insertion.new_range(1, 2) == (1, 4) and insertion.new_range(0, 1) == (0, 1)
+
+
+MOTOR = Variable("m", "m", "motor", "planted motor")
+RESPONSE = Variable("x_dot", "x'", "direction", "follows m -> (0, inf)")
+NOISE = Variable("y_dot", "y'", "direction", "independent of m")
+CONTEXT = Variable("c", "c", "continuous", "gates the response")
+
+
+def planted_stream(steps, seed, gate=False, probability=0.9):
+    """m switches sign at random; x_dot goes positive within 2 steps of m -> (0, inf) with
+    `probability` (only when c > 0 if gate), else it is rarely positive; y_dot is independent."""
+    generator = torch.Generator().manual_seed(seed)
+    rows = torch.zeros(steps, 4, dtype=torch.float64)  # m, x_dot, y_dot, c
+    m = -500.0
+    pending = -1
+    for t in range(steps):
+        c = float(torch.rand(1, generator=generator) * 10 - 5)
+        if float(torch.rand(1, generator=generator)) < 0.2:
+            new = float(torch.rand(1, generator=generator) * 2000 - 1000)
+            if m <= 0 < new:
+                fires = float(torch.rand(1, generator=generator)) < probability and (not gate or c > 0)
+                if fires:
+                    pending = t + 1 + int(torch.randint(0, 2, (1,), generator=generator))
+            m = new
+        x = 1.0 if t == pending or (t == pending + 1 and pending >= 0) else 0.0
+        if float(torch.rand(1, generator=generator)) < 0.003:
+            x = 1.0  # E2 otherwise rare
+        y = 1.0 if float(torch.rand(1, generator=generator)) < 0.1 else 0.0
+        rows[t] = torch.tensor([m, x, y, c])
+        if gate:
+            pending_c = c  # noqa: F841  (the gate reads c at the motor event)
+    return rows
+
+
+def abstraction(variables):
+    ranges = {"m": 2000.0, "x_dot": 2.0, "y_dot": 2.0, "c": 10.0}
+    return Abstraction(AbstractionConfig(variable_ranges=ranges), variables)
+
+
+def test_planted_contingency_becomes_a_rule_and_an_independent_pair_does_not():
+    model = abstraction([MOTOR, RESPONSE, NOISE, CONTEXT])
+    model.observe(planted_stream(20_000, seed=2))
+    model.flush()
+    described = [model.describe_rule(r) for r in range(len(model.rules))]
+    assert any("m -> (0, inf) => x' -> (0, inf)" in d for d in described), described
+    assert not any("=> y'" in d for d in described), described
+
+
+def test_context_sign_learns_landmark_and_good_side():
+    model = abstraction([MOTOR, RESPONSE, CONTEXT])
+    stream = planted_stream(30_000, seed=3, gate=True)
+    model.observe(stream[:, [0, 1, 3]])
+    model.flush()
+    rules = model.find_rules(e1=("m", None), e2=("x_dot", None))
+    rules = [r for r in rules if "x' -> (0, inf)" in model.describe_rule(r)]
+    assert rules, [model.describe_rule(r) for r in range(len(model.rules))]
+    rule = rules[0]
+    landmarks = model.spaces.values(2)
+    assert any(abs(l) < 0.3 for l in landmarks), landmarks
+    assert model.rules.context_of(rule) == [2]
+    good = model.rules.good(rule, model.spaces, model.config.theta_sr, model.config.context_min_count)
+    zero = next(i for i, l in enumerate(landmarks) if abs(l) < 0.3)
+    right_side = {2 * i for i in range(zero + 1, len(landmarks) + 1)}  # intervals above the landmark
+    assert good and {cell[0] for cell in good} <= right_side | {2 * zero + 2}
+    assert all(cell[0] > 2 * zero + 1 for cell in good)
+
+
+def test_checkpoint_round_trip_keeps_the_knowledge(tmp_path):
+    model = abstraction([MOTOR, RESPONSE, NOISE, CONTEXT])
+    model.observe(planted_stream(5_000, seed=4))
+    state = model.state_dict()
+    torch.save(state, tmp_path / "model.pt")
+    again = abstraction([MOTOR, RESPONSE, NOISE, CONTEXT])
+    again.load_state_dict(torch.load(tmp_path / "model.pt", weights_only=False))
+    assert again.knowledge() == model.knowledge()
+    more = planted_stream(2_000, seed=5)
+    model.observe(more), again.observe(more)
+    model.flush(), again.flush()
+    assert again.knowledge() == model.knowledge()
