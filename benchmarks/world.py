@@ -15,10 +15,14 @@ import numpy as np
 import torch
 
 
-def timed(function, steps: int) -> float:
-    start = time.perf_counter()
-    function()
-    return steps / (time.perf_counter() - start)
+def timed(function, steps: int, repeats: int = 3) -> float:
+    """Best of `repeats` runs (the least disturbed by the rest of the machine)."""
+    best = float("inf")
+    for _ in range(repeats):
+        start = time.perf_counter()
+        function()
+        best = min(best, time.perf_counter() - start)
+    return steps / best
 
 
 def raw_physics(steps: int) -> float:

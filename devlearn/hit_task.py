@@ -18,9 +18,19 @@ import torch
 
 from devlearn.evaluation import REGIMES, block_outcomes, draw_trials
 from devlearn.learner import Goal
+from devlearn.world import perception
 from devlearn.world.physics import Geometry
 from devlearn.world.placement import Placement
 from devlearn.world.world import ArmBlockWorld, WorldConfig
+
+
+_SENSORS = [i for i, v in enumerate(perception.VARIABLES) if v.kind != "motor"]
+
+
+def task_observation(variables: torch.Tensor, goals: torch.Tensor, n_goals: int) -> torch.Tensor:
+    """The baselines' observation vector: the 15 sensor variables and the goal (one-hot)."""
+    one_hot = torch.nn.functional.one_hot(goals.long(), n_goals).to(variables.dtype)
+    return torch.cat([variables[:, _SENSORS], one_hot], dim=1)
 
 
 @dataclass

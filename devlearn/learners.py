@@ -12,6 +12,7 @@ REGISTRY: dict[str, str] = {
     "random": "baselines.scripted:RandomMotors",
     "tile_sarsa": "baselines.tile_coding:TileSarsa",
     "tile_sarsa_paper": "baselines.tile_coding:TileSarsa",
+    "ppo": "baselines.ppo:PPO",
 }
 
 

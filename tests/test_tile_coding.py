@@ -113,3 +113,30 @@ def test_sarsa_lambda_learns_mountain_car():
         lengths.append(t)
     late = float(np.mean(lengths[150:200]))
     assert late < 250, f"mean steps over episodes 150-200: {late}"
+
+
+def test_tile_sarsa_learns_the_task_beyond_random(tmp_path):
+    """100,000 timesteps of training lift the default learner clearly above random motors
+    on the same 100 uniform trials (the full curve is in results/)."""
+    from hydra import compose, initialize_config_dir
+
+    from baselines.scripted import RandomMotors
+    from devlearn import config as project_config
+    from devlearn.checkpoints import load_learner_state
+    from devlearn.config import CONF_DIR
+    from devlearn.evaluation import evaluate
+    from devlearn.learners import make_learner
+    from devlearn.train import run
+
+    overrides = ["agent=tile_sarsa", "train.steps=100000", "train.checkpoint_every=100000",
+                 "train.evaluate_at_start=false", "train.progress=false", f"train.run_dir={tmp_path}"]
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=overrides)
+    run(cfg)
+    learner = make_learner(cfg.agent, project_config.learner_context(cfg))
+    load_learner_state(learner, tmp_path / "checkpoints" / "step_0100000.pt")
+    trials = project_config.trials(cfg, "uniform")
+    world_config = project_config.world_config(cfg)
+    trained = evaluate(learner, trials, world_config).success_rate
+    floor = evaluate(RandomMotors(project_config.learner_context(cfg)), trials, world_config).success_rate
+    assert trained >= floor + 0.1, (trained, floor)

@@ -1,0 +1,259 @@
+"""A torchrl PPO reference trained on the task itself (DESIGN 6), from torchrl's own parts.
+
+Reads top to bottom:
+  1. make_networks   -- a ProbabilisticActor (TanhNormal squashed onto the motor range,
+                        loc/scale from an MLP through NormalParamExtractor) and a
+                        ValueOperator critic.
+  2. PPOUpdate       -- torchrl's GAE and ClipPPOLoss with Adam; one call updates on one
+                        batch (epochs x minibatches).
+  3. PPO             -- the learner behind the shared protocol: observation = the 15 sensor
+                        variables + the goal one-hot, normalised by torchrl's
+                        ObservationNorm statistics; deterministic actions at evaluation.
+  4. PPOTraining     -- the session: a torchrl Collector over the batched HitBlockEnv
+                        (the tile coder's rewards and episode ends, shared code).
+`train_on(env, ...)` runs the same networks and update on any torchrl env (the
+InvertedPendulum sanity benchmark uses it).
+"""
+
+from __future__ import annotations
+
+import math
+
+import torch
+from tensordict import TensorDict
+from tensordict.nn import NormalParamExtractor, TensorDictModule
+from torch import nn
+from torchrl.collectors import Collector
+from torchrl.envs import ObservationNorm, TransformedEnv
+from torchrl.envs.utils import ExplorationType, set_exploration_type
+from torchrl.modules import MLP, ProbabilisticActor, TanhNormal, ValueOperator
+from torchrl.objectives import ClipPPOLoss
+from torchrl.objectives.value import GAE
+
+from devlearn.hit_task import task_observation
+from devlearn.learner import Learner, LearnerContext, TrainingSession, TrainingSetup
+
+
+# ---------------------------------------------------------------------------- 1. networks
+def make_networks(observation_size: int, action_low: torch.Tensor, action_high: torch.Tensor,
+                  hidden: int, layers: int):
+    action_size = action_low.numel()
+    policy_net = nn.Sequential(
+        MLP(in_features=observation_size, out_features=2 * action_size, num_cells=[hidden] * layers,
+            activation_class=nn.Tanh),
+        NormalParamExtractor(),
+    )
+    actor = ProbabilisticActor(
+        TensorDictModule(policy_net, in_keys=["observation"], out_keys=["loc", "scale"]),
+        in_keys=["loc", "scale"],
+        distribution_class=TanhNormal,
+        distribution_kwargs={"low": action_low, "high": action_high},
+        return_log_prob=True,
+        default_interaction_type=ExplorationType.RANDOM,
+    )
+    critic = ValueOperator(
+        MLP(in_features=observation_size, out_features=1, num_cells=[hidden] * layers, activation_class=nn.Tanh),
+        in_keys=["observation"],
+    )
+    return actor, critic
+
+
+# ---------------------------------------------------------------------------- 2. the update
+class PPOUpdate:
+    def __init__(self, actor, critic, gamma: float, lmbda: float, clip_epsilon: float, entropy_coeff: float,
+                 critic_coeff: float, lr: float, epochs: int, minibatch: int, max_grad_norm: float,
+                 generator: torch.Generator):
+        self.advantage = GAE(gamma=gamma, lmbda=lmbda, value_network=critic, average_gae=True)
+        self.loss = ClipPPOLoss(actor, critic, clip_epsilon=clip_epsilon, entropy_bonus=entropy_coeff > 0,
+                                entropy_coeff=entropy_coeff, critic_coeff=critic_coeff, loss_critic_type="smooth_l1")
+        self.optimizer = torch.optim.Adam(self.loss.parameters(), lr=lr)
+        self.epochs, self.minibatch, self.max_grad_norm = epochs, minibatch, max_grad_norm
+        self.generator = generator
+
+    def __call__(self, batch: TensorDict) -> dict:
+        batch = batch.reshape(-1)
+        losses = []
+        for _ in range(self.epochs):
+            with torch.no_grad():
+                self.advantage(batch)  # recomputed each epoch with the current critic
+            order = torch.randperm(len(batch), generator=self.generator)
+            for start in range(0, len(batch), self.minibatch):
+                sample = batch[order[start:start + self.minibatch]]
+                out = self.loss(sample)
+                total = out["loss_objective"] + out["loss_critic"] + out.get("loss_entropy", torch.tensor(0.0))
+                self.optimizer.zero_grad()
+                total.backward()
+                nn.utils.clip_grad_norm_(self.loss.parameters(), self.max_grad_norm)
+                self.optimizer.step()
+                losses.append(float(total))
+        return {"loss": sum(losses) / max(len(losses), 1)}
+
+
+def train_on(env, total_frames: int, frames_per_batch: int, seed: int = 0, hidden: int = 64, layers: int = 2,
+             gamma: float = 0.99, lmbda: float = 0.95, clip_epsilon: float = 0.2, entropy_coeff: float = 0.0,
+             critic_coeff: float = 0.5, lr: float = 3e-4, epochs: int = 10, minibatch: int = 64,
+             max_grad_norm: float = 0.5, on_batch=None):
+    """PPO on any torchrl env with an "observation" key and a bounded action (benchmarks, tests)."""
+    torch.manual_seed(seed)
+    action_spec = env.action_spec
+    low = torch.as_tensor(action_spec.space.low).reshape(-1)[-action_spec.shape[-1]:]
+    high = torch.as_tensor(action_spec.space.high).reshape(-1)[-action_spec.shape[-1]:]
+    size = env.observation_spec["observation"].shape[-1]
+    actor, critic = make_networks(size, low, high, hidden, layers)
+    update = PPOUpdate(actor, critic, gamma, lmbda, clip_epsilon, entropy_coeff, critic_coeff, lr, epochs, minibatch,
+                       max_grad_norm, torch.Generator().manual_seed(seed))
+    collector = Collector(env, actor, frames_per_batch=frames_per_batch, total_frames=total_frames)
+    frames = 0
+    for batch in collector:
+        frames += batch.numel()
+        stats = update(batch)
+        if on_batch is not None:
+            on_batch(frames, batch, stats)
+    collector.shutdown()
+    return actor, critic
+
+
+# ---------------------------------------------------------------------------- 3. the learner
+class PPO(Learner):
+    name = "ppo"
+
+    def __init__(self, context: LearnerContext, hidden: int = 64, layers: int = 2, gamma: float = 0.99,
+                 lmbda: float = 0.95, clip_epsilon: float = 0.2, entropy_coeff: float = 1e-3,
+                 critic_coeff: float = 0.5, lr: float = 3e-4, epochs: int = 10, minibatch: int = 256,
+                 max_grad_norm: float = 0.5, action_hold: int = 1, training_worlds: int = 16,
+                 frames_per_batch: int = 2000, normalisation_frames: int = 2000):
+        super().__init__(context)
+        geometry = context.geometry
+        self.n_goals = len(context.goals)
+        self.observation_size = 15 + self.n_goals
+        low = torch.full((2,), geometry.motor_low)
+        high = torch.full((2,), geometry.motor_high)
+        torch.manual_seed(context.seed)
+        self.actor, self.critic = make_networks(self.observation_size, low, high, hidden, layers)
+        self.hyper = dict(gamma=gamma, lmbda=lmbda, clip_epsilon=clip_epsilon, entropy_coeff=entropy_coeff,
+                          critic_coeff=critic_coeff, lr=lr, epochs=epochs, minibatch=minibatch,
+                          max_grad_norm=max_grad_norm)
+        self.action_hold, self.training_worlds = action_hold, training_worlds
+        self.frames_per_batch, self.normalisation_frames = frames_per_batch, normalisation_frames
+        if frames_per_batch % training_worlds:
+            raise ValueError("ppo: frames_per_batch must be a multiple of training_worlds")
+        # ObservationNorm statistics (set from random rollouts when training starts)
+        self.observation_loc = torch.zeros(self.observation_size)
+        self.observation_scale = torch.ones(self.observation_size)
+        self.generator = torch.Generator().manual_seed(context.seed)
+        self.optimizer_state = None
+        self._held = None
+
+    def normalise(self, observation: torch.Tensor) -> torch.Tensor:
+        # ObservationNorm(standard_normal=True): (x - loc) / scale
+        return (observation - self.observation_loc) / self.observation_scale
+
+    def reset(self, worlds: torch.Tensor) -> None:
+        if self._held is None or len(self._held[0]) != len(worlds):
+            self._held = (torch.zeros(len(worlds), 2, dtype=torch.float64), torch.full((len(worlds),), self.action_hold))
+        self._held[1][worlds] = self.action_hold
+
+    def act(self, variables: torch.Tensor, goals: torch.Tensor, explore: bool = False) -> torch.Tensor:
+        if self._held is None or len(self._held[0]) != len(variables):
+            self.reset(torch.ones(len(variables), dtype=torch.bool))
+        motors, age = self._held
+        due = age >= self.action_hold
+        if due.any():
+            observation = self.normalise(task_observation(variables[due], goals[due], self.n_goals).to(torch.float32))
+            kind = ExplorationType.RANDOM if explore else ExplorationType.DETERMINISTIC
+            with torch.no_grad(), set_exploration_type(kind):
+                action = self.actor(TensorDict({"observation": observation}, batch_size=[int(due.sum())]))["action"]
+            motors[due] = action.to(torch.float64)
+            age[due] = 0
+        age += 1
+        return motors.clone()
+
+    def state_dict(self) -> dict:
+        return {"actor": self.actor.state_dict(), "critic": self.critic.state_dict(),
+                "observation_loc": self.observation_loc.clone(), "observation_scale": self.observation_scale.clone(),
+                "optimizer": self.optimizer_state, "generator": self.generator.get_state()}
+
+    def load_state_dict(self, state: dict) -> None:
+        try:
+            self.actor.load_state_dict(state["actor"])
+            self.critic.load_state_dict(state["critic"])
+        except (RuntimeError, KeyError) as error:
+            raise ValueError(f"ppo checkpoint does not match this network configuration ({type(error).__name__})") from None
+        self.observation_loc.copy_(state["observation_loc"])
+        self.observation_scale.copy_(state["observation_scale"])
+        self.optimizer_state = state["optimizer"]
+        self.generator.set_state(state["generator"])
+
+    def training_session(self, setup: TrainingSetup) -> TrainingSession:
+        return PPOTraining(self, setup)
+
+
+# ---------------------------------------------------------------------------- 4. training
+class PPOTraining(TrainingSession):
+    """Collect `frames_per_batch` env steps over `training_worlds` worlds, update, repeat.
+    One env step = `action_hold` timesteps of every world; the budget counts timesteps."""
+
+    def __init__(self, learner: PPO, setup: TrainingSetup):
+        from devlearn.world.hit_env import HitBlockEnv
+
+        self.learner, self.setup = learner, setup
+        base = HitBlockEnv(learner.training_worlds, setup.world_config, learner.context.goals, setup.task_config,
+                           learner.action_hold, seed=setup.seed)
+        self.norm = ObservationNorm(in_keys=["observation"], standard_normal=True)
+        self.env = TransformedEnv(base, self.norm)
+        if bool((learner.observation_scale == 1).all() and (learner.observation_loc == 0).all()):
+            # statistics from a random-motor rollout (cat over batch and time)
+            torch.manual_seed(setup.seed)
+            self.norm.init_stats(num_iter=max(1, learner.normalisation_frames // learner.training_worlds),
+                                 reduce_dim=(0, 1), cat_dim=1)
+            learner.observation_loc.copy_(self.norm.loc.reshape(-1))
+            learner.observation_scale.copy_(self.norm.scale.reshape(-1).clamp(min=1e-3))
+        self.norm.loc = learner.observation_loc.clone()
+        self.norm.scale = learner.observation_scale.clone()
+        self.update = PPOUpdate(learner.actor, learner.critic, **learner.hyper, generator=learner.generator)
+        if learner.optimizer_state is not None:
+            self.update.optimizer.load_state_dict(learner.optimizer_state)
+        self.collector = None
+        self.timesteps = self.episodes = self.successes = 0
+        self.collect_seconds = self.update_seconds = 0.0
+
+    def advance(self, steps: int) -> dict:
+        import time
+
+        learner = self.learner
+        if self.collector is None:
+            torch.manual_seed(self.setup.seed + self.timesteps)
+            self.collector = Collector(self.env, learner.actor, frames_per_batch=learner.frames_per_batch,
+                                       total_frames=-1)
+            self.batches = iter(self.collector)
+        per_batch = learner.frames_per_batch * learner.action_hold
+        for _ in range(max(1, math.ceil(steps / per_batch))):
+            start = time.perf_counter()
+            batch = next(self.batches)
+            middle = time.perf_counter()
+            stats = self.update(batch)
+            self.update_seconds += time.perf_counter() - middle
+            self.collect_seconds += middle - start
+            done = batch["next", "done"]
+            self.episodes += int(done.sum())
+            self.successes += int((batch["next", "reward"] > 0).sum())
+            self.timesteps += per_batch
+        learner.optimizer_state = self.update.optimizer.state_dict()
+        return {"episodes": self.episodes, "training_successes": self.successes, "loss": stats["loss"],
+                "collect_seconds": round(self.collect_seconds, 2), "update_seconds": round(self.update_seconds, 2)}
+
+    def end_episodes(self) -> None:
+        if self.collector is not None:
+            self.collector.shutdown()
+        self.collector = None  # the next chunk starts fresh episodes (a resumed run does the same)
+
+    def state_dict(self) -> dict:
+        return {"timesteps": self.timesteps, "episodes": self.episodes, "successes": self.successes,
+                "task": self.env.base_env.task.state_dict()}
+
+    def load_state_dict(self, state: dict) -> None:
+        self.timesteps, self.episodes, self.successes = state["timesteps"], state["episodes"], state["successes"]
+        self.env.base_env.task.load_state_dict(state["task"])
+
+    def close(self) -> None:
+        self.end_episodes()

@@ -1,0 +1,120 @@
+"""The evaluation task as environments: a batched torchrl `HitBlockEnv` and the gymnasium
+`devlearn/HitBlock-v0` (registered by `import devlearn.world`).
+
+Both wrap `devlearn.hit_task.HitBlockTask`, so rewards, episode ends and trial draws are
+the ones the tile coder trains on. Observation: the 15 sensor variables and the goal
+one-hot ("observation", float32). One environment step holds the action for
+`action_hold` timesteps (rewards summed; a world whose episode ends mid-hold stops there).
+"""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import torch
+from tensordict import TensorDict, TensorDictBase
+from torchrl.data import Bounded, Composite, Unbounded
+from torchrl.envs import EnvBase
+
+from devlearn.hit_task import HitBlockTask, TaskConfig, task_observation
+from devlearn.world.world import WorldConfig
+
+
+class HitBlockEnv(EnvBase):
+    def __init__(self, n_worlds: int, world_config: WorldConfig, goals, task_config: TaskConfig,
+                 action_hold: int = 1, seed: int = 0):
+        super().__init__(device="cpu", batch_size=torch.Size([n_worlds]))
+        if action_hold < 1:
+            raise ValueError(f"action_hold must be >= 1, got {action_hold}")
+        self.task = HitBlockTask(n_worlds, world_config, goals, task_config, seed=seed)
+        self.n_worlds, self.action_hold, self.n_goals = n_worlds, action_hold, len(goals)
+        geometry = self.task.geometry
+        size = 15 + self.n_goals
+        self.observation_spec = Composite(observation=Unbounded((n_worlds, size), dtype=torch.float32), shape=(n_worlds,))
+        self.action_spec = Bounded(geometry.motor_low, geometry.motor_high, (n_worlds, 2), dtype=torch.float32)
+        self.reward_spec = Unbounded((n_worlds, 1), dtype=torch.float32)
+        self.done_spec = Composite(
+            done=Bounded(0, 1, (n_worlds, 1), dtype=torch.bool),
+            terminated=Bounded(0, 1, (n_worlds, 1), dtype=torch.bool),
+            truncated=Bounded(0, 1, (n_worlds, 1), dtype=torch.bool), shape=(n_worlds,))
+
+    def _observation(self) -> torch.Tensor:
+        return task_observation(self.task.variables, self.task.goal, self.n_goals).to(torch.float32)
+
+    def _reset(self, tensordict: TensorDictBase | None, **kwargs) -> TensorDictBase:
+        worlds = None
+        if tensordict is not None and "_reset" in tensordict.keys():
+            worlds = tensordict.get("_reset").reshape(-1)
+        self.task.reset(worlds)
+        false = torch.zeros(self.n_worlds, 1, dtype=torch.bool)
+        return TensorDict({"observation": self._observation(), "done": false, "terminated": false.clone(),
+                           "truncated": false.clone()}, batch_size=self.batch_size)
+
+    def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
+        motors = tensordict.get("action").detach().to(torch.float64)
+        reward = torch.zeros(self.n_worlds, dtype=torch.float64)
+        terminated = torch.zeros(self.n_worlds, dtype=torch.bool)
+        truncated = torch.zeros(self.n_worlds, dtype=torch.bool)
+        for _ in range(self.action_hold):
+            ended = terminated | truncated
+            step = self.task.step(torch.where(ended[:, None], torch.zeros_like(motors), motors))
+            reward += torch.where(ended, torch.zeros_like(step.reward), step.reward)
+            terminated |= step.terminated & ~ended
+            truncated |= step.truncated & ~ended
+            if (terminated | truncated).all():
+                break
+        done = terminated | truncated
+        return TensorDict({"observation": self._observation(), "reward": reward[:, None].to(torch.float32),
+                           "done": done[:, None], "terminated": terminated[:, None], "truncated": truncated[:, None]},
+                          batch_size=self.batch_size)
+
+    def _set_seed(self, seed: int | None) -> None:
+        self.task.generator.manual_seed(0 if seed is None else int(seed))
+
+
+class HitBlockGymEnv(gym.Env):
+    """The task for any gymnasium RL library: one world, a regime drawn per episode;
+    `reset(options={"hand": (x, y), "block": (x, y), "goal": "left"})` sets a trial."""
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, action_hold: int = 1, goals=None, world_config: WorldConfig | None = None,
+                 task_config: TaskConfig | None = None):
+        from devlearn.evaluation import goals_from_config
+
+        if goals is None:
+            from omegaconf import OmegaConf
+
+            from devlearn.config import CONF_DIR
+
+            goals = goals_from_config(OmegaConf.to_container(OmegaConf.load(CONF_DIR / "eval" / "default.yaml").goals))
+        self.goals = list(goals)
+        self.env = HitBlockEnv(1, world_config or WorldConfig(), self.goals, task_config or TaskConfig(), action_hold)
+        geometry = self.env.task.geometry
+        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (15 + len(self.goals),), np.float32)
+        self.action_space = gym.spaces.Box(geometry.motor_low, geometry.motor_high, (2,), np.float32)
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        if seed is not None:
+            self.env.task.generator.manual_seed(int(seed))
+            self.env.task.world.generator.manual_seed(int(seed))
+        options = options or {}
+        if options:
+            names = [g.name for g in self.goals]
+            if options.get("goal") not in names:
+                raise ValueError(f"options need hand, block and one of the goals {names}")
+            trial = {"hand": torch.tensor([options["hand"]], dtype=torch.float64),
+                     "block": torch.tensor([options["block"]], dtype=torch.float64),
+                     "goal": torch.tensor([names.index(options["goal"])])}
+            self.env.task.reset(trial=trial)
+        else:
+            self.env.task.reset()
+        observation = self.env._observation()[0].numpy()
+        return observation, {"goal": self.goals[int(self.env.task.goal[0])].name}
+
+    def step(self, action):
+        td = TensorDict({"action": torch.as_tensor(np.asarray(action), dtype=torch.float32).reshape(1, 2)}, batch_size=[1])
+        out = self.env._step(td)
+        return (out["observation"][0].numpy(), float(out["reward"][0, 0]), bool(out["terminated"][0, 0]),
+                bool(out["truncated"][0, 0]), {})
