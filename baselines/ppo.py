@@ -85,7 +85,7 @@ class PPOUpdate:
                 total.backward()
                 nn.utils.clip_grad_norm_(self.loss.parameters(), self.max_grad_norm)
                 self.optimizer.step()
-                losses.append(float(total))
+                losses.append(total.detach().item())
         return {"loss": sum(losses) / max(len(losses), 1)}
 
 
@@ -120,8 +120,8 @@ class PPO(Learner):
     def __init__(self, context: LearnerContext, hidden: int = 64, layers: int = 2, gamma: float = 0.99,
                  lmbda: float = 0.95, clip_epsilon: float = 0.2, entropy_coeff: float = 1e-3,
                  critic_coeff: float = 0.5, lr: float = 3e-4, epochs: int = 10, minibatch: int = 256,
-                 max_grad_norm: float = 0.5, action_hold: int = 1, training_worlds: int = 16,
-                 frames_per_batch: int = 2000, normalisation_frames: int = 2000):
+                 max_grad_norm: float = 0.5, action_hold: int = 1, training_worlds: int = 20,
+                 timesteps_per_batch: int = 2000, normalisation_frames: int = 2000):
         super().__init__(context)
         geometry = context.geometry
         self.n_goals = len(context.goals)
@@ -134,9 +134,11 @@ class PPO(Learner):
                           critic_coeff=critic_coeff, lr=lr, epochs=epochs, minibatch=minibatch,
                           max_grad_norm=max_grad_norm)
         self.action_hold, self.training_worlds = action_hold, training_worlds
-        self.frames_per_batch, self.normalisation_frames = frames_per_batch, normalisation_frames
-        if frames_per_batch % training_worlds:
-            raise ValueError("ppo: frames_per_batch must be a multiple of training_worlds")
+        # one env step = action_hold timesteps: a batch holds timesteps_per_batch timesteps
+        self.frames_per_batch = timesteps_per_batch // action_hold
+        self.normalisation_frames = normalisation_frames
+        if timesteps_per_batch % action_hold or self.frames_per_batch % training_worlds:
+            raise ValueError("ppo: timesteps_per_batch / action_hold must be a whole multiple of training_worlds")
         # ObservationNorm statistics (set from random rollouts when training starts)
         self.observation_loc = torch.zeros(self.observation_size)
         self.observation_scale = torch.ones(self.observation_size)
@@ -208,11 +210,7 @@ class PPOTraining(TrainingSession):
                                  reduce_dim=(0, 1), cat_dim=1)
             learner.observation_loc.copy_(self.norm.loc.reshape(-1))
             learner.observation_scale.copy_(self.norm.scale.reshape(-1).clamp(min=1e-3))
-        self.norm.loc = learner.observation_loc.clone()
-        self.norm.scale = learner.observation_scale.clone()
         self.update = PPOUpdate(learner.actor, learner.critic, **learner.hyper, generator=learner.generator)
-        if learner.optimizer_state is not None:
-            self.update.optimizer.load_state_dict(learner.optimizer_state)
         self.collector = None
         self.timesteps = self.episodes = self.successes = 0
         self.collect_seconds = self.update_seconds = 0.0
@@ -222,6 +220,11 @@ class PPOTraining(TrainingSession):
 
         learner = self.learner
         if self.collector is None:
+            # (re)start from the learner's state: after a checkpoint, or after a resume loaded it
+            self.norm.loc = learner.observation_loc.clone()
+            self.norm.scale = learner.observation_scale.clone()
+            if learner.optimizer_state is not None:
+                self.update.optimizer.load_state_dict(learner.optimizer_state)
             torch.manual_seed(self.setup.seed + self.timesteps)
             self.collector = Collector(self.env, learner.actor, frames_per_batch=learner.frames_per_batch,
                                        total_frames=-1)

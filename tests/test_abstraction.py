@@ -113,3 +113,34 @@ def test_checkpoint_round_trip_keeps_the_knowledge(tmp_path):
     model.observe(more), again.observe(more)
     model.flush(), again.flush()
     assert again.knowledge() == model.knowledge()
+
+
+def test_babbling_in_the_real_world_finds_the_dead_zone_and_motor_rules(tmp_path):
+    """Under random motor babbling the abstraction discovers that it takes a force of about
+    300 to move the hand (landmarks on ux and uy near +-300) and learns rules from motor
+    events to hand motion."""
+    import subprocess
+    import sys
+
+    from benchmarks.abstraction import make_abstraction
+    from devlearn.model import save_abstraction
+    from devlearn.model.babble import babble
+
+    model, babbling = make_abstraction()
+    babble(model, 8_000, seed=0, **babbling)
+    for motor in ("ux", "uy"):
+        marks = model.spaces.values(model.names.index(motor))
+        for side in (300.0, -300.0):
+            assert any(abs(m - side) < 35 for m in marks), (motor, marks)  # within ~12%
+    described = [model.describe_rule(r) for r in range(len(model.rules))]
+    assert any(d.split(" : ")[1].startswith("ux -> (") and "=> hx' -> (0, inf)" in d for d in described)
+    assert any(d.split(" : ")[1].startswith("uy -> (") and "=> hy' -> (-inf, 0)" in d for d in described)
+
+    path = tmp_path / "knowledge.pt"
+    save_abstraction(path, model)
+    shown = subprocess.run([sys.executable, "-m", "devlearn.inspect", str(path), "--rules", "5"],
+                           capture_output=True, text=True)
+    assert shown.returncode == 0 and "landmarks:" in shown.stdout and "ux" in shown.stdout
+    bad = subprocess.run([sys.executable, "-m", "devlearn.inspect", str(tmp_path / "none.pt")],
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1

@@ -11,7 +11,7 @@ lr: 0.0003                # our choice: Adam's PPO default
 epochs: 10                # our choice: passes over each batch
 minibatch: 256            # our choice: 2000 / 256 ~ 8 gradient steps per epoch
 max_grad_norm: 0.5        # our choice: gradient clipping, PPO default
-action_hold: 1            # our choice after trying 1 and 10 (issue 6): see docs/interpretation.md
-training_worlds: 16       # our choice: worlds collected side by side (one batched torchrl env)
-frames_per_batch: 2000    # our choice: env steps per update; divides the 20,000-timestep checkpoint period
+action_hold: 10           # our choice after trying 1 and 10: both stay at the floor, 10 is 3x faster (docs/interpretation.md)
+training_worlds: 20       # our choice: worlds collected side by side (one batched torchrl env)
+timesteps_per_batch: 2000 # our choice: timesteps per update (env steps x action_hold); divides the 20,000 checkpoint period
 normalisation_frames: 2000  # our choice: random-motor env steps for ObservationNorm's statistics

@@ -1,3 +1,3 @@
 """The learned abstraction (paper section 2): events, contingencies, rules, contexts, CPTs."""
 
-from devlearn.model.abstraction import Abstraction, AbstractionConfig  # noqa: F401
+from devlearn.model.abstraction import Abstraction, AbstractionConfig, save_abstraction  # noqa: F401

@@ -46,13 +46,14 @@ class AbstractionConfig:
     context_min_count: int = 5
     max_context: int = 3
     search_every: int = 20
+    landmark_min_activations: int = 100
     drop_reliability: float = 0.3
     drop_after: int = 200
     max_rules: int = 400
     max_new_rules: int = 10
     max_landmarks: int = 16
     tolerance_fraction: float = 1e-3
-    direction_dead_band: float = 0.005
+    direction_dead_band: float = 0.01
     landmark_separation_fraction: float = 0.02
     chunk: int = 100
     variable_ranges: dict = field(default_factory=dict)
@@ -148,9 +149,10 @@ class Abstraction:
         due = ((self.rules.since_search >= config.search_every)
                & (self.rules.stored >= config.context_min_activations)).nonzero().reshape(-1).tolist()
         for rule in due:
-            found = self._landmark_for(rule, every)
-            if found is not None:
-                self.insert_landmark(*found, rule)
+            if int(self.rules.stored[rule]) >= config.landmark_min_activations:
+                found = self._landmark_for(rule, every)
+                if found is not None:
+                    self.insert_landmark(*found, rule)
             exclude = {int(self.rules.e1[rule, 0]), int(self.rules.e2[rule, 0])}
             self.rules.learn_context(rule, self.spaces, [v for v in sensors if v not in exclude],
                                      config.context_min_count, config.context_min_gain)
@@ -316,3 +318,12 @@ class Abstraction:
         self.rejected = {tuple(tuple(e) for e in pair) for pair in state["rejected"]}
         self.history = list(state["history"])
         self.buffer, self.buffered = [], 0
+
+
+def save_abstraction(path, abstraction: Abstraction) -> None:
+    """Write the abstraction alone as a checkpoint `devlearn.inspect` reads."""
+    from devlearn.checkpoints import FORMAT, VERSION, atomic_write
+
+    payload = {"format": FORMAT, "version": VERSION, "agent": "abstraction",
+               "learner": {"abstraction": abstraction.state_dict()}, "extra": {}}
+    atomic_write(path, lambda tmp: torch.save(payload, tmp))

@@ -1,6 +1,8 @@
 """Random motor babbling: the stream the abstraction first learns from (paper 4: the agent
-"may take a random motor babbling action"). Each motor is redrawn uniformly in its range
-with probability `switch` per timestep, else held."""
+"may take a random motor babbling action"). Each motor is drawn uniformly in its range and
+held for a random `hold` in [hold_min, hold_max] timesteps. hold_min longer than the
+contingency window keeps a rule's activation values true to the whole window (a command
+redrawn inside the window would blur every cut on the motors)."""
 
 from __future__ import annotations
 
@@ -13,7 +15,7 @@ from devlearn.world.world import ArmBlockWorld, WorldConfig
 _MOTORS = perception.indices(perception.MOTORS)
 
 
-def babble(abstraction: Abstraction, steps: int, seed: int = 0, switch: float = 0.2,
+def babble(abstraction: Abstraction, steps: int, seed: int = 0, hold_min: int = 6, hold_max: int = 12,
            world_config: WorldConfig | None = None, on_chunk=None) -> ArmBlockWorld:
     """Feed `steps` timesteps of babbling in one world (block resets on) to the abstraction."""
     config = world_config or WorldConfig(block_resets=True)
@@ -21,11 +23,16 @@ def babble(abstraction: Abstraction, steps: int, seed: int = 0, switch: float = 
     generator = torch.Generator().manual_seed(seed + 1)
     low, high = world.geometry.motor_low, world.geometry.motor_high
     variables = world.reset()
-    motors = low + (high - low) * torch.rand(1, 2, generator=generator, dtype=torch.float64)
+    if not 1 <= hold_min <= hold_max:
+        raise ValueError(f"need 1 <= hold_min <= hold_max, got {hold_min}, {hold_max}")
+    motors = torch.zeros(1, 2, dtype=torch.float64)
+    left = torch.zeros(1, 2, dtype=torch.long)  # timesteps each motor still holds its command
     for t in range(steps):
-        redraw = torch.rand(1, 2, generator=generator, dtype=torch.float64) < switch
+        redraw = left <= 0
         drawn = low + (high - low) * torch.rand(1, 2, generator=generator, dtype=torch.float64)
+        holds = torch.randint(hold_min, hold_max + 1, (1, 2), generator=generator)
         motors = torch.where(redraw, drawn, motors)
+        left = torch.where(redraw, holds, left) - 1
         row = variables[0].clone()
         row[_MOTORS] = motors[0]  # the command issued now; its effect shows next step
         abstraction.observe(row)

@@ -29,9 +29,9 @@ All contacts are normal-only (condim 1): pushes act along the touching face's no
     <!-- Hand: floats at the block's height; collides with the block only (bit 2). -->
     <body name="hand" pos="0 0 0.5">
       <joint name="hand_x" type="slide" axis="1 0 0" limited="true" range="-10 10"
-             damping="70" frictionloss="300" armature="0"/>
+             damping="70" frictionloss="300" armature="0" solreflimit="0.01 1"/>
       <joint name="hand_y" type="slide" axis="0 1 0" limited="true" range="-10 10"
-             damping="70" frictionloss="300" armature="0"/>
+             damping="70" frictionloss="300" armature="0" solreflimit="0.01 1"/>
       <geom name="hand" type="box" size="1 1 0.5" mass="1" contype="2" conaffinity="2" rgba=".9 .7 .6 1"/>
     </body>
 

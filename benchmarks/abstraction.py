@@ -1,0 +1,59 @@
+"""`python -m benchmarks.abstraction [--steps N]`: the learned abstraction under random motor
+babbling in the real world: timesteps/s with the model learning, where the time goes, and
+how the knowledge grows (events, contingency pairs, rules, landmarks) over time.
+
+Writes the final knowledge to --out (a checkpoint `python -m devlearn.inspect` reads)."""
+
+from __future__ import annotations
+
+import argparse
+import resource
+import time
+
+import torch
+from omegaconf import OmegaConf
+
+from devlearn.config import CONF_DIR
+from devlearn.model import Abstraction, AbstractionConfig, save_abstraction
+from devlearn.model.abstraction import default_ranges
+from devlearn.model.babble import babble
+from devlearn.world.physics import Geometry, load_model
+
+
+def make_abstraction() -> tuple[Abstraction, float]:
+    conf = OmegaConf.load(CONF_DIR / "agent" / "autonomous.yaml")
+    settings = OmegaConf.to_container(conf.abstraction)
+    config = AbstractionConfig(**settings, variable_ranges=default_ranges(Geometry.from_model(load_model())))
+    return Abstraction(config), dict(conf.babbling)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--steps", type=int, default=20_000)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--report-every", type=int, default=5_000)
+    parser.add_argument("--out", default="abstraction.pt")
+    args = parser.parse_args()
+    abstraction, babbling = make_abstraction()
+    start = time.perf_counter()
+    print(f"{'timestep':>9s} {'events':>7s} {'pairs':>7s} {'rules':>6s} {'landmarks':>10s} {'steps/s':>8s}")
+
+    def report(t):
+        if t % args.report_every == 0:
+            pairs = int((abstraction.table.pair_counts > 0).sum())
+            landmarks = int(abstraction.spaces.counts.sum())
+            rate = t / (time.perf_counter() - start)
+            print(f"{t:9d} {abstraction.table.index.n_events:7d} {pairs:7d} {len(abstraction.rules):6d} "
+                  f"{landmarks:10d} {rate:8.0f}", flush=True)
+
+    babble(abstraction, args.steps, seed=args.seed, **babbling, on_chunk=report)
+    seconds = time.perf_counter() - start
+    memory = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    print(f"{args.steps / seconds:.0f} timesteps/s with the model learning; peak memory {memory:.0f} MiB")
+    save_abstraction(args.out, abstraction)
+    print(f"knowledge written to {args.out}")
+
+
+if __name__ == "__main__":
+    torch.set_num_threads(1)
+    main()
