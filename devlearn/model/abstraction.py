@@ -145,22 +145,26 @@ class Abstraction:
     def learn(self) -> None:
         config = self.config
         sensors = [i for i in range(len(self.variables)) if not self.motor[i]]
-        every = list(range(len(self.variables)))
         due = ((self.rules.since_search >= config.search_every)
                & (self.rules.stored >= config.context_min_activations)).nonzero().reshape(-1).tolist()
-        for rule in due:
-            if int(self.rules.stored[rule]) >= config.landmark_min_activations:
-                found = self._landmark_for(rule, every)
+        if due:
+            searching = [r for r in due if int(self.rules.stored[r]) >= config.landmark_min_activations]
+            proposals = self.rules.cutpoints(searching)
+            for rule in searching:  # one at a time: each landmark changes the codes of the next
+                found = self._landmark_for(rule, proposals[rule])
                 if found is not None:
                     self.insert_landmark(*found, rule)
-            exclude = {int(self.rules.e1[rule, 0]), int(self.rules.e2[rule, 0])}
-            self.rules.learn_context(rule, self.spaces, [v for v in sensors if v not in exclude],
-                                     config.context_min_count, config.context_min_gain)
-            self.rules.since_search[rule] = 0
+            allowed = torch.zeros(len(due), len(self.variables), dtype=torch.bool)
+            allowed[:, sensors] = True
+            rows = torch.arange(len(due))
+            allowed[rows, self.rules.e1[due, 0]] = False
+            allowed[rows, self.rules.e2[due, 0]] = False
+            self.rules.learn_contexts(due, self.spaces, allowed, config.context_min_count, config.context_min_gain)
+            self.rules.since_search[due] = 0
         self._drop_rules()
         self._new_rules()
 
-    def _landmark_for(self, rule: int, candidates: list[int], tries: int = 3):
+    def _landmark_for(self, rule: int, proposals: list[tuple[float, int, float]], tries: int = 3):
         """A new landmark from the rule's activations, or None.
 
         Fayyad-Irani proposes the best cut per variable over all stored activations; a
@@ -169,7 +173,7 @@ class Abstraction:
         quantity space already draws is not drawn again a little to one side.
         """
         values, success = self.rules.samples(rule)
-        for _, variable, value in self.rules.cutpoint(rule, candidates)[:tries]:
+        for _, variable, value in proposals[:tries]:
             code = int(self.spaces.code(torch.full((1, len(self.variables)), value, dtype=torch.float64))[0, variable])
             inside = self.spaces.code(values)[:, variable] == code
             if code % 2 == 1 or int(inside.sum()) < 2:

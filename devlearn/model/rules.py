@@ -137,53 +137,82 @@ class RuleSet:
             return float((table.successes.sum() + 1) / (table.counts.sum() + 2))
         return float(torch.nan_to_num(p, nan=-1.0).max())
 
-    def learn_context(self, rule: int, spaces: QuantitySpaces, candidates: list[int], min_count: int,
-                      min_gain: float) -> float:
-        """Grow the context greedily (from empty) with the variable that most raises the best
-        reliability, while the gain is at least `min_gain`; returns the best reliability.
-        All candidates of one greedy step are scored together (one bincount)."""
-        values, success = self.samples(rule)
-        codes = spaces.code(values)  # [n, V]
+    def learn_contexts(self, rules: list[int], spaces: QuantitySpaces, allowed: torch.Tensor, min_count: int,
+                       min_gain: float, batch: int = 32) -> torch.Tensor:
+        """Grow each rule's context greedily (from empty) with the variable that most raises
+        its best reliability, while the gain is at least `min_gain` (allowed [K, V]: the
+        candidate variables of each rule). Rules with the same number of stored activations
+        are scored together, `batch` at a time, one bincount per greedy step."""
+        result = torch.zeros(len(rules), dtype=torch.float64)
+        groups: dict[int, list[int]] = {}
+        for position, rule in enumerate(rules):
+            groups.setdefault(int(self.stored[rule]), []).append(position)
         sizes = spaces.n_values()
-        candidates = [v for v in candidates if int(sizes[v]) > 1]
-        weights = success.to(torch.float64)
-        context: list[int] = []
-        base = torch.zeros(len(values), dtype=torch.long)  # joint cell of the context so far
-        cells = 1
-        best = float((weights.sum() + 1) / (len(weights) + 2))
-        while len(context) < self.max_context:
-            options = [v for v in candidates if v not in context]
-            if not options:
+        for n, positions in groups.items():
+            for start in range(0, len(positions), batch):
+                chunk = positions[start:start + batch]
+                result[chunk] = self._learn_contexts([rules[p] for p in chunk], n, spaces, sizes,
+                                                     allowed[chunk], min_count, min_gain)
+        return result
+
+    def _learn_contexts(self, rules, n, spaces, sizes, allowed, min_count, min_gain) -> torch.Tensor:
+        k, v = len(rules), self.n_variables
+        values = self.values[rules, :n].to(torch.float64)  # [K, n, V]
+        success = self.success[rules, :n].to(torch.float64)  # [K, n]
+        codes = spaces.code(values)  # [K, n, V]
+        allowed = allowed & (sizes > 1)[None, :]
+        best = (success.sum(1) + 1) / (n + 2)
+        base = torch.zeros(k, n, dtype=torch.long)  # each sample's context cell, ranked within its rule
+        contexts = [[] for _ in range(k)]
+        active = torch.ones(k, dtype=torch.bool)
+        rows = torch.arange(k)
+        for _ in range(self.max_context):
+            if n == 0 or not active.any():
                 break
-            width = cells * int(sizes[options].max())
-            joint = base[:, None] * sizes[options][None, :] + codes[:, options]  # [n, K]
-            flat = (joint + width * torch.arange(len(options))[None, :]).reshape(-1)
-            counts = torch.bincount(flat, minlength=width * len(options)).reshape(len(options), width)
-            wins = torch.bincount(flat, weights=weights.repeat_interleave(len(options)),
-                                  minlength=width * len(options)).reshape(len(options), width)
+            width = (int(base.max()) + 1) * int(sizes.max())  # cells in use x values of a new variable
+            joint = base[:, :, None] * sizes[None, None, :] + codes  # [K, n, V] < width
+            flat = ((rows[:, None, None] * v + torch.arange(v)[None, None, :]) * width + joint).reshape(-1)
+            counts = torch.bincount(flat, minlength=k * v * width).reshape(k, v, width)
+            wins = torch.bincount(flat, weights=success[:, :, None].expand(k, n, v).reshape(-1),
+                                  minlength=k * v * width).reshape(k, v, width)
             rate = torch.where(counts >= min_count, (wins + 1) / (counts + 2), torch.full_like(wins, -1.0))
-            score, choice = rate.max(dim=1).values.max(dim=0)
-            if float(score) < best + min_gain:
+            score = rate.max(dim=2).values.masked_fill(~allowed, -1.0)  # [K, V]
+            score, choice = score.max(dim=1)
+            take = active & (score >= best + min_gain)
+            if not take.any():
                 break
-            variable = options[int(choice)]
-            context.append(variable)
-            base = base * sizes[variable] + codes[:, variable]
-            cells *= int(sizes[variable])
-            best = float(score)
-        self.context[rule] = -1
-        if context:
-            self.context[rule, : len(context)] = torch.tensor(context)
-        self.best_reliability[rule] = best
+            for r in take.nonzero().reshape(-1).tolist():
+                variable = int(choice[r])
+                contexts[r].append(variable)
+                allowed[r, variable] = False
+                cell = base[r] * sizes[variable] + codes[r, :, variable]
+                base[r] = torch.unique(cell, return_inverse=True)[1]  # re-rank: cells stay < n
+                best[r] = score[r]
+            active &= take
+        for r, rule in enumerate(rules):
+            self.context[rule] = -1
+            if contexts[r]:
+                self.context[rule, : len(contexts[r])] = torch.tensor(contexts[r])
+            self.best_reliability[rule] = best[r]
         return best
 
-    def cutpoint(self, rule: int, candidates: list[int]) -> list[tuple[float, int, float]]:
-        """Accepted Fayyad-Irani cuts on the rule's activations: (gain, variable, value), best first."""
-        values, success = self.samples(rule)
-        if len(values) < 2 or success.all() or not success.any():
-            return []
-        cut, gain, accepted = best_cutpoints(values[:, candidates], success)
-        found = [(float(gain[i]), candidates[i], float(cut[i])) for i in range(len(candidates)) if accepted[i]]
-        return sorted(found, reverse=True)
+    def cutpoints(self, rules: list[int]) -> dict[int, list[tuple[float, int, float]]]:
+        """Accepted Fayyad-Irani cuts of each rule's activations, best first: {rule: [(gain,
+        variable, value), ...]}. Rules with the same number of activations go in one batch."""
+        found: dict[int, list] = {}
+        groups: dict[int, list[int]] = {}
+        for rule in rules:
+            groups.setdefault(int(self.stored[rule]), []).append(rule)
+        for n, members in groups.items():
+            values = self.values[members, :n].to(torch.float64)
+            success = self.success[members, :n]
+            cut, gain, accepted = best_cutpoints(values, success)
+            mixed = success.any(dim=1) & ~success.all(dim=1)
+            for i, rule in enumerate(members):
+                ok = accepted[i] & mixed[i]
+                found[rule] = sorted(((float(gain[i, j]), j, float(cut[i, j])) for j in ok.nonzero().reshape(-1).tolist()),
+                                     reverse=True)
+        return found
 
     def good(self, rule: int, spaces: QuantitySpaces, theta: float, min_count: int) -> list[list[int]]:
         """Good(CPT(r)) (paper eq. 1): the context values whose Pr(succeeds) exceeds theta_sr."""

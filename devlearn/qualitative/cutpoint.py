@@ -29,37 +29,40 @@ def _classes(positives: torch.Tensor, totals: torch.Tensor) -> torch.Tensor:
 
 
 def best_cutpoints(values: torch.Tensor, labels: torch.Tensor):
-    """values [N, V] float, labels [N] bool -> per variable (cut [V], gain [V], accepted [V]).
+    """values [..., N, V] float, labels [..., N] bool -> per variable (cut, gain, accepted),
+    each [..., V]. Leading dimensions are independent problems (e.g. rules).
 
     Cuts lie midway between consecutive distinct sorted values; a variable with no
     boundary gets gain 0 and is not accepted.
     """
-    n, n_variables = values.shape
-    order = values.argsort(dim=0)
-    sorted_values = torch.gather(values, 0, order)
-    sorted_labels = labels.to(torch.float64)[order]  # [N, V]
-    left_positive = sorted_labels.cumsum(dim=0)[:-1]  # cut after row i: rows 0..i on the left
-    left_total = torch.arange(1, n, dtype=torch.float64)[:, None].expand(-1, n_variables)
-    total_positive = sorted_labels.sum(dim=0)
-    right_positive = total_positive - left_positive
+    n = values.shape[-2]
+    order = values.argsort(dim=-2)
+    sorted_values = torch.gather(values, -2, order)
+    sorted_labels = torch.gather(labels.to(torch.float64)[..., None].expand_as(values), -2, order)
+    left_positive = sorted_labels.cumsum(dim=-2)[..., :-1, :]  # cut after row i: rows 0..i on the left
+    left_total = torch.arange(1, n, dtype=torch.float64)[:, None].expand_as(left_positive)
+    total_positive = sorted_labels.sum(dim=-2)  # [..., V]
+    right_positive = total_positive[..., None, :] - left_positive
     right_total = n - left_total
     entropy_all = _entropy(total_positive, torch.tensor(float(n)))
     entropy_left = _entropy(left_positive, left_total)
     entropy_right = _entropy(right_positive, right_total)
     split_entropy = (left_total * entropy_left + right_total * entropy_right) / n
-    distinct = sorted_values[1:] > sorted_values[:-1]  # only boundaries between different values
+    distinct = sorted_values[..., 1:, :] > sorted_values[..., :-1, :]  # boundaries between different values
     split_entropy = torch.where(distinct, split_entropy, torch.full_like(split_entropy, float("inf")))
-    best = split_entropy.argmin(dim=0)  # [V]
-    columns = torch.arange(n_variables)
-    gain = entropy_all - split_entropy[best, columns]
-    valid = distinct.any(dim=0)
+    best = split_entropy.argmin(dim=-2, keepdim=True)  # [..., 1, V]
+
+    def at(tensor, offset=0):
+        return torch.gather(tensor, -2, best + offset).squeeze(-2)
+
+    gain = entropy_all - at(split_entropy)
+    valid = distinct.any(dim=-2)
     gain = torch.where(valid, gain, torch.zeros_like(gain))
-    cut = (sorted_values[best, columns] + sorted_values[best + 1, columns]) / 2
+    cut = (at(sorted_values) + at(sorted_values, 1)) / 2
     k = _classes(total_positive, torch.tensor(float(n)))
-    k1 = _classes(left_positive[best, columns], left_total[best, columns])
-    k2 = _classes(right_positive[best, columns], right_total[best, columns])
-    accepted = valid & mdl_accepts(gain, n, k, k1, k2, entropy_all,
-                                   entropy_left[best, columns], entropy_right[best, columns])
+    k1 = _classes(at(left_positive), at(left_total))
+    k2 = _classes(at(right_positive), at(right_total))
+    accepted = valid & mdl_accepts(gain, n, k, k1, k2, entropy_all, at(entropy_left), at(entropy_right))
     return cut, gain, accepted
 
 

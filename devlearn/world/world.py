@@ -15,11 +15,12 @@ import numpy as np
 import torch
 
 from devlearn.world import perception
-from devlearn.world.physics import BLOCK_X, BLOCK_Y, BatchedPhysics, Geometry
+from devlearn.world.physics import BatchedPhysics, Geometry
 from devlearn.world.placement import Placement
 
 _BA = perception.index("ba")
 _BLOCK_CHANGE = perception.indices(["bx_dot", "by_dot"])
+_BLOCK_POSITION = perception.indices(["bx", "by"])
 
 
 def clip_motors(motors, geometry: Geometry, n_worlds: int) -> torch.Tensor:
@@ -56,6 +57,9 @@ class ArmBlockWorld:
         self.n_worlds = n_worlds
         self.generator = torch.Generator().manual_seed(seed)
         self.placement = Placement(self.geometry, self.config.placement_margin, self.config.start_gap)
+        margin = self.config.out_of_reach_margin
+        self._reach_low = torch.tensor(self.geometry.reach_low, dtype=torch.float64) - margin
+        self._reach_high = torch.tensor(self.geometry.reach_high, dtype=torch.float64) + margin
         self.variables = torch.zeros(n_worlds, perception.N_VARIABLES, dtype=torch.float64)
         self.idle = torch.zeros(n_worlds, dtype=torch.long)
         self.resets = torch.zeros(n_worlds, dtype=torch.bool)  # block reset at the last step
@@ -105,11 +109,8 @@ class ArmBlockWorld:
 
     def needs_block_reset(self) -> torch.Tensor:
         """Worlds whose block fell off, left reach, or has not moved for `idle_steps`."""
-        qpos = torch.from_numpy(self.physics.qpos.copy())
-        block = qpos[:, BLOCK_X : BLOCK_Y + 1]
-        low = torch.tensor(self.geometry.reach_low, dtype=torch.float64) - self.config.out_of_reach_margin
-        high = torch.tensor(self.geometry.reach_high, dtype=torch.float64) + self.config.out_of_reach_margin
-        out_of_reach = ((block < low) | (block > high)).any(dim=1)
+        block = self.variables[:, _BLOCK_POSITION]
+        out_of_reach = ((block < self._reach_low) | (block > self._reach_high)).any(dim=1)
         fell = self.variables[:, _BA] < 0.5
         return fell | out_of_reach | (self.idle >= self.config.idle_steps)
 
