@@ -1,0 +1,110 @@
+env:
+  control_timestep: 0.05
+  placement_margin: 1.0
+  start_gap: 1.0
+  block_resets: false
+  out_of_reach_margin: 1.0
+  idle_steps: 1200
+  idle_motion: 0.001
+eval:
+  regime: uniform
+  trials: 100
+  steps: 300
+  motion_threshold: 0.02
+  approach_margin: 0.5
+  goal_names: null
+  goals:
+    left:
+      target:
+      - bx_dot
+      - -1
+      wrong:
+      - - bx_dot
+        - 1
+      - - by_dot
+        - 1
+      - - by_dot
+        - -1
+    right:
+      target:
+      - bx_dot
+      - 1
+      wrong:
+      - - bx_dot
+        - -1
+      - - by_dot
+        - 1
+      - - by_dot
+        - -1
+    forward:
+      target:
+      - by_dot
+      - 1
+      wrong:
+      - - by_dot
+        - -1
+      - - bx_dot
+        - 1
+      - - bx_dot
+        - -1
+task:
+  success_reward: 1.0
+  wrong_reward: -1.0
+  step_reward: 0.0
+  regimes:
+  - uniform
+  - hard
+train:
+  steps: 340000
+  checkpoint_every: 20000
+  regimes:
+  - hard
+  - uniform
+  evaluate_at_start: true
+  resume: true
+  progress: false
+  run_dir: /tmp/sweep2/tile_sarsa_paper/seed_2
+agent:
+  name: tile_sarsa_paper
+  n_tilings: 16
+  memory_size: 65536
+  alpha: 0.1
+  alpha_per_feature: false
+  gamma: 0.9
+  lam: 0.9
+  traces: replacing
+  epsilon: 0.05
+  action_hold: 10
+  motor_bins: 10
+  direction_threshold: 0.05
+  training_worlds: 16
+  state_variables:
+  - ux
+  - uy
+  - hx
+  - hy
+  - bx
+  - by
+  - ba
+  - cx
+  - cy
+  - d
+  - hx_dot
+  - hy_dot
+  - bx_dot
+  - by_dot
+  - cx_dot
+  - cy_dot
+  - d_dot
+  tile_groups: null
+  tile_widths:
+    hx: 4.0
+    hy: 4.0
+    bx: 4.0
+    by: 4.0
+    cx: 2.0
+    cy: 2.0
+    d: 2.0
+seed: 2
+checkpoint: null
+experiment_name: hard
