@@ -102,7 +102,8 @@ def train_on(env, total_frames: int, frames_per_batch: int, seed: int = 0, hidde
     actor, critic = make_networks(size, low, high, hidden, layers)
     update = PPOUpdate(actor, critic, gamma, lmbda, clip_epsilon, entropy_coeff, critic_coeff, lr, epochs, minibatch,
                        max_grad_norm, torch.Generator().manual_seed(seed))
-    collector = Collector(env, actor, frames_per_batch=frames_per_batch, total_frames=total_frames)
+    collector = Collector(env, actor, frames_per_batch=frames_per_batch, total_frames=total_frames,
+                          auto_register_policy_transforms=False)
     frames = 0
     for batch in collector:
         frames += batch.numel()
@@ -227,7 +228,7 @@ class PPOTraining(TrainingSession):
                 self.update.optimizer.load_state_dict(learner.optimizer_state)
             torch.manual_seed(self.setup.seed + self.timesteps)
             self.collector = Collector(self.env, learner.actor, frames_per_batch=learner.frames_per_batch,
-                                       total_frames=-1)
+                                       total_frames=-1, auto_register_policy_transforms=False)
             self.batches = iter(self.collector)
         per_batch = learner.frames_per_batch * learner.action_hold
         for _ in range(max(1, math.ceil(steps / per_batch))):

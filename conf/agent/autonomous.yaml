@@ -10,12 +10,14 @@ abstraction:
   min_cooccurrences: 5         # our choice: and >= 5 times E2 followed E1
   margin: 0.05                 # DESIGN 5: Pr(E2 soon | E1) must exceed Pr(E2 soon) by 0.05
   min_z: 3.0                   # our choice: ... and by 3 binomial standard errors ("clearly above base rate")
+  identity_threshold: 0.9      # our choice: pairs that co-occur in the same step >= 90% of the time both ways are one change read twice, no rule
   predicted_reliability: 0.6   # DESIGN 5: E1 "reliably predicted" = a rule for it with best reliability >= theta_sr
   context_min_activations: 30  # DESIGN 5: context search after >= 30 activations
   context_min_gain: 0.05       # DESIGN 5: add a context variable if it raises best reliability by >= 0.05
   context_min_count: 5         # DESIGN 5: a context cell counts with >= 5 activations
   max_context: 3               # DESIGN 5: at most 3 context variables
   search_every: 20             # DESIGN 5: landmark (and context) search every 20 activations, over the last 200
+  landmark_min_gain: 0.05      # our choice: a landmark must raise the best reliability of the rule's CPT over its variable by 0.05
   landmark_min_activations: 100  # our choice: from 30 samples the cut on ux landed at 370
   drop_reliability: 0.3        # DESIGN 5: drop a rule whose best reliability is < 0.3 ...
   drop_after: 200              # DESIGN 5: ... after >= 200 activations

@@ -23,7 +23,7 @@ from typing import Sequence
 import torch
 
 from devlearn.model.contingency import ContingencyTable, EventIndex
-from devlearn.model.rules import RuleSet
+from devlearn.model.rules import RuleSet, reliability_estimate
 from devlearn.qualitative.cutpoint import best_cutpoints
 from devlearn.qualitative.quantity_space import QuantitySpaces
 from devlearn.world import perception
@@ -40,6 +40,8 @@ class AbstractionConfig:
     min_cooccurrences: int = 5
     margin: float = 0.05
     min_z: float = 3.0
+    identity_threshold: float = 0.9
+    landmark_min_gain: float = 0.05
     predicted_reliability: float = 0.6
     context_min_activations: int = 30
     context_min_gain: float = 0.05
@@ -182,9 +184,22 @@ class Abstraction:
             if sub_success.all() or not sub_success.any():
                 continue
             cut, _, accepted = best_cutpoints(values[inside][:, [variable]], sub_success)
-            if accepted[0] and self.spaces.can_insert(variable, float(cut[0]), float(self.separation[variable])):
+            if not (accepted[0] and self.spaces.can_insert(variable, float(cut[0]), float(self.separation[variable]))):
+                continue
+            # ... and it must make the rule more predictable on its own: the best reliability
+            # of a CPT over this variable rises by landmark_min_gain with the new landmark
+            before = self.spaces.code(values)[:, variable]
+            after = before + (values[:, variable] > float(cut[0])).long() * 2
+            if self._single_reliability(after, success) >= self._single_reliability(before, success) + self.config.landmark_min_gain:
                 return variable, float(cut[0])
         return None
+
+    def _single_reliability(self, codes: torch.Tensor, success: torch.Tensor) -> float:
+        counts = torch.bincount(codes)
+        wins = torch.bincount(codes, weights=success.to(torch.float64), minlength=len(counts))
+        rate = torch.where(counts >= self.config.context_min_count,
+                           reliability_estimate(wins, counts.to(torch.float64)), torch.zeros_like(wins))
+        return float(rate.max())
 
     def insert_landmark(self, variable: int, value: float, rule: int | None = None) -> None:
         insertion = self.spaces.insert(variable, value)
@@ -236,6 +251,7 @@ class Abstraction:
         consequent_ok = ~self.motor[index.variable_of]
         different = index.variable_of[:, None] != index.variable_of[None, :]
         candidate = (antecedent_ok[:, None] & consequent_ok[None, :] & different
+                     & ~table.identities(config.identity_threshold)
                      & (lift > config.margin) & significant & (table.pair_counts >= config.min_cooccurrences))
         if not candidate.any():
             return

@@ -68,6 +68,7 @@ class ContingencyTable:
         self.pair_counts = torch.zeros(e, e, dtype=torch.float64)  # E1 at t, E2 in [t, t + window]
         self.event_counts = torch.zeros(e, dtype=torch.float64)  # occurrences of each event
         self.soon_counts = torch.zeros(e, dtype=torch.float64)  # timesteps with E_j in [t, t + window]
+        self.same_counts = torch.zeros(e, e, dtype=torch.float64)  # E1 and E2 in the same timestep
         self.timesteps = 0.0
 
     def add(self, occurrences: torch.Tensor, resolvable: int) -> None:
@@ -80,6 +81,7 @@ class ContingencyTable:
         soon = (cumulative[rows + self.window + 1] - cumulative[rows]) > 0  # [R, E]
         starts = occurrences[:resolvable].to(torch.float64)
         self.pair_counts += starts.T @ soon.to(torch.float64)
+        self.same_counts += starts.T @ starts
         self.event_counts += starts.sum(0)
         self.soon_counts += soon.sum(0)
         self.timesteps += resolvable
@@ -88,24 +90,32 @@ class ContingencyTable:
         """Pr(E2 within the window | E1) as [E, E]."""
         return self.pair_counts / self.event_counts[:, None].clamp(min=1)
 
+    def identities(self, threshold: float) -> torch.Tensor:
+        """[E, E] bool: pairs that (nearly) always happen in the same timestep, both ways --
+        two readings of one change (hx' and cx' while the block rests), not a contingency."""
+        same = self.same_counts / self.event_counts[:, None].clamp(min=1)
+        return (same >= threshold) & (same.T >= threshold)
+
     def base_rate(self) -> torch.Tensor:
         """Pr(E2 within a window from a random timestep) as [E]."""
         return self.soon_counts / max(self.timesteps, 1.0)
 
     def remap(self, new_index: EventIndex, matrix: torch.Tensor) -> None:
         self.pair_counts = matrix.T @ self.pair_counts @ matrix
+        self.same_counts = matrix.T @ self.same_counts @ matrix
         self.event_counts = matrix.T @ self.event_counts
         self.soon_counts = matrix.T @ self.soon_counts
         self.index = new_index
 
     def state_dict(self) -> dict:
-        return {"pair_counts": self.pair_counts.clone(), "event_counts": self.event_counts.clone(),
+        return {"pair_counts": self.pair_counts.clone(), "same_counts": self.same_counts.clone(), "event_counts": self.event_counts.clone(),
                 "soon_counts": self.soon_counts.clone(), "timesteps": self.timesteps,
                 "n_values": self.index.n_values.clone()}
 
     def load_state_dict(self, state: dict) -> None:
         self.index = EventIndex(state["n_values"])
         self.pair_counts = state["pair_counts"].clone()
+        self.same_counts = state["same_counts"].clone()
         self.event_counts = state["event_counts"].clone()
         self.soon_counts = state["soon_counts"].clone()
         self.timesteps = state["timesteps"]

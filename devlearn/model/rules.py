@@ -19,6 +19,17 @@ from devlearn.qualitative.cutpoint import best_cutpoints
 from devlearn.qualitative.quantity_space import Insertion, QuantitySpaces
 
 
+def reliability_estimate(successes: torch.Tensor, counts: torch.Tensor, z: float = 1.0) -> torch.Tensor:
+    """Pr(succeeds) as the lower end of the Wilson score interval (z = 1: about one standard
+    error). The best reliability is a maximum over cells; with plain rates a cell of five
+    lucky activations would look certain (5/5 -> 0.83 here, 50/50 -> 0.98)."""
+    n = counts.clamp(min=1)
+    p = successes / n
+    centre = p + z * z / (2 * n)
+    spread = z * torch.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
+    return torch.where(counts > 0, (centre - spread) / (1 + z * z / n), torch.zeros_like(p))
+
+
 @dataclass
 class CPT:
     variables: list[int]  # the context
@@ -27,9 +38,9 @@ class CPT:
     successes: torch.Tensor  # [cells]
 
     def probability(self, min_count: int) -> torch.Tensor:
-        """Pr(succeeds | cell), Laplace-smoothed ((s + 1) / (n + 2), so a small cell cannot
-        claim certainty); NaN where a cell has fewer than min_count activations."""
-        p = (self.successes + 1) / (self.counts + 2)
+        """Pr(succeeds | cell) (`reliability_estimate`); NaN where a cell has fewer than
+        min_count activations."""
+        p = reliability_estimate(self.successes, self.counts)
         return torch.where(self.counts >= min_count, p, torch.full_like(p, float("nan")))
 
     def cell(self, codes: torch.Tensor) -> torch.Tensor:
@@ -134,7 +145,7 @@ class RuleSet:
         (with an empty context, the rule's overall success rate)."""
         p = table.probability(min_count)
         if torch.isnan(p).all():
-            return float((table.successes.sum() + 1) / (table.counts.sum() + 2))
+            return float(reliability_estimate(table.successes.sum(), table.counts.sum()))
         return float(torch.nan_to_num(p, nan=-1.0).max())
 
     def learn_contexts(self, rules: list[int], spaces: QuantitySpaces, allowed: torch.Tensor, min_count: int,
@@ -161,7 +172,7 @@ class RuleSet:
         success = self.success[rules, :n].to(torch.float64)  # [K, n]
         codes = spaces.code(values)  # [K, n, V]
         allowed = allowed & (sizes > 1)[None, :]
-        best = (success.sum(1) + 1) / (n + 2)
+        best = reliability_estimate(success.sum(1), torch.full((k,), float(n), dtype=torch.float64))
         base = torch.zeros(k, n, dtype=torch.long)  # each sample's context cell, ranked within its rule
         contexts = [[] for _ in range(k)]
         active = torch.ones(k, dtype=torch.bool)
@@ -175,7 +186,8 @@ class RuleSet:
             counts = torch.bincount(flat, minlength=k * v * width).reshape(k, v, width)
             wins = torch.bincount(flat, weights=success[:, :, None].expand(k, n, v).reshape(-1),
                                   minlength=k * v * width).reshape(k, v, width)
-            rate = torch.where(counts >= min_count, (wins + 1) / (counts + 2), torch.full_like(wins, -1.0))
+            rate = torch.where(counts >= min_count, reliability_estimate(wins, counts.to(torch.float64)),
+                               torch.full_like(wins, -1.0))
             score = rate.max(dim=2).values.masked_fill(~allowed, -1.0)  # [K, V]
             score, choice = score.max(dim=1)
             take = active & (score >= best + min_gain)
