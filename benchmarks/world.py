@@ -51,7 +51,6 @@ def dm_control_env(steps: int) -> float:
 
 
 def torchrl_env(n_worlds: int, steps: int) -> float:
-    from tensordict import TensorDict
 
     from devlearn.world.torchrl_env import ArmBlockEnv
 

@@ -3,7 +3,6 @@
 import torch
 
 from devlearn.model import Abstraction, AbstractionConfig
-from devlearn.model.abstraction import default_ranges
 from devlearn.qualitative import QuantitySpaces, best_cutpoints
 from devlearn.world.perception import Variable
 
@@ -63,8 +62,6 @@ def planted_stream(steps, seed, gate=False, probability=0.9):
             x = 1.0  # E2 otherwise rare
         y = 1.0 if float(torch.rand(1, generator=generator)) < 0.1 else 0.0
         rows[t] = torch.tensor([m, x, y, c])
-        if gate:
-            pending_c = c  # noqa: F841  (the gate reads c at the motor event)
     return rows
 
 

@@ -3,7 +3,6 @@ the arm/block learner's features."""
 
 import gymnasium as gym
 import numpy as np
-import pytest
 import torch
 
 from baselines.tile_coding import SarsaLambda, TileCoder, TileSarsa
