@@ -6,6 +6,7 @@ defaults:
   - eval: default
   - task: hit_block
   - train: default
+  - wandb: default
   - agent: tile_sarsa
   - _self_
 

@@ -60,6 +60,20 @@ def provenance() -> dict:
     return {"git_commit": commit, "python": platform.python_version(), "packages": versions}
 
 
+def start_wandb(cfg: DictConfig, run_dir: Path, agent: str):
+    """An offline (by default) wandb run for this training run, or None when disabled."""
+    mode = str(cfg.wandb.mode)
+    if mode not in ("offline", "online", "disabled"):
+        raise ValueError(f"wandb.mode must be offline, online or disabled, got {mode!r}")
+    if mode == "disabled":
+        return None
+    import wandb
+
+    return wandb.init(mode=mode, project=cfg.wandb.project, entity=cfg.wandb.entity, dir=str(run_dir),
+                      group=str(cfg.experiment_name), tags=[agent, f"seed_{cfg.seed}"], name=f"{agent}-seed{cfg.seed}",
+                      config=OmegaConf.to_container(cfg, resolve=True), settings=wandb.Settings(console="off"))
+
+
 def check(cfg: DictConfig) -> None:
     if int(cfg.train.steps) <= 0:
         raise ValueError(f"train.steps must be positive, got {cfg.train.steps}")
@@ -108,8 +122,19 @@ def run(cfg: DictConfig) -> dict:
         atomic_write_text(latest, json.dumps({"file": name, "step": at}))
         write_curve(run_dir / "curve.csv", curve)
 
+    logger = start_wandb(cfg, run_dir, learner.name)
+
+    def log(at: int) -> None:
+        if logger is None:
+            return
+        record = {f"{row['regime']}/success_rate": row["success_rate"] for row in curve if row["timestep"] == at}
+        record.update({f"{row['regime']}/successes": row["successes"] for row in curve if row["timestep"] == at})
+        record.update({f"train/{k}": v for k, v in stats.items() if isinstance(v, (int, float))})
+        logger.log(record, step=at)
+
     if step == 0 and not curve and cfg.train.evaluate_at_start:
         checkpoint_and_evaluate(0)
+        log(0)
 
     def latest_rates() -> str:
         last = [row for row in curve if row["timestep"] == curve[-1]["timestep"]] if curve else []
@@ -125,10 +150,14 @@ def run(cfg: DictConfig) -> dict:
         train_seconds += time.perf_counter() - start
         step += chunk
         checkpoint_and_evaluate(step)
+        log(step)
         bar.update(chunk)
         bar.set_postfix_str(f"episodes={stats.get('episodes', '-')} {latest_rates()}")
     bar.close()
     session.close()
+    if logger is not None:
+        logger.summary.update({f"final/{row['regime']}": row["success_rate"] for row in curve if row["timestep"] == step})
+        logger.finish()
 
     final = {row["regime"]: row["success_rate"] for row in curve if row["timestep"] == step}
     summary = {"agent": learner.name, "seed": int(cfg.seed), "steps": step, "final_success_rate": final,

@@ -12,7 +12,8 @@ from devlearn.config import CONF_DIR
 from devlearn.results import read_curve
 from devlearn.train import run
 
-TINY = ["agent.training_worlds=4", "eval.trials=10", "train.checkpoint_every=400", "train.progress=false"]
+TINY = ["agent.training_worlds=4", "eval.trials=10", "train.checkpoint_every=400", "train.progress=false",
+        "wandb.mode=disabled"]
 
 
 def config(run_dir, *overrides):
@@ -84,3 +85,19 @@ def test_evaluate_reads_a_trained_checkpoint(tmp_path):
     assert done.returncode == 0, done.stderr
     record = json.loads(done.stdout)
     assert record["agent"] == "tile_sarsa" and record["trials"] == 10 and record["regime"] == "hard"
+
+
+def test_wandb_logs_offline_by_default_and_the_curve_reads_back(tmp_path):
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=[*TINY[:-1], f"train.run_dir={tmp_path}", "train.steps=800"])
+    assert cfg.wandb.mode == "offline"
+    run(cfg)
+    runs = list((tmp_path / "wandb").glob("offline-run-*"))
+    assert len(runs) == 1
+    history = runs[0] / f"run-{runs[0].name.split('-')[-1]}.wandb"
+    assert history.exists() and history.stat().st_size > 0
+    # The offline log is protobuf records; its keys are stored as plain strings.
+    data = history.read_bytes()
+    checkpoints = {r["timestep"] for r in read_curve(tmp_path / "curve.csv")}
+    assert data.count(b"hard/success_rate") >= len(checkpoints) == 3
+    assert b"uniform/success_rate" in data and b"train/episodes" in data
