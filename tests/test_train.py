@@ -101,3 +101,12 @@ def test_wandb_logs_offline_by_default_and_the_curve_reads_back(tmp_path):
     checkpoints = {r["timestep"] for r in read_curve(tmp_path / "curve.csv")}
     assert data.count(b"hard/success_rate") >= len(checkpoints) == 3
     assert b"uniform/success_rate" in data and b"train/episodes" in data
+
+
+def test_smoke_experiment_runs_end_to_end_from_the_command_line(tmp_path):
+    done = cli("devlearn.train", "+experiment=smoke", f"train.run_dir={tmp_path}/smoke", "train.progress=false")
+    assert done.returncode == 0, done.stderr
+    assert "curve:" in done.stdout and (tmp_path / "smoke" / "curve.png").exists()
+    rows = read_curve(tmp_path / "smoke" / "curve.csv")
+    assert [r["timestep"] for r in rows] == [0, 0, 20000, 20000, 40000, 40000]
+    assert (tmp_path / "smoke" / "checkpoints" / "step_0040000.pt").exists()
