@@ -17,8 +17,6 @@ InvertedPendulum sanity benchmark uses it).
 
 from __future__ import annotations
 
-import math
-
 import torch
 from tensordict import TensorDict
 from tensordict.nn import NormalParamExtractor, TensorDictModule
@@ -231,7 +229,10 @@ class PPOTraining(TrainingSession):
                                        total_frames=-1, auto_register_policy_transforms=False)
             self.batches = iter(self.collector)
         per_batch = learner.frames_per_batch * learner.action_hold
-        for _ in range(max(1, math.ceil(steps / per_batch))):
+        if steps % per_batch:
+            raise ValueError(f"ppo trains in batches of {per_batch} timesteps: train.checkpoint_every and "
+                             f"train.steps must be multiples of agent.timesteps_per_batch")
+        for _ in range(steps // per_batch):
             start = time.perf_counter()
             batch = next(self.batches)
             middle = time.perf_counter()

@@ -341,7 +341,10 @@ class TileSarsaTraining(TrainingSession):
 
     def advance(self, steps: int) -> dict:
         """`steps` timesteps summed over the worlds: steps / training_worlds batched steps."""
-        for _ in range(max(1, round(steps / self.task.n_worlds))):
+        if steps % self.task.n_worlds:
+            raise ValueError(f"tile_sarsa steps its {self.task.n_worlds} worlds together: train.checkpoint_every "
+                             f"and train.steps must be multiples of agent.training_worlds")
+        for _ in range(steps // self.task.n_worlds):
             if self.needs_reset.any():
                 self.task.reset(self.needs_reset)
                 self.held.age[self.needs_reset] = self.held.hold

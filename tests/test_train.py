@@ -110,3 +110,19 @@ def test_smoke_experiment_runs_end_to_end_from_the_command_line(tmp_path):
     rows = read_curve(tmp_path / "smoke" / "curve.csv")
     assert [r["timestep"] for r in rows] == [0, 0, 20000, 20000, 40000, 40000]
     assert (tmp_path / "smoke" / "checkpoints" / "step_0040000.pt").exists()
+
+
+def test_joblib_multirun_of_two_learners_and_two_seeds_gives_the_figures(tmp_path):
+    sweep = tmp_path / "sweep"
+    done = cli("devlearn.train", "-m", "agent=tile_sarsa,tile_sarsa_paper", "seed=0,1", "hydra/launcher=joblib",
+               "hydra.launcher.n_jobs=2", "train.steps=800", "train.checkpoint_every=400", "eval.trials=10",
+               "agent.training_worlds=4", "train.progress=false", "wandb.mode=disabled",
+               f"train.run_dir={sweep}/${{agent.name}}/seed_${{seed}}", f"hydra.sweep.dir={tmp_path}/hydra")
+    assert done.returncode == 0, done.stderr[-2000:]
+    summaries = sorted(p.parent.relative_to(sweep).as_posix() for p in sweep.rglob("summary.json"))
+    assert summaries == ["tile_sarsa/seed_0", "tile_sarsa/seed_1", "tile_sarsa_paper/seed_0", "tile_sarsa_paper/seed_1"]
+    plotted = cli("devlearn.plot", str(sweep))
+    assert plotted.returncode == 0, plotted.stderr
+    assert (sweep / "figure5_hard.png").exists() and (sweep / "figure6_uniform.pdf").exists()
+    table = (sweep / "final_success_rates.md").read_text()
+    assert "| tile_sarsa | hard | 2 |" in table and "Welch" in table
