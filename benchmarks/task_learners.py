@@ -1,7 +1,9 @@
-"""`python -m benchmarks.tile_sarsa`: training speed of the tile-coding Sarsa(lambda) learner.
+"""`python -m benchmarks.task_learners [--agent NAME]`: training speed of a learner trained on
+the task (tile_sarsa by default; `--agent ppo` for the PPO reference).
 
 Reports environment timesteps per second (summed over the training worlds) for training
-alone and for one evaluation of 100 trials, and where the training time goes.
+alone and for one evaluation of 100 trials, and where the training time goes (`--profile`;
+PPO also reports its collection and optimisation seconds).
 """
 
 from __future__ import annotations
@@ -25,20 +27,21 @@ from devlearn.train import task_config
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--steps", type=int, default=20_000)
+    parser.add_argument("--agent", default="tile_sarsa")
     parser.add_argument("--profile", action="store_true", help="print the top functions by cumulative time")
     parser.add_argument("overrides", nargs="*", help="Hydra overrides, e.g. agent.training_worlds=32")
     args = parser.parse_args()
     torch.set_num_threads(1)
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="config", overrides=["agent=tile_sarsa", *args.overrides])
+        cfg = compose(config_name="config", overrides=[f"agent={args.agent}", *args.overrides])
     learner = make_learner(cfg.agent, project_config.learner_context(cfg))
     session = learner.training_session(TrainingSetup(project_config.world_config(cfg), task_config(cfg), 0))
-    session.advance(1_000)  # warm up
+    session.advance(int(cfg.train.checkpoint_every) // 10 if args.agent == "ppo" else 1_600)  # warm up
     profiler = cProfile.Profile() if args.profile else None
     start = time.perf_counter()
     if profiler:
         profiler.enable()
-    session.advance(args.steps)
+    stats = session.advance(args.steps)
     if profiler:
         profiler.disable()
     train_rate = args.steps / (time.perf_counter() - start)
@@ -46,7 +49,9 @@ def main() -> None:
     start = time.perf_counter()
     result = evaluate(learner, trials, project_config.world_config(cfg))
     seconds = time.perf_counter() - start
-    print(f"training: {train_rate:,.0f} timesteps/s ({cfg.agent.training_worlds} worlds)")
+    print(f"{args.agent} training: {train_rate:,.0f} timesteps/s ({cfg.agent.training_worlds} worlds)")
+    if "collect_seconds" in stats:
+        print(f"  since the start: collection {stats['collect_seconds']} s, optimisation {stats['update_seconds']} s")
     print(f"one evaluation, 100 trials x up to 300 steps: {seconds:.2f} s "
           f"({int(result.steps.max()) * len(trials) / seconds:,.0f} timesteps/s)")
     print(f"a 340,000-step run with 18 x 2 evaluations: about {340_000 / train_rate + 36 * seconds:.0f} s")
