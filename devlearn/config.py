@@ -56,6 +56,25 @@ def one_line_errors():
 CONF_DIR = Path(__file__).resolve().parent.parent / "conf"
 
 
+def check_overrides(argv: list[str], config_name: str) -> None:
+    """Before Hydra runs: an unknown group choice, key or value type ends the program with
+    one line (Hydra itself would print a page). Sweeps (-m) and hydra.* overrides are left
+    to Hydra."""
+    check_group_choices(argv)
+    if any(a in ("-m", "--multirun") or a.startswith("-") for a in argv):
+        return
+    overrides = [a for a in argv if not a.lstrip("+~").startswith("hydra")]
+    from hydra import compose, initialize_config_dir
+
+    try:
+        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+            compose(config_name=config_name, overrides=overrides)
+    except Exception as error:  # hydra and omegaconf raise several kinds; all mean bad input
+        first = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
+        print(f"error: {first}", file=sys.stderr)
+        sys.exit(2)
+
+
 def check_group_choices(argv: list[str]) -> None:
     """Refuse `group=choice` overrides naming no file in conf/group/, in one line.
 

@@ -186,5 +186,5 @@ def main(cfg: DictConfig) -> None:
 
 
 if __name__ == "__main__":
-    project_config.check_group_choices(sys.argv[1:])
+    project_config.check_overrides(sys.argv[1:], "config")
     main()
