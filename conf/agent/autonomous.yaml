@@ -10,6 +10,7 @@ abstraction:
   min_cooccurrences: 5         # our choice: and >= 5 times E2 followed E1
   margin: 0.05                 # DESIGN 5: Pr(E2 soon | E1) must exceed Pr(E2 soon) by 0.05
   min_z: 3.0                   # our choice: ... and by 3 binomial standard errors ("clearly above base rate")
+  interval_consequents: true   # our choice: E2 may be a magnitude variable entering an interval (false: only reaching a landmark, e.g. d -> 0); false bounds rules (152 at 100k) but starves the chain to contact
   identity_threshold: 0.9      # our choice: pairs that co-occur in the same step >= 90% of the time both ways are one change read twice, no rule
   predicted_reliability: 0.6   # DESIGN 5: E1 "reliably predicted" = a rule for it with best reliability >= theta_sr
   context_min_activations: 30  # DESIGN 5: context search after >= 30 activations

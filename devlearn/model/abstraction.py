@@ -41,6 +41,7 @@ class AbstractionConfig:
     margin: float = 0.05
     min_z: float = 3.0
     identity_threshold: float = 0.9
+    interval_consequents: bool = True
     landmark_min_gain: float = 0.05
     predicted_reliability: float = 0.6
     context_min_activations: int = 30
@@ -249,6 +250,10 @@ class Abstraction:
         significant = lift / spread >= config.min_z
         antecedent_ok = (self.motor[index.variable_of] | self.predicted()) & (table.event_counts >= config.min_occurrences)
         consequent_ok = ~self.motor[index.variable_of]
+        if not config.interval_consequents:
+            # E2 on a magnitude variable only at a landmark (d -> 0: contact), not "enters an interval"
+            magnitude = torch.tensor([k == "continuous" for k in self.kinds])[index.variable_of]
+            consequent_ok &= ~magnitude | (index.code_of % 2 == 1)
         different = index.variable_of[:, None] != index.variable_of[None, :]
         candidate = (antecedent_ok[:, None] & consequent_ok[None, :] & different
                      & ~table.identities(config.identity_threshold)
