@@ -128,3 +128,32 @@ def test_joblib_multirun_of_two_learners_and_two_seeds_gives_the_figures(tmp_pat
     assert (sweep / "figure5_hard.png").exists() and (sweep / "figure6_uniform.pdf").exists()
     table = (sweep / "final_success_rates.md").read_text()
     assert "| tile_sarsa | hard | 2 |" in table and "Welch" in table
+
+
+def test_a_killed_run_resumes_from_its_last_checkpoint_and_ends_the_same(tmp_path):
+    """SIGKILL mid-run (not a clean stop): the restart picks up the last complete checkpoint
+    and ends bit-identical to an uninterrupted run."""
+    import os
+    import signal
+    import time
+
+    arguments = ["agent.training_worlds=4", "eval.trials=10", "train.checkpoint_every=400", "train.steps=4000",
+                 "train.progress=false", "wandb.mode=disabled"]
+    reference = cli("devlearn.train", *arguments, f"train.run_dir={tmp_path}/whole")
+    assert reference.returncode == 0, reference.stderr
+    killed_dir = tmp_path / "killed"
+    process = subprocess.Popen([sys.executable, "-m", "devlearn.train", *arguments, f"train.run_dir={killed_dir}"],
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.time() + 120
+    while not (killed_dir / "checkpoints" / "step_0000800.pt").exists() and time.time() < deadline:
+        time.sleep(0.05)
+    os.killpg(process.pid, signal.SIGKILL)
+    process.wait()
+    finished = sorted(p.name for p in (killed_dir / "checkpoints").glob("step_*.pt"))
+    assert "step_0004000.pt" not in finished  # it really was cut short
+    restarted = cli("devlearn.train", *arguments, f"train.run_dir={killed_dir}")
+    assert restarted.returncode == 0, restarted.stderr
+    a = read_checkpoint(tmp_path / "whole" / "checkpoints" / "step_0004000.pt")
+    b = read_checkpoint(killed_dir / "checkpoints" / "step_0004000.pt")
+    assert torch.equal(a["learner"]["weights"], b["learner"]["weights"])
+    assert read_curve(tmp_path / "whole" / "curve.csv") == read_curve(killed_dir / "curve.csv")
