@@ -30,9 +30,6 @@ class EventIndex:
         self.variable_of = torch.repeat_interleave(torch.arange(len(n_values)), self.n_values)
         self.code_of = torch.arange(self.n_events) - self.offsets[self.variable_of]
 
-    def ids(self, variables: torch.Tensor, codes: torch.Tensor) -> torch.Tensor:
-        return self.offsets[variables] + codes
-
     def occurrences(self, codes: torch.Tensor) -> torch.Tensor:
         """codes [T + 1, V] (row 0 = the step before) -> [T, E] bool: which events fired."""
         changed = codes[1:] != codes[:-1]  # [T, V]

@@ -37,7 +37,6 @@ class Geometry:
     motor_low: float
     motor_high: float
     dead_zone: float  # the joints' dry friction: |u| below this does not move the hand
-    physics_timestep: float
 
     @property
     def contact_distance(self) -> float:
@@ -61,7 +60,6 @@ class Geometry:
             motor_low=float(ux.ctrlrange[0]),
             motor_high=float(ux.ctrlrange[1]),
             dead_zone=float(model.dof_frictionloss[hand_x.dofadr[0]]),
-            physics_timestep=float(model.opt.timestep),
         )
 
 
