@@ -29,7 +29,7 @@ from torchrl.objectives import ClipPPOLoss
 from torchrl.objectives.value import GAE
 
 from devlearn.hit_task import task_observation
-from devlearn.learner import Learner, LearnerContext, TrainingSession, TrainingSetup
+from devlearn.learner import HeldActions, Learner, LearnerContext, TrainingSession, TrainingSetup
 
 
 # ---------------------------------------------------------------------------- 1. networks
@@ -150,24 +150,22 @@ class PPO(Learner):
         return (observation - self.observation_loc) / self.observation_scale
 
     def reset(self, worlds: torch.Tensor) -> None:
-        if self._held is None or len(self._held[0]) != len(worlds):
-            self._held = (torch.zeros(len(worlds), 2, dtype=torch.float64), torch.full((len(worlds),), self.action_hold))
-        self._held[1][worlds] = self.action_hold
+        if self._held is None or len(self._held) != len(worlds):
+            self._held = HeldActions(len(worlds), self.action_hold, (2,), torch.float64)
+        self._held.restart(worlds)
 
     def act(self, variables: torch.Tensor, goals: torch.Tensor, explore: bool = False) -> torch.Tensor:
-        if self._held is None or len(self._held[0]) != len(variables):
+        if self._held is None or len(self._held) != len(variables):
             self.reset(torch.ones(len(variables), dtype=torch.bool))
-        motors, age = self._held
-        due = age >= self.action_hold
+        due = self._held.due()
         if due.any():
             observation = self.normalise(task_observation(variables[due], goals[due], self.n_goals).to(torch.float32))
             kind = ExplorationType.RANDOM if explore else ExplorationType.DETERMINISTIC
             with torch.no_grad(), set_exploration_type(kind):
                 action = self.actor(TensorDict({"observation": observation}, batch_size=[int(due.sum())]))["action"]
-            motors[due] = action.to(torch.float64)
-            age[due] = 0
-        age += 1
-        return motors.clone()
+            self._held.set(due, action.to(torch.float64))
+        self._held.tick()
+        return self._held.action.clone()
 
     def state_dict(self) -> dict:
         return {"actor": self.actor.state_dict(), "critic": self.critic.state_dict(),

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import torch
 
-from devlearn.learner import Learner, LearnerContext
+from devlearn.learner import HeldActions, Learner, LearnerContext
 from devlearn.world import perception
 
 _HAND = perception.indices(["hx", "hy"])
@@ -84,28 +84,24 @@ class RandomMotors(Learner):
 
     def __init__(self, context: LearnerContext, hold: int = 10):
         super().__init__(context)
-        if hold < 1:
-            raise ValueError(f"hold must be >= 1, got {hold}")
         self.hold = hold
+        self.held = HeldActions(1, hold, (2,), torch.float64)  # checks hold >= 1
         self.generator = torch.Generator().manual_seed(context.seed)
-        self.motors: torch.Tensor | None = None
-        self.age: torch.Tensor | None = None
 
     def reset(self, worlds: torch.Tensor) -> None:
-        if self.age is not None and len(self.age) == len(worlds):
-            self.age[worlds] = self.hold  # draw afresh at the next act
-        else:
-            self.motors, self.age = None, None
+        if len(self.held) != len(worlds):
+            self.held = HeldActions(len(worlds), self.hold, (2,), torch.float64)
+        self.held.restart(worlds)
 
     def act(self, variables: torch.Tensor, goals: torch.Tensor, explore: bool = False) -> torch.Tensor:
         n = len(variables)
         geometry = self.context.geometry
-        if self.motors is None:
-            self.motors = torch.zeros(n, 2, dtype=torch.float64)
-            self.age = torch.full((n,), self.hold, dtype=torch.long)
-        fresh = self.age >= self.hold
+        if len(self.held) != n:
+            self.reset(torch.ones(n, dtype=torch.bool))
+        # draw for every world each step (a fixed random stream), keep the draws of those due
         draw = geometry.motor_low + (geometry.motor_high - geometry.motor_low) * torch.rand(
             n, 2, generator=self.generator, dtype=torch.float64)
-        self.motors = torch.where(fresh[:, None], draw, self.motors)
-        self.age = torch.where(fresh, torch.ones_like(self.age), self.age + 1)
-        return self.motors.clone()
+        due = self.held.due()
+        self.held.set(due, draw[due])
+        self.held.tick()
+        return self.held.action.clone()

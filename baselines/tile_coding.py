@@ -28,7 +28,7 @@ from typing import Sequence
 
 import torch
 
-from devlearn.learner import Learner, LearnerContext, TrainingSession, TrainingSetup
+from devlearn.learner import HeldActions, Learner, LearnerContext, TrainingSession, TrainingSetup
 from devlearn.world import perception
 
 _HASH_PRIME = 2_147_483_647  # 2^31 - 1: every product below stays inside int64
@@ -134,26 +134,6 @@ class SarsaLambda:
 
 
 # ---------------------------------------------------------------------------- 3. the learner
-# ---------------------------------------------------------------------------- 3. the learner
-class HeldActions:
-    """Per-world action choice held for `hold` timesteps."""
-
-    def __init__(self, n_worlds: int, hold: int):
-        self.hold = hold
-        self.action = torch.zeros(n_worlds, dtype=torch.long)
-        self.age = torch.full((n_worlds,), hold, dtype=torch.long)  # >= hold: decide now
-
-    def due(self) -> torch.Tensor:
-        return self.age >= self.hold
-
-    def set(self, rows: torch.Tensor, actions: torch.Tensor) -> None:
-        self.action[rows] = actions
-        self.age[rows] = 0
-
-    def tick(self) -> None:
-        self.age += 1
-
-
 class TileSarsa(Learner):
     name = "tile_sarsa"
 
@@ -255,7 +235,7 @@ class TileSarsa(Learner):
     def reset(self, worlds: torch.Tensor) -> None:
         if len(worlds) != len(self.held.action):
             self.held = HeldActions(len(worlds), self.action_hold)
-        self.held.age[worlds] = self.action_hold
+        self.held.restart(worlds)
 
     def act(self, variables: torch.Tensor, goals: torch.Tensor, explore: bool = False) -> torch.Tensor:
         due = self.held.due()
@@ -347,7 +327,7 @@ class TileSarsaTraining(TrainingSession):
         for _ in range(steps // self.task.n_worlds):
             if self.needs_reset.any():
                 self.task.reset(self.needs_reset)
-                self.held.age[self.needs_reset] = self.held.hold
+                self.held.restart(self.needs_reset)
                 self.needs_reset[:] = False
             due = self.held.due()
             if due.any():

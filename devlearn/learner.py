@@ -82,6 +82,35 @@ class TrainingSession(abc.ABC):
         pass
 
 
+class HeldActions:
+    """Each world's current action, held for `hold` timesteps (paper 5.1: "a new action every
+    10 timesteps"); shared by every learner that acts at a slower rate than the world."""
+
+    def __init__(self, n_worlds: int, hold: int, shape: tuple[int, ...] = (), dtype=torch.long):
+        if hold < 1:
+            raise ValueError(f"an action must be held for >= 1 timestep, got {hold}")
+        self.hold = hold
+        self.action = torch.zeros(n_worlds, *shape, dtype=dtype)
+        self.age = torch.full((n_worlds,), hold, dtype=torch.long)  # >= hold: decide now
+
+    def __len__(self) -> int:
+        return len(self.age)
+
+    def due(self) -> torch.Tensor:
+        return self.age >= self.hold
+
+    def set(self, rows: torch.Tensor, actions: torch.Tensor) -> None:
+        self.action[rows] = actions
+        self.age[rows] = 0
+
+    def tick(self) -> None:
+        self.age += 1
+
+    def restart(self, worlds: torch.Tensor) -> None:
+        """Decide afresh at the next step in these worlds."""
+        self.age[worlds] = self.hold
+
+
 class Learner(abc.ABC):
     name: ClassVar[str]
 
