@@ -28,7 +28,7 @@ from torchrl.modules import MLP, ProbabilisticActor, TanhNormal, ValueOperator
 from torchrl.objectives import ClipPPOLoss
 from torchrl.objectives.value import GAE
 
-from devlearn.hit_task import task_observation
+from devlearn.hit_task import observation_size, task_observation
 from devlearn.learner import HeldActions, Learner, LearnerContext, TrainingSession, TrainingSetup
 
 
@@ -124,7 +124,7 @@ class PPO(Learner):
         super().__init__(context)
         geometry = context.geometry
         self.n_goals = len(context.goals)
-        self.observation_size = 15 + self.n_goals
+        self.observation_size = observation_size(self.n_goals)
         low = torch.full((2,), geometry.motor_low)
         high = torch.full((2,), geometry.motor_high)
         torch.manual_seed(context.seed)

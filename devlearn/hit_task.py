@@ -27,6 +27,11 @@ from devlearn.world.world import ArmBlockWorld, WorldConfig
 _SENSORS = [i for i, v in enumerate(perception.VARIABLES) if v.kind != "motor"]
 
 
+def observation_size(n_goals: int) -> int:
+    """Length of `task_observation`: the sensor variables plus one slot per goal."""
+    return len(_SENSORS) + n_goals
+
+
 def task_observation(variables: torch.Tensor, goals: torch.Tensor, n_goals: int) -> torch.Tensor:
     """The baselines' observation vector: the 15 sensor variables and the goal (one-hot)."""
     one_hot = torch.nn.functional.one_hot(goals.long(), n_goals).to(variables.dtype)

@@ -24,7 +24,7 @@ from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
 from devlearn import config as project_config
-from devlearn.checkpoints import atomic_write_text, read_checkpoint, save_checkpoint
+from devlearn.checkpoints import atomic_write_text, load_learner_state, save_checkpoint
 from devlearn.evaluation import evaluate
 from devlearn.hit_task import TaskConfig
 from devlearn.learner import TrainingSetup
@@ -98,13 +98,9 @@ def run(cfg: DictConfig) -> dict:
     step, curve, stats, train_seconds = 0, [], {}, 0.0
     latest = checkpoints / "latest.json"
     if cfg.train.resume and latest.exists():
-        payload = read_checkpoint(checkpoints / json.loads(latest.read_text())["file"])
-        if payload["agent"] != learner.name:
-            raise ValueError(f"{run_dir} holds a {payload['agent']!r} run, not {learner.name!r}")
-        learner.load_state_dict(payload["learner"])
-        session.load_state_dict(payload["extra"]["session"])
-        step, curve = payload["extra"]["step"], payload["extra"]["curve"]
-        stats, train_seconds = payload["extra"]["stats"], payload["extra"]["train_seconds"]
+        extra = load_learner_state(learner, checkpoints / json.loads(latest.read_text())["file"])
+        session.load_state_dict(extra["session"])
+        step, curve, stats, train_seconds = extra["step"], extra["curve"], extra["stats"], extra["train_seconds"]
     else:
         run_dir.mkdir(parents=True, exist_ok=True)
         atomic_write_text(run_dir / "config.yaml", OmegaConf.to_yaml(cfg, resolve=True))

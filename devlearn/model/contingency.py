@@ -45,16 +45,16 @@ class EventIndex:
         n_values = self.n_values.clone()
         n_values[v] += 2
         new = EventIndex(n_values)
+        # old code c on v -> c below the split, c + 2 above it; the split interval is shared
+        # equally by its two halves (s and s + 2) and the new landmark (s + 1) starts empty
+        on_v = self.variable_of == v
+        shift = torch.where(on_v & (self.code_of > s), 2, 0)
+        target = new.offsets[self.variable_of] + self.code_of + shift
+        split = on_v & (self.code_of == s)
+        rows = torch.arange(self.n_events)
         matrix = torch.zeros(self.n_events, new.n_events, dtype=torch.float64)
-        for old in range(self.n_events):
-            variable, code = int(self.variable_of[old]), int(self.code_of[old])
-            if variable != v or code < s:
-                matrix[old, new.offsets[variable] + code] = 1.0
-            elif code > s:
-                matrix[old, new.offsets[variable] + code + 2] = 1.0
-            else:  # the split interval: shared by its two halves; the landmark starts empty
-                matrix[old, new.offsets[variable] + s] = 0.5
-                matrix[old, new.offsets[variable] + s + 2] = 0.5
+        matrix[rows, target] = torch.where(split, 0.5, 1.0).to(torch.float64)
+        matrix[rows[split], target[split] + 2] = 0.5
         return new, matrix
 
 

@@ -16,7 +16,7 @@ from tensordict import TensorDict, TensorDictBase
 from torchrl.data import Bounded, Composite, Unbounded
 from torchrl.envs import EnvBase
 
-from devlearn.hit_task import HitBlockTask, TaskConfig, task_observation
+from devlearn.hit_task import HitBlockTask, TaskConfig, observation_size, task_observation
 from devlearn.world.world import WorldConfig
 
 
@@ -29,7 +29,7 @@ class HitBlockEnv(EnvBase):
         self.task = HitBlockTask(n_worlds, world_config, goals, task_config, seed=seed)
         self.n_worlds, self.action_hold, self.n_goals = n_worlds, action_hold, len(goals)
         geometry = self.task.geometry
-        size = 15 + self.n_goals
+        size = observation_size(self.n_goals)
         self.observation_spec = Composite(observation=Unbounded((n_worlds, size), dtype=torch.float32), shape=(n_worlds,))
         self.action_spec = Bounded(geometry.motor_low, geometry.motor_high, (n_worlds, 2), dtype=torch.float32)
         self.reward_spec = Unbounded((n_worlds, 1), dtype=torch.float32)
@@ -91,7 +91,7 @@ class HitBlockGymEnv(gym.Env):
         self.goals = list(goals)
         self.env = HitBlockEnv(1, world_config or WorldConfig(), self.goals, task_config or TaskConfig(), action_hold)
         geometry = self.env.task.geometry
-        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (15 + len(self.goals),), np.float32)
+        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (observation_size(len(self.goals)),), np.float32)
         self.action_space = gym.spaces.Box(geometry.motor_low, geometry.motor_high, (2,), np.float32)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
