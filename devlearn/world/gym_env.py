@@ -17,16 +17,8 @@ from devlearn.world.world import ArmBlockWorld, WorldConfig
 
 
 def observation_space(geometry) -> gym.spaces.Dict:
-    spaces = {}
-    for variable in perception.VARIABLES:
-        if variable.kind == "motor":
-            low, high = geometry.motor_low, geometry.motor_high
-        elif variable.kind == "boolean":
-            low, high = 0.0, 1.0
-        else:
-            low, high = -np.inf, np.inf
-        spaces[variable.name] = gym.spaces.Box(low, high, (1,), np.float64)
-    return gym.spaces.Dict(spaces)
+    return gym.spaces.Dict({variable.name: gym.spaces.Box(*perception.bounds(variable, geometry), (1,), np.float64)
+                            for variable in perception.VARIABLES})
 
 
 def observation_dict(variables: torch.Tensor) -> dict[str, np.ndarray]:

@@ -64,6 +64,16 @@ def indices(names) -> list[int]:
     return [index(n) for n in names]
 
 
+def bounds(variable: Variable, geometry: Geometry) -> tuple[float, float]:
+    """The range a variable can take (for environment specs): motors their force range,
+    the boolean [0, 1], everything else unbounded."""
+    if variable.kind == "motor":
+        return geometry.motor_low, geometry.motor_high
+    if variable.kind == "boolean":
+        return 0.0, 1.0
+    return float("-inf"), float("inf")
+
+
 def perceive(
     qpos: torch.Tensor,
     motors: torch.Tensor,

@@ -29,12 +29,9 @@ class ArmBlockEnv(EnvBase):
         shape = (n_worlds, 1)
         specs = {}
         for variable in perception.VARIABLES:
-            if variable.kind == "motor":
-                specs[variable.name] = Bounded(geometry.motor_low, geometry.motor_high, shape, dtype=OBSERVATION_DTYPE, device=device)
-            elif variable.kind == "boolean":
-                specs[variable.name] = Bounded(0.0, 1.0, shape, dtype=OBSERVATION_DTYPE, device=device)
-            else:
-                specs[variable.name] = Unbounded(shape, dtype=OBSERVATION_DTYPE, device=device)
+            low, high = perception.bounds(variable, geometry)
+            specs[variable.name] = (Bounded(low, high, shape, dtype=OBSERVATION_DTYPE, device=device)
+                                    if high < float("inf") else Unbounded(shape, dtype=OBSERVATION_DTYPE, device=device))
         self.observation_spec = Composite(specs, shape=(n_worlds,), device=device)
         self.action_spec = Bounded(geometry.motor_low, geometry.motor_high, (n_worlds, 2), dtype=OBSERVATION_DTYPE, device=device)
         self.reward_spec = Unbounded((n_worlds, 1), dtype=torch.float32, device=device)
