@@ -230,12 +230,10 @@ class Abstraction:
     def predicted(self) -> torch.Tensor:
         """[E] bool: events some rule reliably predicts (best reliability >= threshold)."""
         index, rules = self.table.index, self.rules
-        result = torch.zeros(index.n_events, dtype=torch.bool)
-        reliable = (rules.best_reliability >= self.config.predicted_reliability).nonzero().reshape(-1)
-        for r in reliable.tolist():
-            variable, low, high = rules.e2[r].tolist()
-            result[index.offsets[variable] + low: index.offsets[variable] + high + 1] = True
-        return result
+        reliable = rules.best_reliability >= self.config.predicted_reliability  # [R]
+        variable, low, high = rules.e2[:, 0:1], rules.e2[:, 1:2], rules.e2[:, 2:3]  # [R, 1]
+        covers = (variable == index.variable_of[None, :]) & (low <= index.code_of[None, :]) & (index.code_of[None, :] <= high)
+        return (covers & reliable[:, None]).any(dim=0)
 
     def _new_rules(self) -> None:
         config, table, index = self.config, self.table, self.table.index
