@@ -24,7 +24,7 @@ def make_abstraction() -> tuple[Abstraction, float]:
     conf = OmegaConf.load(CONF_DIR / "agent" / "autonomous.yaml")
     settings = OmegaConf.to_container(conf.abstraction)
     config = AbstractionConfig(**settings, variable_ranges=default_ranges(Geometry.from_model(load_model())))
-    return Abstraction(config), dict(conf.babbling)
+    return Abstraction(config), {"hold_min": conf.explore.babble_hold_min, "hold_max": conf.explore.babble_hold_max}
 
 
 def main() -> None:

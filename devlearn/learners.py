@@ -13,17 +13,11 @@ REGISTRY: dict[str, str] = {
     "tile_sarsa": "baselines.tile_coding:TileSarsa",
     "tile_sarsa_paper": "baselines.tile_coding:TileSarsa",
     "ppo": "baselines.ppo:PPO",
+    "autonomous": "devlearn.agent:AutonomousLearner",
 }
 
 
-# Configured in conf/agent/ but not built yet: say so rather than "unknown".
-NOT_YET = {"autonomous": "the autonomous agent's acting half (backchaining, RL problems, exploration) is not "
-                         "built yet; its learned abstraction runs under `python -m benchmarks.abstraction`"}
-
-
 def learner_class(name: str) -> type[Learner]:
-    if name in NOT_YET:
-        raise ValueError(f"agent {name!r} cannot run yet: {NOT_YET[name]}")
     if name not in REGISTRY:
         raise ValueError(f"unknown agent {name!r}; the agents are {', '.join(sorted(REGISTRY))}")
     module, cls = REGISTRY[name].split(":")

@@ -91,7 +91,7 @@ def test_context_sign_learns_landmark_and_good_side():
     landmarks = model.spaces.values(2)
     assert any(abs(l) < 0.3 for l in landmarks), landmarks
     assert model.rules.context_of(rule) == [2]
-    good = model.rules.good(rule, model.spaces, model.config.theta_sr, model.config.context_min_count)
+    good = model.rules.tables(model.spaces, model.config.context_min_count).good(rule, model.config.theta_sr)
     zero = next(i for i, l in enumerate(landmarks) if abs(l) < 0.3)
     right_side = {2 * i for i in range(zero + 1, len(landmarks) + 1)}  # intervals above the landmark
     assert good and {cell[0] for cell in good} <= right_side | {2 * zero + 2}

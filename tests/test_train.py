@@ -65,7 +65,7 @@ def test_bad_input_gives_one_clear_line(tmp_path, context):
         (cli("devlearn.train", "train.steps=-5", f"train.run_dir={tmp_path}/neg"), "train.steps must be positive"),
         (cli("devlearn.train", "agent=scripted", f"train.run_dir={tmp_path}/s"), "does not learn"),
         (cli("devlearn.train", "train.stepz=5"), "Could not override 'train.stepz'"),
-        (cli("devlearn.train", "agent=autonomous", f"train.run_dir={tmp_path}/a"), "cannot run yet"),
+        (cli("devlearn.train", "agent=autonomous", "agent.rl.epsilon_typo=0.1", f"train.run_dir={tmp_path}/a"), "epsilon_typo"),
     ]
     other = tmp_path / "scripted.pt"
     save_checkpoint(other, ScriptedController(context))

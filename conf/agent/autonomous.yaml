@@ -1,6 +1,5 @@
-# The autonomous learner (paper sections 2-4; devlearn/model, devlearn/control). Part 1, the
-# learned abstraction, is in; the agent that acts on it (backchaining, generated RL problems,
-# exploration) is issue 5, so `agent=autonomous` cannot train yet.
+# The autonomous learner (paper sections 2-4): the learned abstraction (devlearn/model) and
+# the agent that acts on it (devlearn/control: backchaining, its own RL problems, exploration).
 name: autonomous
 abstraction:
   window: 5                    # paper 2: E2 "within a short time period (currently 0.25 seconds)": 5 steps of 0.05 s
@@ -28,7 +27,21 @@ abstraction:
   tolerance_fraction: 0.001    # DESIGN 5: "at a landmark" within 1e-3 of the variable's range
   direction_dead_band: 0.01    # our choice: |change| <= 0.01 per step reads as 0 (above the 0.006 joint-limit rebound)
   landmark_separation_fraction: 0.02  # our choice: no new landmark within 2% of the range of an existing one
+  tau: 20                      # DESIGN 5: I_r = brel_t - brel_{t - tau} over tau = 20 activations (paper eq. 2)
   chunk: 100                   # our choice: statistics are updated 100 timesteps at a time (tensor ops per chunk)
-babbling:                      # our choice: each motor holds a uniform random command for 6-12 steps,
-  hold_min: 6                  # longer than the 5-step window, so activations record the command
-  hold_max: 12                 # that acted through the whole window
+rl:                            # the RL problem of each rule with |C| > 1 and Good non-empty (paper 3)
+  lam: 0.9                     # paper 3: lambda = 0.9
+  gamma: 0.9                   # paper 3: gamma = 0.9 (alpha = 1 / n(s, a), paper 3, is not a knob)
+  epsilon: 0.25                # paper 3: epsilon-greedy with epsilon = 0.25
+  max_actions: 20              # paper 3: an episode ends in Good or after 20 primitive actions
+explore:                       # the activation loop (paper 4)
+  babble_probability: 0.2      # paper 4: a random motor babbling action with probability 0.2
+  min_weight: 0.001            # paper 4: w_r = max(epsilon, I_r P_r), epsilon = 0.001
+  babble_hold_min: 6           # our choice: a babbled command holds 6-12 steps, longer than the
+  babble_hold_max: 12          #   5-step window, so activations record the command that acted throughout
+  backchain_depth: 3           # our choice: rules chained at most 3 deep back to a motor
+  backchain_limit: 40          # our choice: steps a backchained command is held waiting for E1 (2 s)
+  follow_through: 5            # our choice: steps held after E1 happens so E2 can follow (the 5-step window)
+  reach_limit: 40              # our choice: steps to backchain into a one-variable Good set (2 s)
+  still_steps: 2               # our choice: an RL action ends once the context's real values have not changed for 2 steps
+  max_action_steps: 50         # our choice: ... or after 50 steps (2.5 s) however they change

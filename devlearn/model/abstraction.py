@@ -59,6 +59,7 @@ class AbstractionConfig:
     direction_dead_band: float = 0.01
     landmark_separation_fraction: float = 0.02
     chunk: int = 100
+    tau: int = 20
     variable_ranges: dict = field(default_factory=dict)
 
 
@@ -94,7 +95,7 @@ class Abstraction:
             elif kind == "boolean":
                 self.spaces.insert(i, 0.5)
         self.table = ContingencyTable(EventIndex(self.spaces.n_values()), config.window)
-        self.rules = RuleSet(n, config.memory, config.max_context)
+        self.rules = RuleSet(n, config.memory, config.max_context, config.tau)
         self.motor = torch.tensor([k == "motor" for k in self.kinds])
         self.carry = torch.zeros(0, n, dtype=torch.float64)  # last window + 1 rows, unresolved
         self.buffer: list[torch.Tensor] = []
@@ -102,6 +103,7 @@ class Abstraction:
         self.timestep = 0
         self.rejected: set[tuple] = set()
         self.history: list[dict] = []  # landmarks and rules as they appear, with their timestep
+        self.on_landmark: list = []  # callbacks(insertion): tables outside the model (RL problems) remap too
 
     # ------------------------------------------------------------------ the stream
     def observe(self, rows: torch.Tensor) -> None:
@@ -122,6 +124,12 @@ class Abstraction:
             self._update(torch.cat(self.buffer))
             self.buffer, self.buffered = [], 0
             self.learn()
+
+    def restart_stream(self) -> None:
+        """The world was placed afresh: learn from what is buffered, and let no event or
+        window span the jump (the last `window` rows' activations are not resolved)."""
+        self.flush()
+        self.carry = self.carry[:0]
 
     def _update(self, rows: torch.Tensor) -> None:
         window = self.config.window
@@ -207,6 +215,8 @@ class Abstraction:
         index, matrix = self.table.index.split_matrix(insertion)
         self.table.remap(index, matrix)
         self.rules.remap(insertion)
+        for remap in self.on_landmark:
+            remap(insertion)
         self.rejected = {(tuple(self._remap_event(e1, insertion)), tuple(self._remap_event(e2, insertion)))
                          for e1, e2 in self.rejected}
         self.history.append({"timestep": self.timestep, "kind": "landmark", "variable": self.names[variable],
@@ -303,9 +313,10 @@ class Abstraction:
     def knowledge(self) -> dict:
         """Everything learned, as plain data (devlearn.inspect prints it)."""
         rules = []
+        tables = self.rules.tables(self.spaces, self.config.context_min_count)
         for r in range(len(self.rules)):
             context = self.rules.context_of(r)
-            good = self.rules.good(r, self.spaces, self.config.theta_sr, self.config.context_min_count)
+            good = tables.good(r, self.config.theta_sr)
             rules.append({
                 "rule": self.describe_rule(r),
                 "context": [self.names[v] for v in context],

@@ -11,8 +11,6 @@ and new landmarks (Fayyad-Irani cutpoints).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import torch
 
 from devlearn.qualitative.cutpoint import best_cutpoints
@@ -30,37 +28,82 @@ def reliability_estimate(successes: torch.Tensor, counts: torch.Tensor, z: float
     return torch.where(counts > 0, (centre - spread) / (1 + z * z / n), torch.zeros_like(p))
 
 
-@dataclass
-class CPT:
-    variables: list[int]  # the context
-    sizes: list[int]  # qualitative values per context variable
-    counts: torch.Tensor  # [cells] activations per joint value
-    successes: torch.Tensor  # [cells]
+class ContextTables:
+    """CPT(r) = Pr(succeeds(r) | C) of every rule at once, from its stored activations.
 
-    def probability(self, min_count: int) -> torch.Tensor:
-        """Pr(succeeds | cell) (`reliability_estimate`); NaN where a cell has fewer than
-        min_count activations."""
-        p = reliability_estimate(self.successes, self.counts)
-        return torch.where(self.counts >= min_count, p, torch.full_like(p, float("nan")))
+    Cells are the joint qualitative values of the context (mixed radix, the first context
+    variable most significant); all rules' cells lie in one flat tensor at per-rule
+    offsets, so the predicted reliability P_r of every rule in the current state (paper
+    eq. 3) and membership of Good(CPT(r)) (eq. 1) are one gather. Built once per learning
+    pass; a cell with fewer than `min_count` activations is unknown (NaN), and P_r there
+    falls back to the rule's overall estimate."""
+
+    def __init__(self, rules: "RuleSet", spaces: QuantitySpaces, min_count: int):
+        n_rules, memory = len(rules), rules.memory
+        present = rules.context >= 0  # [R, C]
+        self.context = rules.context.clamp(min=0)
+        self.present = present
+        self.sizes = torch.where(present, spaces.n_values()[self.context], torch.ones_like(self.context))
+        strides = torch.ones_like(self.sizes)
+        for i in range(self.sizes.shape[1] - 2, -1, -1):
+            strides[:, i] = strides[:, i + 1] * self.sizes[:, i + 1]
+        self.strides = strides
+        self.cells = self.sizes.prod(dim=1)
+        self.offsets = self.cells.cumsum(0) - self.cells
+        total = int(self.cells.sum()) if n_rules else 0
+        values = rules.values.gather(2, self.context[:, None, :].expand(n_rules, memory, -1))  # [R, M, C]
+        width = self.context.shape[1]
+        codes = spaces.code_rows(values.transpose(1, 2).reshape(n_rules * width, memory), self.context.reshape(-1))
+        codes = codes.reshape(n_rules, width, memory).transpose(1, 2) * present[:, None, :]
+        cell = (codes * strides[:, None, :]).sum(-1) + self.offsets[:, None]  # [R, M]
+        stored = torch.arange(memory)[None, :] < rules.stored[:, None]
+        success = rules.success[stored].to(torch.float64)
+        self.counts = torch.bincount(cell[stored], minlength=total).to(torch.float64)
+        self.wins = torch.bincount(cell[stored], weights=success, minlength=total)
+        estimate = reliability_estimate(self.wins, self.counts)
+        self.probability = torch.where(self.counts >= min_count, estimate, torch.full_like(estimate, float("nan")))
+        self.overall = reliability_estimate(rules.successes.to(torch.float64), rules.activations.to(torch.float64))
+
+    def __len__(self) -> int:
+        return len(self.cells)
 
     def cell(self, codes: torch.Tensor) -> torch.Tensor:
-        """Joint cell index of [..., len(variables)] codes (mixed radix)."""
-        index = torch.zeros(codes.shape[:-1], dtype=torch.long)
-        for i, size in enumerate(self.sizes):
-            index = index * size + codes[..., i]
-        return index
+        """[..., V] codes of the current state -> [..., R] each rule's context cell."""
+        context_codes = codes[..., self.context] * self.present  # [..., R, C]
+        return (context_codes * self.strides).sum(-1)
 
-    def cells_of(self, index: int) -> list[int]:
-        codes = []
-        for size in reversed(self.sizes):
-            codes.append(index % size)
-            index //= size
-        return list(reversed(codes))
+    def predicted(self, codes: torch.Tensor) -> torch.Tensor:
+        """[V] codes -> [R] P_r = Pr(succeeds(r) | C, s) (paper eq. 3)."""
+        p = self.probability[self.offsets + self.cell(codes)]
+        return torch.where(torch.isnan(p), self.overall, p)
+
+    def in_good(self, codes: torch.Tensor, theta: float) -> torch.Tensor:
+        """[V] codes -> [R] bool: the state lies in Good(CPT(r)) (an empty context: the rule's
+        one cell)."""
+        return self.probability[self.offsets + self.cell(codes)] > theta
+
+    def good_mask(self, rule: int, theta: float) -> torch.Tensor:
+        """[cells] bool: Good(CPT(r)) = {q : Pr(succeeds(r) | q) > theta_sr} (paper eq. 1)."""
+        start = int(self.offsets[rule])
+        return self.probability[start:start + int(self.cells[rule])] > theta
+
+    def cell_codes(self, rule: int, cell: int) -> list[int]:
+        """The context codes of one cell of a rule's table."""
+        n = int(self.present[rule].sum())
+        return [(cell // int(self.strides[rule, i])) % int(self.sizes[rule, i]) for i in range(n)]
+
+    def good(self, rule: int, theta: float) -> list[list[int]]:
+        """Good(CPT(r)) as lists of context codes."""
+        return [self.cell_codes(rule, c) for c in self.good_mask(rule, theta).nonzero().reshape(-1).tolist()]
 
 
 class RuleSet:
-    def __init__(self, n_variables: int, memory: int, max_context: int):
-        self.n_variables, self.memory, self.max_context = n_variables, memory, max_context
+    def __init__(self, n_variables: int, memory: int, max_context: int, tau: int = 20):
+        self.n_variables, self.memory, self.max_context, self.tau = n_variables, memory, max_context, tau
+        self.uid = torch.zeros(0, dtype=torch.long)  # a rule's name for life (indices shift when rules drop)
+        self.next_uid = 0
+        # best reliability at each of the last tau activations (paper eq. 2: I_r = brel_t - brel_{t - tau})
+        self.reliability_log = torch.zeros(0, tau, dtype=torch.float64)
         self.e1 = torch.zeros(0, 3, dtype=torch.long)  # (variable, low code, high code)
         self.e2 = torch.zeros(0, 3, dtype=torch.long)
         self.context = torch.zeros(0, max_context, dtype=torch.long)  # variable ids, -1 = none
@@ -77,11 +120,14 @@ class RuleSet:
     def __len__(self) -> int:
         return len(self.e1)
 
-    _PER_RULE = ("e1", "e2", "context", "values", "success", "stored", "pointer", "activations",
-                 "successes", "since_search", "best_reliability", "born")
+    _PER_RULE = ("uid", "e1", "e2", "context", "values", "success", "stored", "pointer", "activations",
+                 "successes", "since_search", "best_reliability", "born", "reliability_log")
 
     def add(self, e1: torch.Tensor, e2: torch.Tensor, timestep: int) -> None:
         n = len(e1)
+        self.uid = torch.cat([self.uid, torch.arange(self.next_uid, self.next_uid + n)])
+        self.next_uid += n
+        self.reliability_log = torch.cat([self.reliability_log, torch.zeros(n, self.tau, dtype=torch.float64)])
         self.e1 = torch.cat([self.e1, e1])
         self.e2 = torch.cat([self.e2, e2])
         self.context = torch.cat([self.context, torch.full((n, self.max_context), -1, dtype=torch.long)])
@@ -111,6 +157,8 @@ class RuleSet:
         rank = activated.long().cumsum(0) - 1  # order of each activation within its rule
         steps, rules = activated.nonzero(as_tuple=True)
         slots = (self.pointer[rules] + rank[steps, rules]) % self.memory
+        number = self.activations[rules] + rank[steps, rules]
+        self.reliability_log[rules, number % self.tau] = self.best_reliability[rules]
         self.values[rules, slots] = values[steps].to(torch.float32)
         self.success[rules, slots] = succeeded[steps, rules]
         counts = activated.sum(0)
@@ -121,6 +169,12 @@ class RuleSet:
         self.since_search += counts
 
     # -- what a rule's activations say
+    def improvement(self) -> torch.Tensor:
+        """[R] I_r = brel_t - brel_{t - tau} (paper eq. 2); a rule younger than tau activations
+        is measured from 0, so a new rule looks like progress."""
+        then = self.reliability_log.gather(1, (self.activations % self.tau)[:, None]).squeeze(1)
+        return self.best_reliability - torch.where(self.activations >= self.tau, then, torch.zeros_like(then))
+
     def samples(self, rule: int) -> tuple[torch.Tensor, torch.Tensor]:
         n = int(self.stored[rule])
         return self.values[rule, :n].to(torch.float64), self.success[rule, :n]
@@ -128,25 +182,8 @@ class RuleSet:
     def context_of(self, rule: int) -> list[int]:
         return [int(v) for v in self.context[rule] if v >= 0]
 
-    def cpt(self, rule: int, spaces: QuantitySpaces, variables: list[int] | None = None) -> CPT:
-        variables = self.context_of(rule) if variables is None else variables
-        values, success = self.samples(rule)
-        sizes = [int(spaces.n_values(v)) for v in variables]
-        table = CPT(variables, sizes, torch.zeros(1), torch.zeros(1))
-        cells = int(torch.tensor(sizes).prod()) if sizes else 1
-        index = table.cell(spaces.code(values)[:, variables]) if variables else torch.zeros(len(values), dtype=torch.long)
-        table.counts = torch.bincount(index, minlength=cells).to(torch.float64)
-        table.successes = torch.bincount(index, weights=success.to(torch.float64), minlength=cells)
-        return table
-
-    @staticmethod
-    def reliability(table: CPT, min_count: int) -> float:
-        """Best reliability: the highest Pr(succeeds | cell) over cells with enough activations
-        (with an empty context, the rule's overall success rate)."""
-        p = table.probability(min_count)
-        if torch.isnan(p).all():
-            return float(reliability_estimate(table.successes.sum(), table.counts.sum()))
-        return float(torch.nan_to_num(p, nan=-1.0).max())
+    def tables(self, spaces: QuantitySpaces, min_count: int) -> ContextTables:
+        return ContextTables(self, spaces, min_count)
 
     def learn_contexts(self, rules: list[int], spaces: QuantitySpaces, allowed: torch.Tensor, min_count: int,
                        min_gain: float, batch: int = 32) -> torch.Tensor:
@@ -226,12 +263,6 @@ class RuleSet:
                                      reverse=True)
         return found
 
-    def good(self, rule: int, spaces: QuantitySpaces, theta: float, min_count: int) -> list[list[int]]:
-        """Good(CPT(r)) (paper eq. 1): the context values whose Pr(succeeds) exceeds theta_sr."""
-        table = self.cpt(rule, spaces)
-        p = table.probability(min_count)
-        return [table.cells_of(i) for i in range(len(p)) if not torch.isnan(p[i]) and p[i] > theta]
-
     def remap(self, insertion: Insertion) -> None:
         for events in (self.e1, self.e2):
             on = events[:, 0] == insertion.variable
@@ -239,8 +270,9 @@ class RuleSet:
                 events[r, 1], events[r, 2] = insertion.new_range(int(events[r, 1]), int(events[r, 2]))
 
     def state_dict(self) -> dict:
-        return {name: getattr(self, name).clone() for name in self._PER_RULE}
+        return {**{name: getattr(self, name).clone() for name in self._PER_RULE}, "next_uid": self.next_uid}
 
     def load_state_dict(self, state: dict) -> None:
         for name in self._PER_RULE:
             setattr(self, name, state[name].clone())
+        self.next_uid = int(state["next_uid"])

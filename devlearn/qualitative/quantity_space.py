@@ -53,12 +53,38 @@ class QuantitySpaces:
 
     def code(self, observations: torch.Tensor) -> torch.Tensor:
         """[..., V] real values -> [..., V] long codes."""
-        # code = 2 x (landmarks clearly below) + (1 if within tolerance of a landmark)
-        values = observations.to(torch.float64)[..., None]  # [..., V, 1]
-        tolerance = self.tolerances[:, None]
-        below = (self.landmarks < values - tolerance).sum(dim=-1)
-        near = ((self.landmarks - values).abs() <= tolerance).any(dim=-1)
-        return 2 * below + near.long()
+        shape = observations.shape
+        rows = observations.reshape(-1, self.n_variables).T  # [V, N]
+        return self.code_rows(rows, torch.arange(self.n_variables)).T.reshape(shape)
+
+    def code_rows(self, values: torch.Tensor, variables: torch.Tensor) -> torch.Tensor:
+        """[B, M] real values, row b of variable variables[b] -> [B, M] codes."""
+        # code = 2 x (landmarks clearly below) + (1 if within tolerance of a landmark); the
+        # landmarks are sorted (padded with +inf), so both counts are binary searches
+        values = values.to(torch.float64).contiguous()
+        landmarks = self.landmarks[variables].contiguous()
+        tolerance = self.tolerances[variables][:, None]
+        below = torch.searchsorted(landmarks, values - tolerance, side="left")
+        up_to = torch.searchsorted(landmarks, values + tolerance, side="right")
+        return 2 * below + (up_to > below).long()
+
+    def value_range(self, variable: int, code: int) -> tuple[float, float]:
+        """The real values a code stands for: (l, l) for a landmark, its open bounds for an
+        interval (infinite at the ends)."""
+        marks = self.values(variable)
+        if code % 2 == 1:
+            return marks[code // 2], marks[code // 2]
+        i = code // 2
+        return (float("-inf") if i == 0 else marks[i - 1]), (float("inf") if i == len(marks) else marks[i])
+
+    def codes_with_sign(self, variable: int, sign: int) -> tuple[int, int]:
+        """The inclusive code range of values strictly below 0 (sign < 0) or above it (sign > 0);
+        needs a landmark at 0, as every motor and direction-of-change variable has."""
+        marks = self.values(variable)
+        if 0.0 not in marks:
+            raise ValueError(f"variable {variable} has no landmark at 0 to split its sign")
+        zero = 2 * marks.index(0.0) + 1
+        return (0, zero - 1) if sign < 0 else (zero + 1, 2 * len(marks))
 
     def describe(self, variable: int, code: int, name: str) -> str:
         """Human-readable qualitative value, e.g. '(300, inf)' or '2.0'."""

@@ -1,0 +1,156 @@
+"""The autonomous learner (paper sections 2-4): `python -m devlearn.train agent=autonomous`.
+
+Training is undirected: one world with the block reset rules on, the activation loop of
+devlearn/control/explore.py choosing what to do, and the learned abstraction
+(devlearn/model) learning from the stream, `chunk` timesteps at a time; after every
+learning pass the rules' CPTs and the RL problems are brought up to date.
+
+At evaluation each world's goal (e.g. "bx' < 0") becomes the qualitative event on its
+variable (bx' -> (-inf, 0)) and goes to the same machinery, greedily and without learning:
+the most reliable rule whose consequent is that event, into Good(CPT(r)), then E1.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import torch
+
+from devlearn.control.explore import Controller, ExploreSettings, Knowledge
+from devlearn.control.rl_problem import SarsaSettings
+from devlearn.learner import Learner, LearnerContext, TrainingSession, TrainingSetup
+from devlearn.model.abstraction import Abstraction, AbstractionConfig, default_ranges
+from devlearn.world import perception
+from devlearn.world.world import ArmBlockWorld, WorldConfig
+
+_MOTORS = perception.indices(perception.MOTORS)
+
+
+def _settings(cls, values: dict | None, section: str):
+    try:
+        return cls(**(values or {}))
+    except TypeError as error:
+        raise ValueError(f"agent.{section}: {error}") from None
+
+
+class AutonomousLearner(Learner):
+    name = "autonomous"
+
+    def __init__(self, context: LearnerContext, abstraction: dict | None = None, rl: dict | None = None,
+                 explore: dict | None = None):
+        super().__init__(context)
+        config = _settings(AbstractionConfig, {**(abstraction or {}),
+                                               "variable_ranges": default_ranges(context.geometry)}, "abstraction")
+        self.abstraction = Abstraction(config)
+        geometry = context.geometry
+        self.knowledge = Knowledge(self.abstraction, list(_MOTORS), (geometry.motor_low, geometry.motor_high),
+                                   _settings(SarsaSettings, rl, "rl"), _settings(ExploreSettings, explore, "explore"))
+        self.generator = torch.Generator().manual_seed(context.seed + 7)
+        self.controllers: list[Controller] = []
+
+    # ------------------------------------------------------------------ acting on a goal
+    def goal_event(self, goal: int) -> tuple[int, int, int]:
+        """The evaluator's goal as a qualitative event: (variable, sign) -> the codes of that sign."""
+        name, sign = self.context.goals[goal].target
+        variable = perception.index(name)
+        return (variable, *self.abstraction.spaces.codes_with_sign(variable, sign))
+
+    def reset(self, worlds: torch.Tensor) -> None:
+        while len(self.controllers) < len(worlds):
+            self.controllers.append(Controller(self.knowledge, self.generator))
+        del self.controllers[len(worlds):]
+        for w in worlds.nonzero().reshape(-1).tolist():
+            self.controllers[w].idle()
+
+    def act(self, variables: torch.Tensor, goals: torch.Tensor, explore: bool = False) -> torch.Tensor:
+        if len(self.controllers) != len(variables):
+            self.reset(torch.ones(len(variables), dtype=torch.bool))
+        codes = self.abstraction.spaces.code(variables)
+        events = {g: self.goal_event(g) for g in goals.unique().tolist()}
+        return torch.stack([controller.act(codes[w], variables[w], events[int(goals[w])], explore)
+                            for w, controller in enumerate(self.controllers)])
+
+    # ------------------------------------------------------------------ knowledge
+    def statistics(self) -> dict[str, Any]:
+        model = self.abstraction
+        return {"rules": len(model.rules), "landmarks": int(model.spaces.counts.sum()),
+                "events": model.table.index.n_events, "rl_problems": len(self.knowledge.problems),
+                "rl_problems_generated": self.knowledge.problems.generated,
+                **{f"landmarks/{name}": int(model.spaces.counts[i]) for i, name in enumerate(model.names)}}
+
+    def state_dict(self) -> dict[str, Any]:
+        return {"abstraction": self.abstraction.state_dict(), "problems": self.knowledge.problems.state_dict(),
+                "generator": self.generator.get_state()}
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        self.abstraction.load_state_dict(state["abstraction"])
+        self.knowledge.problems.load_state_dict(state["problems"])
+        self.generator.set_state(state["generator"])
+        self.knowledge.refresh()
+
+    def training_session(self, setup: TrainingSetup) -> TrainingSession:
+        return AutonomousTraining(self, setup)
+
+
+class AutonomousTraining(TrainingSession):
+    """Undirected experience in one world; the abstraction learns a chunk at a time."""
+
+    def __init__(self, learner: AutonomousLearner, setup: TrainingSetup):
+        self.learner = learner
+        world_config = WorldConfig(**{**setup.world_config.__dict__, "block_resets": True})  # paper 5
+        self.world = ArmBlockWorld(1, world_config, seed=setup.seed)
+        self.generator = torch.Generator().manual_seed(setup.seed + 11)
+        self.controller = Controller(learner.knowledge, self.generator)
+        self.chunk = learner.abstraction.config.chunk
+        self.rows = torch.zeros(self.chunk, perception.N_VARIABLES, dtype=torch.float64)
+        self.filled = 0
+        self.needs_reset = True
+        self.block_resets = 0
+
+    def advance(self, steps: int) -> dict[str, Any]:
+        model, knowledge = self.learner.abstraction, self.learner.knowledge
+        if self.needs_reset:
+            self.world.reset()
+            self.needs_reset = False
+        variables = self.world.variables[0]
+        for _ in range(steps):
+            command = self.controller.act(model.spaces.code(variables), variables, None, explore=True)
+            row = self.rows[self.filled]
+            row.copy_(variables)
+            row[_MOTORS] = command  # the command issued now; its effect shows next step
+            self.filled += 1
+            variables = self.world.step(command[None])[0]
+            self.block_resets += int(self.world.resets[0])
+            if self.filled == self.chunk:
+                model.observe(self.rows)
+                self.filled = 0
+                knowledge.refresh()
+        return {"activations": self.controller.activations, "babbles": self.controller.babbles,
+                "block_resets": self.block_resets, **self.learner.statistics()}
+
+    def end_episodes(self) -> None:
+        """At a checkpoint: hand the stream so far to the model and start the world afresh, so
+        a run resumed from this checkpoint goes on exactly as an uninterrupted one."""
+        if self.filled:
+            self.learner.abstraction.observe(self.rows[: self.filled])
+            self.filled = 0
+        self.learner.abstraction.restart_stream()
+        self.learner.knowledge.refresh()
+        self.needs_reset = True  # at the next advance: the generators' state is saved before it
+        self.controller.idle()
+
+    def state_dict(self) -> dict:
+        return {"world_generator": self.world.generator.get_state(), "generator": self.generator.get_state(),
+                "activations": self.controller.activations, "babbles": self.controller.babbles,
+                "block_resets": self.block_resets}
+
+    def load_state_dict(self, state: dict) -> None:
+        self.world.generator.set_state(state["world_generator"])
+        self.generator.set_state(state["generator"])
+        self.controller.activations, self.controller.babbles = state["activations"], state["babbles"]
+        self.block_resets = state["block_resets"]
+        self.needs_reset = True
+        self.controller.idle()
+
+    def close(self) -> None:
+        self.world.close()

@@ -1,0 +1,69 @@
+"""Backchaining (paper section 2; Mugan & Kuipers 2007a): bring about one event.
+
+A motor event is set directly: the motor takes a random real value inside the event's
+qualitative value (the landmark itself for a landmark value). Any other event E is brought
+about through a rule <C : E1 => E> whose consequent lies inside E: the rule most likely to
+succeed in the current state (highest P_r) whose antecedent can itself be brought about,
+recursively, down to a motor, at most `depth` rules deep. The answer is the motor command
+to hold; the caller holds it until E happens or its time limit passes.
+"""
+
+from __future__ import annotations
+
+import torch
+
+from devlearn.model.rules import ContextTables, RuleSet
+from devlearn.qualitative.quantity_space import QuantitySpaces
+
+
+def sample_motor(spaces: QuantitySpaces, motor: int, low_code: int, high_code: int, bounds: tuple[float, float],
+                 generator: torch.Generator) -> float:
+    """A random real value of `motor` inside the qualitative values low_code..high_code,
+    within the motor's physical range (an open end of the quantity space stops there)."""
+    code = int(torch.randint(low_code, high_code + 1, (), generator=generator))
+    low, high = spaces.value_range(motor, code)
+    low, high = max(low, bounds[0]), min(high, bounds[1])
+    if low >= high:
+        return float(min(max(low, bounds[0]), bounds[1]))
+    return low + (high - low) * float(torch.rand((), generator=generator, dtype=torch.float64))
+
+
+class Backchainer:
+    def __init__(self, motors: list[int], bounds: tuple[float, float], rest: float = 0.0, depth: int = 3):
+        self.motors = motors
+        self.bounds = bounds
+        self.rest = rest  # the command of a motor the chain does not set (inside the dead zone)
+        self.depth = depth
+
+    def predictors(self, rules: RuleSet, event: tuple[int, int, int]) -> torch.Tensor:
+        """Rules whose consequent lies inside the event's code range."""
+        variable, low, high = event
+        e2 = rules.e2
+        return ((e2[:, 0] == variable) & (e2[:, 1] >= low) & (e2[:, 2] <= high)).nonzero().reshape(-1)
+
+    def command(self, event: tuple[int, int, int], rules: RuleSet, tables: ContextTables, spaces: QuantitySpaces,
+                codes: torch.Tensor, generator: torch.Generator) -> torch.Tensor | None:
+        """[len(motors)] motor command that brings about `event`, or None if no chain reaches
+        a motor. codes: [V] the current qualitative state (for P_r)."""
+        predicted = tables.predicted(codes) if len(rules) else None
+        return self._command(tuple(int(x) for x in event), rules, predicted, spaces, generator, self.depth, set())
+
+    def _command(self, event, rules, predicted, spaces, generator, depth, visited):
+        variable, low, high = event
+        if variable in self.motors:
+            command = torch.full((len(self.motors),), self.rest, dtype=torch.float64)
+            command[self.motors.index(variable)] = sample_motor(spaces, variable, low, high, self.bounds, generator)
+            return command
+        if depth == 0 or predicted is None or event in visited:
+            return None
+        visited = visited | {event}
+        candidates = self.predictors(rules, event)
+        if len(candidates) == 0:
+            return None
+        order = candidates[predicted[candidates].argsort(descending=True, stable=True)]
+        for rule in order.tolist():
+            command = self._command(tuple(rules.e1[rule].tolist()), rules, predicted, spaces, generator,
+                                    depth - 1, visited)
+            if command is not None:
+                return command
+        return None

@@ -1,0 +1,234 @@
+"""Exploration: the activation loop of paper section 4, and the same loop aimed at a goal.
+
+The agent keeps activating rules. To activate r = <C : E1 => E2>:
+
+  1. pick r with probability p_r = w_r / sum_i w_i, w_r = max(0.001, I_r P_r) (eq. 2-4):
+     I_r the gain in best reliability over the last tau activations, P_r the predicted
+     reliability of r in the current state; or, with probability 0.2, babble instead
+     (a random motor command, held);
+  2. get into Good(CPT(r)): nothing to do if already there or the context is empty;
+     backchaining to a Good value if |C| = 1; the policy of r's RL problem if |C| > 1
+     (learning it with Sarsa(lambda) as it goes);
+  3. bring about E1 by backchaining, and hold the command a few steps so E2 can follow.
+
+The abstraction sees the resulting stream and records the activation, so nothing here
+counts successes. Aimed at a goal (evaluation), step 1 instead picks the most reliable rule
+whose consequent is the goal's event, there is no babbling and no learning, and the loop
+repeats until the evaluator's clock runs out. No task-specific code: the goal arrives as
+an event over one variable.
+
+One `Controller` drives one world; all controllers share one `Knowledge`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+
+from devlearn.control.backchain import Backchainer, sample_motor
+from devlearn.control.rl_problem import RLProblems, SarsaSettings
+from devlearn.model.abstraction import Abstraction
+
+
+@dataclass
+class ExploreSettings:
+    """conf/agent/autonomous.yaml: explore (each knob's source is there)."""
+
+    babble_probability: float = 0.2
+    min_weight: float = 0.001
+    babble_hold_min: int = 6
+    babble_hold_max: int = 12
+    backchain_depth: int = 3
+    backchain_limit: int = 40
+    follow_through: int = 5
+    reach_limit: int = 40
+    still_steps: int = 2
+    max_action_steps: int = 50
+
+
+def exploration_weights(improvement: torch.Tensor, predicted: torch.Tensor, min_weight: float) -> torch.Tensor:
+    """w_r = max(epsilon, I_r P_r) (paper section 4, epsilon = 0.001)."""
+    return torch.clamp(improvement * predicted, min=min_weight)
+
+
+class Knowledge:
+    """What every controller reads: the abstraction, its rules' CPTs, the RL problems.
+    `refresh` after each learning pass; a landmark remaps the RL problems at once."""
+
+    def __init__(self, abstraction: Abstraction, motors: list[int], bounds: tuple[float, float],
+                 rl: SarsaSettings, explore: ExploreSettings):
+        self.abstraction = abstraction
+        self.motors = motors
+        self.bounds = bounds
+        self.explore = explore
+        self.problems = RLProblems(motors, rl)
+        self.backchainer = Backchainer(motors, bounds, depth=explore.backchain_depth)
+        self.landmarks_seen = 0  # bumped on every new landmark: in-flight RL steps are void
+        abstraction.on_landmark.append(self._on_landmark)
+        self.refresh()
+
+    def _on_landmark(self, insertion) -> None:
+        self.problems.remap(insertion)
+        self.landmarks_seen += 1
+
+    def refresh(self) -> None:
+        model = self.abstraction
+        self.tables = model.rules.tables(model.spaces, model.config.context_min_count)
+        self.problems.sync(model.rules, self.tables, model.spaces, model.config.theta_sr)
+        self.index_of = {uid: i for i, uid in enumerate(model.rules.uid.tolist())}
+        self.improvement = model.rules.improvement()
+
+    @property
+    def theta(self) -> float:
+        return self.abstraction.config.theta_sr
+
+
+class Controller:
+    """One world's activation in progress: idle | babble | reach | rl | fire."""
+
+    def __init__(self, knowledge: Knowledge, generator: torch.Generator):
+        self.knowledge = knowledge
+        self.generator = generator
+        self.command = torch.zeros(len(knowledge.motors), dtype=torch.float64)
+        self.idle()
+        self.activations = 0  # rules this controller set out to activate
+        self.babbles = 0
+
+    def idle(self) -> None:
+        self.mode, self.rule_uid, self.age, self.limit = "idle", None, 0, 0
+        self.fired_at = None
+        self.rl = None  # (problem, state, action, actions taken, still steps, context values, landmarks seen)
+
+    # ------------------------------------------------------------------ one timestep
+    def act(self, codes: torch.Tensor, values: torch.Tensor, goal: tuple[int, int, int] | None = None,
+            explore: bool = True) -> torch.Tensor:
+        """[V] codes and real values of this world now -> [motors] command to apply."""
+        knowledge = self.knowledge
+        rule = None if self.rule_uid is None else knowledge.index_of.get(self.rule_uid)
+        if self.mode in ("reach", "rl", "fire") and rule is None:
+            self.idle()  # the rule was dropped under us
+        elif self.mode == "babble" and self.age >= self.limit:
+            self.idle()
+        elif self.mode == "reach":
+            if bool(knowledge.tables.in_good(codes, knowledge.theta)[rule]):
+                self._fire(rule, codes)
+            elif self.age >= self.limit:
+                self.idle()
+        elif self.mode == "rl":
+            self._rl_step(rule, codes, values, explore)
+        elif self.mode == "fire":
+            self._fire_step(rule, codes)
+        if self.mode == "idle":
+            self._choose(codes, goal, explore)
+        self.age += 1
+        return self.command
+
+    # ------------------------------------------------------------------ choosing what to do
+    def _choose(self, codes: torch.Tensor, goal, explore: bool) -> None:
+        knowledge, settings = self.knowledge, self.knowledge.explore
+        rules = knowledge.abstraction.rules
+        if goal is not None:
+            candidates = knowledge.backchainer.predictors(rules, goal)
+            if len(candidates) == 0:
+                return self._babble()
+            predicted = knowledge.tables.predicted(codes)[candidates]
+            score = rules.best_reliability[candidates] + 1e-3 * predicted  # most reliable; P_r breaks ties
+            return self._begin(int(candidates[score.argmax()]), codes, explore)
+        if len(rules) == 0 or float(torch.rand((), generator=self.generator)) < settings.babble_probability:
+            return self._babble()
+        weights = exploration_weights(knowledge.improvement, knowledge.tables.predicted(codes), settings.min_weight)
+        self._begin(int(torch.multinomial(weights, 1, generator=self.generator)), codes, explore)
+
+    def _babble(self) -> None:
+        settings, low, high = self.knowledge.explore, *self.knowledge.bounds
+        self.mode, self.age = "babble", 0
+        self.limit = int(torch.randint(settings.babble_hold_min, settings.babble_hold_max + 1, (),
+                                       generator=self.generator))
+        self.command = low + (high - low) * torch.rand(len(self.command), generator=self.generator, dtype=torch.float64)
+        self.babbles += 1
+
+    def _begin(self, rule: int, codes: torch.Tensor, explore: bool) -> None:
+        knowledge = self.knowledge
+        rules = knowledge.abstraction.rules
+        self.activations += 1
+        self.rule_uid = int(rules.uid[rule])
+        context = rules.context_of(rule)
+        if not context or bool(knowledge.tables.in_good(codes, knowledge.theta)[rule]):
+            return self._fire(rule, codes)
+        if len(context) == 1:
+            good = knowledge.tables.good(rule, knowledge.theta)
+            if not good:
+                return self._fire(rule, codes)  # nowhere better known: activate here
+            target = good[int(torch.randint(len(good), (), generator=self.generator))][0]
+            command = knowledge.backchainer.command((context[0], target, target), rules, knowledge.tables,
+                                                    knowledge.abstraction.spaces, codes, self.generator)
+            if command is None:
+                return self._fire(rule, codes)
+            self.mode, self.age, self.limit, self.command = "reach", 0, knowledge.explore.reach_limit, command
+            return
+        problem = knowledge.problems.get(self.rule_uid)
+        if problem is None:  # Good(CPT(r)) empty: no RL problem posed
+            return self._fire(rule, codes)
+        if explore:
+            problem.start_episode()
+        state = problem.state(codes)
+        action = problem.choose(state, explore, self.generator)
+        self.mode = "rl"
+        self._take(problem, state, action, 0, codes)
+
+    # ------------------------------------------------------------------ getting into Good with RL
+    def _take(self, problem, state: int, action: int, taken: int, values_or_codes) -> None:
+        knowledge = self.knowledge
+        spaces = knowledge.abstraction.spaces
+        self.command = torch.tensor([sample_motor(spaces, m, c, c, knowledge.bounds, self.generator)
+                                     for m, c in zip(problem.motors, problem.action_codes(action))], dtype=torch.float64)
+        self.age = 0
+        self.rl = [problem, state, action, taken, 0, None, knowledge.landmarks_seen]
+
+    def _rl_step(self, rule: int, codes: torch.Tensor, values: torch.Tensor, explore: bool) -> None:
+        knowledge = self.knowledge
+        problem, state, action, taken, still, previous, seen = self.rl
+        if seen != knowledge.landmarks_seen:  # a landmark re-indexed the tables under this step
+            return self.idle()
+        context_values = values[problem.context]
+        if previous is not None:
+            tolerance = knowledge.abstraction.spaces.tolerances[problem.context]
+            still = still + 1 if bool(((context_values - previous).abs() <= tolerance).all()) else 0
+        self.rl[4], self.rl[5] = still, context_values
+        new_state = problem.state(codes)
+        settings = knowledge.explore
+        if new_state == state and still < settings.still_steps and self.age < settings.max_action_steps:
+            return  # the action continues
+        taken += 1
+        if bool(knowledge.tables.in_good(codes, knowledge.theta)[rule]):
+            if explore:
+                problem.update(state, action, 1.0, None, None)
+            return self._fire(rule, codes)
+        next_action = problem.choose(new_state, explore, self.generator)
+        if explore:
+            problem.update(state, action, 0.0, new_state, next_action)
+        if taken >= problem.settings.max_actions:
+            return self.idle()  # the episode ends without reaching Good
+        self._take(problem, new_state, next_action, taken, codes)
+
+    # ------------------------------------------------------------------ bringing about E1
+    def _fire(self, rule: int, codes: torch.Tensor) -> None:
+        knowledge = self.knowledge
+        model = knowledge.abstraction
+        event = tuple(int(x) for x in model.rules.e1[rule])
+        command = knowledge.backchainer.command(event, model.rules, knowledge.tables, model.spaces, codes, self.generator)
+        if command is None:
+            return self.idle()
+        self.mode, self.age, self.command, self.fired_at = "fire", 0, command, None
+        self.limit = knowledge.explore.backchain_limit
+
+    def _fire_step(self, rule: int, codes: torch.Tensor) -> None:
+        variable, low, high = (int(x) for x in self.knowledge.abstraction.rules.e1[rule])
+        if self.fired_at is None and low <= int(codes[variable]) <= high:
+            self.fired_at = self.age  # E1 happened: hold on so E2 can follow
+        if self.fired_at is not None:
+            if self.age - self.fired_at >= self.knowledge.explore.follow_through:
+                self.idle()
+        elif self.age >= self.limit:
+            self.idle()

@@ -1,0 +1,203 @@
+"""The agent's own reinforcement learning problems (paper section 3), one per rule.
+
+For a rule r = <C : E1 => E2> with |C| > 1 and Good(CPT(r)) non-empty the agent poses:
+
+  states   S = Q(v1) x ... x Q(vn)      the qualitative values of the context variables
+                                        (the same mixed-radix cells as CPT(r))
+  actions  A = Q(ux) x Q(uy)            a qualitative value per motor; the motor takes a
+                                        random real value inside it, held until the state
+                                        changes or the context's real values stop changing
+  reward   1 on reaching Good(CPT(r)) (goal-reward representation), which ends the episode
+  learner  tabular Sarsa(lambda), lambda = 0.9, gamma = 0.9, alpha = 1 / n(s, a),
+           epsilon-greedy with epsilon = 0.25, episodes of at most 20 actions
+
+Q-values, visit counts n(s, a) and eligibility traces are [S, A] tensors. A new landmark
+on a context or motor variable splits one axis: the split cell's values and counts are
+copied into the three cells that replace it, every other cell keeps its values exactly.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+
+from devlearn.qualitative.quantity_space import Insertion
+
+
+@dataclass
+class SarsaSettings:
+    """Paper section 3 (conf/agent/autonomous.yaml: rl)."""
+
+    lam: float = 0.9
+    gamma: float = 0.9
+    epsilon: float = 0.25
+    max_actions: int = 20
+
+
+def split_index(size: int, insertion: Insertion) -> torch.Tensor:
+    """[size + 2] old code of each new code after `insertion` (the split cell three times)."""
+    new = torch.arange(size + 2)
+    split = insertion.split_code
+    return torch.where(new < split, new, torch.where(new <= split + 2, torch.full_like(new, split), new - 2))
+
+
+class RLProblem:
+    def __init__(self, rule_uid: int, context: list[int], state_sizes: list[int], motors: list[int],
+                 action_sizes: list[int], settings: SarsaSettings):
+        self.rule_uid = rule_uid
+        self.context = list(context)  # variable ids, most significant first (as CPT(r))
+        self.state_sizes = list(state_sizes)
+        self.motors = list(motors)
+        self.action_sizes = list(action_sizes)
+        self.settings = settings
+        shape = (self.n_states, self.n_actions)
+        self.q = torch.zeros(shape, dtype=torch.float64)
+        self.visits = torch.zeros(shape, dtype=torch.long)
+        self.trace = torch.zeros(shape, dtype=torch.float64)
+        self.episodes = 0
+        self.reached = 0  # episodes that reached Good
+
+    @property
+    def n_states(self) -> int:
+        return int(torch.tensor(self.state_sizes).prod())
+
+    @property
+    def n_actions(self) -> int:
+        return int(torch.tensor(self.action_sizes).prod())
+
+    # ------------------------------------------------------------------ indices
+    @staticmethod
+    def _flat(codes: list[int], sizes: list[int]) -> int:
+        index = 0
+        for code, size in zip(codes, sizes):
+            index = index * size + int(code)
+        return index
+
+    @staticmethod
+    def _unflat(index: int, sizes: list[int]) -> list[int]:
+        codes = []
+        for size in reversed(sizes):
+            codes.append(index % size)
+            index //= size
+        return list(reversed(codes))
+
+    def state(self, codes: torch.Tensor) -> int:
+        """[V] codes of the current qualitative state -> state index."""
+        return self._flat(codes[self.context].tolist(), self.state_sizes)
+
+    def action_codes(self, action: int) -> list[int]:
+        """Action index -> one qualitative value per motor."""
+        return self._unflat(action, self.action_sizes)
+
+    # ------------------------------------------------------------------ Sarsa(lambda)
+    def choose(self, state: int, explore: bool, generator: torch.Generator) -> int:
+        """epsilon-greedy (greedy when not exploring); ties broken at random."""
+        if explore and float(torch.rand((), generator=generator)) < self.settings.epsilon:
+            return int(torch.randint(self.n_actions, (), generator=generator))
+        values = self.q[state]
+        best = (values == values.max()).nonzero().reshape(-1)
+        return int(best[torch.randint(len(best), (), generator=generator)])
+
+    def start_episode(self) -> None:
+        self.trace.zero_()
+        self.episodes += 1
+
+    def update(self, state: int, action: int, reward: float, next_state: int | None, next_action: int | None) -> None:
+        """One Sarsa(lambda) step after (s, a) -> r, s' (then a'); next_state None = terminal.
+
+        delta = r + gamma Q(s', a') - Q(s, a); e(s, a) = 1 (replacing traces); every traced
+        cell moves by alpha(s, a) delta e(s, a) with alpha = 1 / n(s, a); traces decay by
+        gamma lambda."""
+        settings = self.settings
+        self.visits[state, action] += 1
+        future = 0.0 if next_state is None else settings.gamma * float(self.q[next_state, next_action])
+        delta = reward + future - float(self.q[state, action])
+        self.trace[state, action] = 1.0
+        alpha = 1.0 / self.visits.clamp(min=1).to(torch.float64)
+        self.q += alpha * delta * self.trace
+        self.trace *= settings.gamma * settings.lam
+        if next_state is None:
+            self.reached += 1
+
+    def greedy_policy(self) -> torch.Tensor:
+        """[S] best action per state (-1 where no action has been tried)."""
+        best = self.q.argmax(dim=1)
+        return torch.where(self.visits.sum(dim=1) > 0, best, torch.full_like(best, -1))
+
+    # ------------------------------------------------------------------ new landmarks
+    def remap(self, insertion: Insertion) -> None:
+        """Split the axis of the variable that got a landmark (context or motor)."""
+        axes = self.context + self.motors
+        if insertion.variable not in axes:
+            return
+        axis = axes.index(insertion.variable)
+        sizes = self.state_sizes + self.action_sizes
+        index = split_index(sizes[axis], insertion)
+        for name in ("q", "visits", "trace"):
+            table = getattr(self, name).reshape(sizes)
+            setattr(self, name, table.index_select(axis, index))
+        sizes[axis] += 2
+        self.state_sizes, self.action_sizes = sizes[: len(self.context)], sizes[len(self.context):]
+        for name in ("q", "visits", "trace"):
+            setattr(self, name, getattr(self, name).reshape(self.n_states, self.n_actions))
+
+    def state_dict(self) -> dict:
+        return {"rule_uid": self.rule_uid, "context": self.context, "state_sizes": self.state_sizes,
+                "motors": self.motors, "action_sizes": self.action_sizes, "q": self.q.clone(),
+                "visits": self.visits.clone(), "trace": self.trace.clone(), "episodes": self.episodes,
+                "reached": self.reached}
+
+    @classmethod
+    def from_state(cls, state: dict, settings: SarsaSettings) -> "RLProblem":
+        problem = cls(state["rule_uid"], state["context"], state["state_sizes"], state["motors"],
+                      state["action_sizes"], settings)
+        problem.q, problem.visits, problem.trace = state["q"].clone(), state["visits"].clone(), state["trace"].clone()
+        problem.episodes, problem.reached = state["episodes"], state["reached"]
+        return problem
+
+
+class RLProblems:
+    """The agent's RL problems, kept in step with its rules.
+
+    After each learning pass `sync` poses a problem for every rule with |C| > 1 and a
+    non-empty Good set; a problem stays while its rule lives with the same context (a rule
+    whose context changes poses a new problem over the new state space: our choice, the
+    paper is silent)."""
+
+    def __init__(self, motors: list[int], settings: SarsaSettings):
+        self.motors = motors
+        self.settings = settings
+        self.problems: dict[int, RLProblem] = {}
+        self.generated = 0
+
+    def __len__(self) -> int:
+        return len(self.problems)
+
+    def get(self, rule_uid: int) -> RLProblem | None:
+        return self.problems.get(rule_uid)
+
+    def sync(self, rules, tables, spaces, theta: float) -> None:
+        alive = {}
+        sizes = spaces.n_values()
+        for r, uid in enumerate(rules.uid.tolist()):
+            context = rules.context_of(r)
+            existing = self.problems.get(uid)
+            if existing is not None and existing.context == context:
+                alive[uid] = existing
+            elif len(context) > 1 and bool(tables.good_mask(r, theta).any()):
+                alive[uid] = RLProblem(uid, context, [int(sizes[v]) for v in context], self.motors,
+                                       [int(sizes[m]) for m in self.motors], self.settings)
+                self.generated += 1
+        self.problems = alive
+
+    def remap(self, insertion: Insertion) -> None:
+        for problem in self.problems.values():
+            problem.remap(insertion)
+
+    def state_dict(self) -> dict:
+        return {"generated": self.generated, "problems": [p.state_dict() for p in self.problems.values()]}
+
+    def load_state_dict(self, state: dict) -> None:
+        self.generated = state["generated"]
+        self.problems = {s["rule_uid"]: RLProblem.from_state(s, self.settings) for s in state["problems"]}

@@ -1,0 +1,190 @@
+"""The autonomous agent's acting half: backchaining, its RL problems, exploration, training."""
+
+import torch
+from hydra import compose, initialize_config_dir
+
+from devlearn.checkpoints import read_checkpoint
+from devlearn.config import CONF_DIR
+from devlearn.control.backchain import Backchainer
+from devlearn.control.explore import exploration_weights
+from devlearn.control.rl_problem import RLProblem, SarsaSettings
+from devlearn.model.abstraction import Abstraction, AbstractionConfig, default_ranges
+from devlearn.model.rules import RuleSet, reliability_estimate
+from devlearn.qualitative.quantity_space import QuantitySpaces
+from devlearn.results import read_curve
+from devlearn.train import run
+from devlearn.world import perception
+from devlearn.world.world import ArmBlockWorld
+
+UX, UY, HX_DOT, CX_DOT = perception.indices(["ux", "uy", "hx_dot", "cx_dot"])
+
+
+def _model_with_dead_zone(world):
+    model = Abstraction(AbstractionConfig(variable_ranges=default_ranges(world.geometry)))
+    for motor in (UX, UY):
+        for value in (-300.0, 300.0):
+            model.insert_landmark(motor, value)
+    return model
+
+
+def test_backchaining_brings_about_hand_motion_from_a_standing_start():
+    """Two rules chained: ux -> (300, inf) => hx' -> (0, inf) => cx' -> (0, inf). Asked for
+    cx' > 0 with the hand at rest, the backchainer reaches the motor through both rules and
+    its command makes the event happen in the real world."""
+    world = ArmBlockWorld(1, seed=3)
+    variables = world.reset(hand_xy=torch.tensor([[-5.0, 0.0]]), block_xy=torch.tensor([[5.0, 5.0]]))
+    model = _model_with_dead_zone(world)
+    spaces = model.spaces
+    positive_ux = 2 * spaces.values(UX).index(300.0) + 2
+    positive = {v: spaces.codes_with_sign(v, +1) for v in (HX_DOT, CX_DOT)}
+    model.rules.add(torch.tensor([[UX, positive_ux, positive_ux], [HX_DOT, *positive[HX_DOT]]]),
+                    torch.tensor([[HX_DOT, *positive[HX_DOT]], [CX_DOT, *positive[CX_DOT]]]), 0)
+    tables = model.rules.tables(spaces, 5)
+    chain = Backchainer([UX, UY], (world.geometry.motor_low, world.geometry.motor_high))
+    codes = spaces.code(variables[0])
+    assert codes[CX_DOT] == spaces.values(CX_DOT).index(0.0) * 2 + 1  # at rest: cx' = 0
+    command = chain.command((CX_DOT, *positive[CX_DOT]), model.rules, tables, spaces, codes, torch.Generator().manual_seed(0))
+    assert command is not None and 300 < command[0] <= 1000 and command[1] == 0.0
+    happened = False
+    for _ in range(10):
+        variables = world.step(command[None])
+        code = int(spaces.code(variables[0])[CX_DOT])
+        happened |= positive[CX_DOT][0] <= code <= positive[CX_DOT][1]
+    assert happened
+    # nothing predicts the block's motion: no chain, no command
+    bx_dot = perception.index("bx_dot")
+    assert chain.command((bx_dot, *spaces.codes_with_sign(bx_dot, -1)), model.rules, tables, spaces, codes,
+                         torch.Generator()) is None
+
+
+def _grid_problem(sizes=(5, 5)):
+    """A planted world: state = two qualitative values, actions = (-, 0, +) per motor."""
+    return RLProblem(0, [0, 1], list(sizes), [2, 3], [3, 3], SarsaSettings())
+
+
+def _run_episode(problem, generator, start, goal, explore, learn=True):
+    state = list(start)
+    index = problem._flat(state, problem.state_sizes)
+    action = problem.choose(index, explore, generator)
+    if learn:
+        problem.start_episode()
+    for _ in range(problem.settings.max_actions):
+        moves = problem.action_codes(action)
+        state = [min(max(s + m - 1, 0), size - 1) for s, m, size in zip(state, moves, problem.state_sizes)]
+        new = problem._flat(state, problem.state_sizes)
+        if tuple(state) == goal:
+            if learn:
+                problem.update(index, action, 1.0, None, None)
+            return True
+        next_action = problem.choose(new, explore, generator)
+        if learn:
+            problem.update(index, action, 0.0, new, next_action)
+        index, action = new, next_action
+    return False
+
+
+def test_rl_problem_over_two_context_variables_learns_to_reach_good():
+    problem, generator = _grid_problem(), torch.Generator().manual_seed(0)
+    goal = (4, 1)
+
+    def starts(n):
+        cells = torch.randint(5, (n, 2), generator=generator).tolist()
+        return [tuple(c) for c in cells if tuple(c) != goal]
+
+    for start in starts(400):
+        _run_episode(problem, generator, start, goal, explore=True)
+    trials = starts(200)
+    reached = sum(_run_episode(problem, generator, s, goal, explore=False, learn=False) for s in trials)
+    assert reached / len(trials) >= 0.9
+    untrained = _grid_problem()
+    reached_untrained = sum(_run_episode(untrained, generator, s, goal, explore=False, learn=False) for s in trials)
+    assert reached_untrained / len(trials) < 0.6  # the task is not trivial for a policy that knows nothing
+
+
+def test_a_landmark_mid_learning_keeps_the_unaffected_cells_exactly():
+    problem, generator = _grid_problem(), torch.Generator().manual_seed(1)
+    for _ in range(50):
+        _run_episode(problem, generator, (0, 0), (4, 4), explore=True)
+    q, visits = problem.q.clone().reshape(5, 5, 3, 3), problem.visits.clone().reshape(5, 5, 3, 3)
+    spaces = QuantitySpaces(4, torch.full((4,), 1e-6))
+    for value in (1.0, 2.0):
+        spaces.insert(0, value)  # variable 0 has codes 0..4
+    insertion = spaces.insert(0, 1.5)  # splits the interval (1, 2), code 2
+    assert insertion.split_code == 2
+    problem.remap(insertion)
+    new_q, new_visits = problem.q.reshape(7, 5, 3, 3), problem.visits.reshape(7, 5, 3, 3)
+    assert problem.state_sizes == [7, 5] and problem.n_states == 35
+    for old, new in ((0, 0), (1, 1), (3, 5), (4, 6)):
+        assert torch.equal(new_q[new], q[old]) and torch.equal(new_visits[new], visits[old])
+    for new in (2, 3, 4):  # the three cells replacing the split one inherit its values and counts
+        assert torch.equal(new_q[new], q[2]) and torch.equal(new_visits[new], visits[2])
+    motor_insertion = QuantitySpaces(4, torch.full((4,), 1e-6))
+    motor_insertion.insert(2, 0.0)
+    problem.remap(motor_insertion.insert(2, 5.0))  # motor 2: 3 values -> 5, action axis split
+    assert problem.action_sizes == [5, 3]
+    assert torch.equal(problem.q.reshape(7, 5, 5, 3)[:, :, :2], new_q[:, :, :2])
+
+
+def test_exploration_weights_follow_the_formula_on_hand_built_rules():
+    rules = RuleSet(n_variables=3, memory=200, max_context=3, tau=4)
+    event = torch.tensor([[0, 2, 2]] * 3)
+    rules.add(event, torch.tensor([[1, 0, 0]] * 3), 0)
+    spaces = QuantitySpaces(3, torch.full((3,), 1e-6))
+    spaces.insert(2, 0.0)  # context variable 2: codes 0 (< 0), 1 (= 0), 2 (> 0)
+    rules.context[:, 0] = torch.tensor([2, 2, -1])
+    # rule 0 succeeds when v2 > 0 (40 of 40) and fails when v2 < 0; rule 1 succeeds 50/50 everywhere;
+    # rule 2 (no context) 30 of 40
+    values = torch.zeros(80, 3)
+    values[:40, 2], values[40:, 2] = 1.0, -1.0
+    success = torch.zeros(80, 3, dtype=torch.bool)
+    success[:40, 0] = True
+    success[::2, 1] = True
+    success[:60, 2] = True
+    for t in range(80):
+        rules.best_reliability = torch.tensor([0.1 + 0.01 * t, 0.5, 0.3], dtype=torch.float64)
+        rules.record(torch.ones(1, 3, dtype=torch.bool), success[t:t + 1], values[t:t + 1])
+    tables = rules.tables(spaces, 5)
+    state = spaces.code(torch.tensor([0.0, 0.0, 2.0]))  # v2 > 0
+    improvement = rules.improvement()
+    # I_r = brel now - brel tau = 4 activations ago (logged at activation 76)
+    expected_i = torch.tensor([0.1 + 0.79 - (0.1 + 0.76), 0.0, 0.0], dtype=torch.float64)
+    rules.best_reliability = torch.tensor([0.1 + 0.79, 0.5, 0.3], dtype=torch.float64)
+    assert torch.allclose(rules.improvement(), expected_i)
+    assert torch.allclose(improvement[1:], torch.zeros(2, dtype=torch.float64))
+    predicted = tables.predicted(state)
+    wilson = reliability_estimate(torch.tensor([40.0, 20.0, 60.0], dtype=torch.float64),
+                                  torch.tensor([40.0, 40.0, 80.0], dtype=torch.float64))
+    assert torch.allclose(predicted, wilson)
+    weights = exploration_weights(rules.improvement(), predicted, 0.001)
+    assert torch.allclose(weights, torch.tensor([0.03 * float(wilson[0]), 0.001, 0.001], dtype=torch.float64))
+    assert tables.in_good(state, 0.6).tolist() == [True, False, True]
+    assert tables.in_good(spaces.code(torch.tensor([0.0, 0.0, -2.0])), 0.6).tolist() == [False, False, True]
+
+
+TINY = ["agent=autonomous", "eval.trials=10", "train.checkpoint_every=1000", "train.progress=false",
+        "wandb.mode=disabled"]
+
+
+def _config(run_dir, *overrides):
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        return compose(config_name="config", overrides=[*TINY, f"train.run_dir={run_dir}", *overrides])
+
+
+def _knowledge(run_dir, step):
+    state = read_checkpoint(run_dir / "checkpoints" / f"step_{step:07d}.pt")["learner"]
+    return state["abstraction"], state["problems"]
+
+
+def test_autonomous_training_resumes_to_the_same_knowledge(tmp_path):
+    whole, parted = tmp_path / "whole", tmp_path / "parted"
+    run(_config(whole, "train.steps=3000"))
+    run(_config(parted, "train.steps=1000"))  # stopped after its first checkpoint
+    run(_config(parted, "train.steps=3000"))
+    assert read_curve(whole / "curve.csv") == read_curve(parted / "curve.csv")
+    (a, problems_a), (b, problems_b) = _knowledge(whole, 3000), _knowledge(parted, 3000)
+    assert a["timestep"] == b["timestep"] == 3000
+    for name in ("e1", "e2", "context", "values", "activations", "best_reliability"):
+        assert torch.equal(a["rules"][name], b["rules"][name])
+    assert torch.equal(a["spaces"]["landmarks"], b["spaces"]["landmarks"])
+    assert len(a["rules"]["e1"]) > 0  # it learned something from its own activity
+    assert problems_a["generated"] == problems_b["generated"]
