@@ -78,6 +78,11 @@ class AutonomousLearner(Learner):
                 "rl_problems_generated": self.knowledge.problems.generated,
                 **{f"landmarks/{name}": int(model.spaces.counts[i]) for i, name in enumerate(model.names)}}
 
+    def knowledge_summary(self) -> dict[str, Any]:
+        rules = self.abstraction.rules
+        return {**self.statistics(),
+                "activations_per_rule": {self.abstraction.describe_rule(r): int(rules.activations[r]) for r in range(len(rules))}}
+
     def state_dict(self) -> dict[str, Any]:
         return {"abstraction": self.abstraction.state_dict(), "problems": self.knowledge.problems.state_dict(),
                 "generator": self.generator.get_state()}

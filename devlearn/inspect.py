@@ -1,8 +1,10 @@
-"""`python -m devlearn.inspect CHECKPOINT [--json] [--rules N]`: what an agent has learned.
+"""`python -m devlearn.inspect CHECKPOINT [--json] [--rules N] [--problems N]`: what an agent has learned.
 
-Prints the landmarks per variable and the rules <C : E1 => E2> with their contexts, best
-reliabilities, activation counts and Good sets. CHECKPOINT is a file written by
-`devlearn.model.save_abstraction` (or a training checkpoint of a learner holding one).
+Prints the landmarks per variable, the rules <C : E1 => E2> with their contexts, best
+reliabilities, activation counts and Good sets, and (for the autonomous agent) its RL
+problems: the rule each serves, its state space, episodes, and the greedy policy over the
+context states it has visited. CHECKPOINT is a file written by
+`devlearn.model.save_abstraction` or a training checkpoint of the autonomous agent.
 """
 
 from __future__ import annotations
@@ -12,10 +14,11 @@ import json
 import sys
 
 from devlearn.checkpoints import read_checkpoint
+from devlearn.control.rl_problem import RLProblem, SarsaSettings
 from devlearn.model.abstraction import Abstraction, AbstractionConfig
 
 
-def load_abstraction(path) -> Abstraction:
+def load_knowledge(path) -> tuple[Abstraction, list[RLProblem]]:
     payload = read_checkpoint(path)
     state = payload["learner"].get("abstraction") if isinstance(payload["learner"], dict) else None
     if state is None:
@@ -23,10 +26,36 @@ def load_abstraction(path) -> Abstraction:
     config = AbstractionConfig(**state["config"])
     abstraction = Abstraction(config)
     abstraction.load_state_dict(state)
-    return abstraction
+    problems = payload["learner"].get("problems", {"problems": []})["problems"]
+    return abstraction, [RLProblem.from_state(p, SarsaSettings()) for p in problems]
 
 
-def render(knowledge: dict, limit: int | None) -> str:
+def load_abstraction(path) -> Abstraction:
+    return load_knowledge(path)[0]
+
+
+def describe_problems(abstraction: Abstraction, problems: list[RLProblem]) -> list[dict]:
+    """Each RL problem as plain data: its rule, state space, episodes and greedy policy."""
+    rule_of = {uid: r for r, uid in enumerate(abstraction.rules.uid.tolist())}
+    spaces, names = abstraction.spaces, abstraction.names
+    described = []
+    for problem in problems:
+        rule = rule_of.get(problem.rule_uid)
+        policy = []
+        for state, action in problem.greedy_policy().items():
+            codes = problem._unflat(state, problem.state_sizes)
+            policy.append({
+                "state": {names[v]: spaces.describe(v, c, "") for v, c in zip(problem.context, codes)},
+                "action": {names[m]: spaces.describe(m, c, "") for m, c in zip(problem.motors, problem.action_codes(action))},
+                "value": round(float(problem.values(state)[action]), 4)})
+        described.append({"rule": None if rule is None else abstraction.describe_rule(rule),
+                          "context": [names[v] for v in problem.context], "states": problem.n_states,
+                          "actions": problem.n_actions, "episodes": problem.episodes, "reached_good": problem.reached,
+                          "greedy_policy": policy})
+    return described
+
+
+def render(knowledge: dict, limit: int | None, problem_limit: int | None = 10) -> str:
     lines = [f"timestep {knowledge['timestep']}: {len(knowledge['rules'])} rules, {knowledge['events']} events, "
              f"{knowledge['contingency_pairs']} contingency pairs with counts", "", "landmarks:"]
     for name, values in knowledge["landmarks"].items():
@@ -38,6 +67,19 @@ def render(knowledge: dict, limit: int | None) -> str:
         lines.append(f"  {rule['rule']}  brel={rule['best_reliability']:.3f}  n={rule['activations']}  Good: {good}")
     if limit is not None and len(rules) > limit:
         lines.append(f"  ... {len(rules) - limit} more (--rules 0 for all)")
+    problems = sorted(knowledge.get("rl_problems", []), key=lambda p: -p["episodes"])
+    if problems:
+        lines += ["", f"RL problems ({len(problems)}; episodes, episodes that reached Good, greedy policy "
+                      "over the visited context states):"]
+    for problem in problems[:problem_limit]:
+        lines.append(f"  {problem['rule']}  states={problem['states']} actions={problem['actions']} "
+                     f"episodes={problem['episodes']} reached={problem['reached_good']}")
+        for entry in problem["greedy_policy"]:
+            state = ", ".join(f"{k}={v}" for k, v in entry["state"].items())
+            action = ", ".join(f"{k}={v}" for k, v in entry["action"].items())
+            lines.append(f"      {state}  ->  {action}  (Q={entry['value']:.3f})")
+    if problem_limit is not None and len(problems) > problem_limit:
+        lines.append(f"  ... {len(problems) - problem_limit} more (--problems 0 for all)")
     return "\n".join(lines)
 
 
@@ -46,16 +88,18 @@ def main(argv=None) -> None:
     parser.add_argument("checkpoint")
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     parser.add_argument("--rules", type=int, default=40, help="rules to list (0 = all)")
+    parser.add_argument("--problems", type=int, default=10, help="RL problems to list, most practised first (0 = all)")
     args = parser.parse_args(argv)
     try:
-        knowledge = load_abstraction(args.checkpoint).knowledge()
+        abstraction, problems = load_knowledge(args.checkpoint)
+        knowledge = {**abstraction.knowledge(), "rl_problems": describe_problems(abstraction, problems)}
     except (ValueError, FileNotFoundError) as error:
         print(f"error: {error}", file=sys.stderr)
         sys.exit(2)
     if args.json:
         print(json.dumps(knowledge))
     else:
-        print(render(knowledge, args.rules or None))
+        print(render(knowledge, args.rules or None, args.problems or None))
 
 
 if __name__ == "__main__":

@@ -133,3 +133,7 @@ class Learner(abc.ABC):
     def training_session(self, setup: TrainingSetup) -> TrainingSession:
         """How this learner trains; learners that do not learn refuse."""
         raise ValueError(f"agent {self.name!r} does not learn: evaluate it with devlearn.evaluate")
+
+    def knowledge_summary(self) -> dict[str, Any]:
+        """What the learner knows, as plain data logged at every checkpoint (knowledge.jsonl)."""
+        return {}

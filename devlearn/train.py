@@ -95,12 +95,13 @@ def run(cfg: DictConfig) -> dict:
     trial_sets = {regime: project_config.trials(cfg, regime) for regime in cfg.train.regimes}
     total, every = int(cfg.train.steps), int(cfg.train.checkpoint_every)
 
-    step, curve, stats, train_seconds = 0, [], {}, 0.0
+    step, curve, stats, train_seconds, knowledge = 0, [], {}, 0.0, []
     latest = checkpoints / "latest.json"
     if cfg.train.resume and latest.exists():
         extra = load_learner_state(learner, checkpoints / json.loads(latest.read_text())["file"])
         session.load_state_dict(extra["session"])
         step, curve, stats, train_seconds = extra["step"], extra["curve"], extra["stats"], extra["train_seconds"]
+        knowledge = extra.get("knowledge", [])
     else:
         run_dir.mkdir(parents=True, exist_ok=True)
         atomic_write_text(run_dir / "config.yaml", OmegaConf.to_yaml(cfg, resolve=True))
@@ -111,8 +112,12 @@ def run(cfg: DictConfig) -> dict:
             result = evaluate(learner, trials, world_config, int(cfg.eval.steps), float(cfg.eval.motion_threshold))
             curve.append({"timestep": at, "regime": regime, "successes": result.successes,
                           "trials": len(trials), "success_rate": result.success_rate})
+        # what the learner knows at this checkpoint (rules, landmarks, RL problems, activations
+        # per rule for the autonomous agent), one JSON line per checkpoint
+        knowledge.append({"timestep": at, **learner.knowledge_summary()})
+        atomic_write_text(run_dir / "knowledge.jsonl", "".join(json.dumps(row) + "\n" for row in knowledge))
         extra = {"step": at, "curve": curve, "stats": stats, "train_seconds": train_seconds,
-                 "session": session.state_dict()}
+                 "session": session.state_dict(), "knowledge": knowledge}
         name = f"step_{at:07d}.pt"
         save_checkpoint(checkpoints / name, learner, extra)
         atomic_write_text(latest, json.dumps({"file": name, "step": at}))
@@ -126,6 +131,8 @@ def run(cfg: DictConfig) -> dict:
         record = {f"{row['regime']}/success_rate": row["success_rate"] for row in curve if row["timestep"] == at}
         record.update({f"{row['regime']}/successes": row["successes"] for row in curve if row["timestep"] == at})
         record.update({f"train/{k}": v for k, v in stats.items() if isinstance(v, (int, float))})
+        record.update({f"knowledge/{k}": v for k, v in knowledge[-1].items()
+                       if isinstance(v, (int, float)) and k != "timestep"})
         logger.log(record, step=at)
 
     if step == 0 and not curve and cfg.train.evaluate_at_start:

@@ -105,14 +105,22 @@ def test_a_landmark_mid_learning_keeps_the_unaffected_cells_exactly():
     problem, generator = _grid_problem(), torch.Generator().manual_seed(1)
     for _ in range(50):
         _run_episode(problem, generator, (0, 0), (4, 4), explore=True)
-    q, visits = problem.q.clone().reshape(5, 5, 3, 3), problem.visits.clone().reshape(5, 5, 3, 3)
+    def dense(problem):
+        q = torch.stack([problem.values(state) for state in range(problem.n_states)])
+        visits = torch.zeros_like(q, dtype=torch.long)
+        for state, row in problem.row_of.items():
+            visits[state] = problem.visits[row]
+        return q.reshape(*problem.state_sizes, -1), visits.reshape(*problem.state_sizes, -1)
+
+    q, visits = dense(problem)
+    assert (visits.sum(-1) > 0).sum() > 5  # several states learned
     spaces = QuantitySpaces(4, torch.full((4,), 1e-6))
     for value in (1.0, 2.0):
         spaces.insert(0, value)  # variable 0 has codes 0..4
     insertion = spaces.insert(0, 1.5)  # splits the interval (1, 2), code 2
     assert insertion.split_code == 2
     problem.remap(insertion)
-    new_q, new_visits = problem.q.reshape(7, 5, 3, 3), problem.visits.reshape(7, 5, 3, 3)
+    new_q, new_visits = dense(problem)
     assert problem.state_sizes == [7, 5] and problem.n_states == 35
     for old, new in ((0, 0), (1, 1), (3, 5), (4, 6)):
         assert torch.equal(new_q[new], q[old]) and torch.equal(new_visits[new], visits[old])
@@ -122,7 +130,9 @@ def test_a_landmark_mid_learning_keeps_the_unaffected_cells_exactly():
     motor_insertion.insert(2, 0.0)
     problem.remap(motor_insertion.insert(2, 5.0))  # motor 2: 3 values -> 5, action axis split
     assert problem.action_sizes == [5, 3]
-    assert torch.equal(problem.q.reshape(7, 5, 5, 3)[:, :, :2], new_q[:, :, :2])
+    after, _ = dense(problem)
+    assert torch.equal(after.reshape(7, 5, 5, 3)[:, :, :2], new_q.reshape(7, 5, 3, 3)[:, :, :2])
+    assert torch.equal(after.reshape(7, 5, 5, 3)[:, :, 4], new_q.reshape(7, 5, 3, 3)[:, :, 2])
 
 
 def test_exploration_weights_follow_the_formula_on_hand_built_rules():

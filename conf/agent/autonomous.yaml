@@ -11,6 +11,7 @@ abstraction:
   min_z: 3.0                   # our choice: ... and by 3 binomial standard errors ("clearly above base rate")
   interval_consequents: true   # our choice: E2 may be a magnitude variable entering an interval (false: only reaching a landmark, e.g. d -> 0); false bounds rules (152 at 100k) but starves the chain to contact
   identity_threshold: 0.9      # our choice: pairs that co-occur in the same step >= 90% of the time both ways are one change read twice, no rule
+  antecedent_gate: true        # paper 4 / DESIGN 5: E1 must be a motor event or reliably predicted (false: any E1, a diagnostic)
   predicted_reliability: 0.6   # DESIGN 5: E1 "reliably predicted" = a rule for it with best reliability >= theta_sr
   context_min_activations: 30  # DESIGN 5: context search after >= 30 activations
   context_min_gain: 0.05       # DESIGN 5: add a context variable if it raises best reliability by >= 0.05
@@ -21,14 +22,14 @@ abstraction:
   landmark_min_activations: 100  # our choice: from 30 samples the cut on ux landed at 370
   drop_reliability: 0.3        # DESIGN 5: drop a rule whose best reliability is < 0.3 ...
   drop_after: 200              # DESIGN 5: ... after >= 200 activations
-  max_rules: 400               # our choice: a hard cap (paper 6 reports 250-300 rules per run)
+  max_rules: 300               # our choice: a hard cap at the top of the paper's range (paper 6: 250-300 rules per run)
   max_new_rules: 10            # our choice: rules made per learning pass, strongest contingencies first
   max_landmarks: 16            # our choice: landmarks per variable (bounds every table)
   tolerance_fraction: 0.001    # DESIGN 5: "at a landmark" within 1e-3 of the variable's range
   direction_dead_band: 0.01    # our choice: |change| <= 0.01 per step reads as 0 (above the 0.006 joint-limit rebound)
   landmark_separation_fraction: 0.02  # our choice: no new landmark within 2% of the range of an existing one
   tau: 20                      # DESIGN 5: I_r = brel_t - brel_{t - tau} over tau = 20 activations (paper eq. 2)
-  chunk: 100                   # our choice: statistics are updated 100 timesteps at a time (tensor ops per chunk)
+  chunk: 500                   # our choice: statistics are updated, and a learning pass run, every 500 timesteps (25 s of experience; 2x faster than 100, same knowledge kinds)
 rl:                            # the RL problem of each rule with |C| > 1 and Good non-empty (paper 3)
   lam: 0.9                     # paper 3: lambda = 0.9
   gamma: 0.9                   # paper 3: gamma = 0.9 (alpha = 1 / n(s, a), paper 3, is not a knob)

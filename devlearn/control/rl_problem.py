@@ -11,13 +11,15 @@ For a rule r = <C : E1 => E2> with |C| > 1 and Good(CPT(r)) non-empty the agent 
   learner  tabular Sarsa(lambda), lambda = 0.9, gamma = 0.9, alpha = 1 / n(s, a),
            epsilon-greedy with epsilon = 0.25, episodes of at most 20 actions
 
-Q-values, visit counts n(s, a) and eligibility traces are [S, A] tensors. A new landmark
-on a context or motor variable splits one axis: the split cell's values and counts are
-copied into the three cells that replace it, every other cell keeps its values exactly.
+Q-values, visit counts n(s, a) and eligibility traces are tensors (a row per visited
+state). A new landmark on a context or motor variable splits one axis: the split cell's
+values and counts are copied into the three cells that replace it, every other cell keeps
+its values exactly.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import torch
@@ -43,6 +45,10 @@ def split_index(size: int, insertion: Insertion) -> torch.Tensor:
 
 
 class RLProblem:
+    """Q(s, a), n(s, a) and e(s, a) as [rows, A] tensors with a row for each state visited so
+    far (a state never visited has Q = 0 and no count): a context of three variables with
+    many landmarks has tens of thousands of states, of which a run visits a few hundred."""
+
     def __init__(self, rule_uid: int, context: list[int], state_sizes: list[int], motors: list[int],
                  action_sizes: list[int], settings: SarsaSettings):
         self.rule_uid = rule_uid
@@ -51,20 +57,21 @@ class RLProblem:
         self.motors = list(motors)
         self.action_sizes = list(action_sizes)
         self.settings = settings
-        shape = (self.n_states, self.n_actions)
-        self.q = torch.zeros(shape, dtype=torch.float64)
-        self.visits = torch.zeros(shape, dtype=torch.long)
-        self.trace = torch.zeros(shape, dtype=torch.float64)
+        self.row_of: dict[int, int] = {}  # state index -> row of the tables
+        self.q = torch.zeros(0, self.n_actions, dtype=torch.float64)
+        self.visits = torch.zeros(0, self.n_actions, dtype=torch.long)
+        self.trace = torch.zeros(0, self.n_actions, dtype=torch.float64)
+        self.traced: list[int] = []  # flat (row, action) cells with a trace this episode
         self.episodes = 0
         self.reached = 0  # episodes that reached Good
 
     @property
     def n_states(self) -> int:
-        return int(torch.tensor(self.state_sizes).prod())
+        return math.prod(self.state_sizes)
 
     @property
     def n_actions(self) -> int:
-        return int(torch.tensor(self.action_sizes).prod())
+        return math.prod(self.action_sizes)
 
     # ------------------------------------------------------------------ indices
     @staticmethod
@@ -90,17 +97,32 @@ class RLProblem:
         """Action index -> one qualitative value per motor."""
         return self._unflat(action, self.action_sizes)
 
+    def values(self, state: int) -> torch.Tensor:
+        """[A] Q(s, .) (zeros for a state never visited)."""
+        row = self.row_of.get(state)
+        return torch.zeros(self.n_actions, dtype=torch.float64) if row is None else self.q[row]
+
+    def _row(self, state: int) -> int:
+        row = self.row_of.get(state)
+        if row is None:
+            row = self.row_of[state] = len(self.q)
+            for name in ("q", "visits", "trace"):
+                table = getattr(self, name)
+                setattr(self, name, torch.cat([table, torch.zeros(1, self.n_actions, dtype=table.dtype)]))
+        return row
+
     # ------------------------------------------------------------------ Sarsa(lambda)
     def choose(self, state: int, explore: bool, generator: torch.Generator) -> int:
         """epsilon-greedy (greedy when not exploring); ties broken at random."""
         if explore and float(torch.rand((), generator=generator)) < self.settings.epsilon:
             return int(torch.randint(self.n_actions, (), generator=generator))
-        values = self.q[state]
+        values = self.values(state)
         best = (values == values.max()).nonzero().reshape(-1)
         return int(best[torch.randint(len(best), (), generator=generator)])
 
     def start_episode(self) -> None:
         self.trace.zero_()
+        self.traced = []
         self.episodes += 1
 
     def update(self, state: int, action: int, reward: float, next_state: int | None, next_action: int | None) -> None:
@@ -110,50 +132,77 @@ class RLProblem:
         cell moves by alpha(s, a) delta e(s, a) with alpha = 1 / n(s, a); traces decay by
         gamma lambda."""
         settings = self.settings
-        self.visits[state, action] += 1
-        future = 0.0 if next_state is None else settings.gamma * float(self.q[next_state, next_action])
-        delta = reward + future - float(self.q[state, action])
-        self.trace[state, action] = 1.0
-        alpha = 1.0 / self.visits.clamp(min=1).to(torch.float64)
-        self.q += alpha * delta * self.trace
-        self.trace *= settings.gamma * settings.lam
+        row = self._row(state)
+        self.visits[row, action] += 1
+        future = 0.0 if next_state is None else settings.gamma * float(self.values(next_state)[next_action])
+        delta = reward + future - float(self.q[row, action])
+        self.trace[row, action] = 1.0
+        # only the cells visited this episode carry a trace: update those, not the whole table
+        cell = row * self.n_actions + action
+        if cell not in self.traced:
+            self.traced.append(cell)
+        traced = torch.tensor(self.traced)
+        q, trace, visits = self.q.view(-1), self.trace.view(-1), self.visits.view(-1)
+        q[traced] += delta * trace[traced] / visits[traced].to(torch.float64)
+        trace[traced] *= settings.gamma * settings.lam
         if next_state is None:
             self.reached += 1
 
-    def greedy_policy(self) -> torch.Tensor:
-        """[S] best action per state (-1 where no action has been tried)."""
-        best = self.q.argmax(dim=1)
-        return torch.where(self.visits.sum(dim=1) > 0, best, torch.full_like(best, -1))
+    def greedy_policy(self) -> dict[int, int]:
+        """{state: best action} over the states where some action has been tried."""
+        best = self.q.argmax(dim=1).tolist()
+        tried = (self.visits.sum(dim=1) > 0).tolist()
+        return {state: best[row] for state, row in sorted(self.row_of.items()) if tried[row]}
 
     # ------------------------------------------------------------------ new landmarks
     def remap(self, insertion: Insertion) -> None:
-        """Split the axis of the variable that got a landmark (context or motor)."""
-        axes = self.context + self.motors
-        if insertion.variable not in axes:
+        """Split the axis of the variable that got a landmark (context or motor): the split
+        value's row (or action column) is copied into the three that replace it."""
+        if insertion.variable in self.motors:
+            axis = self.motors.index(insertion.variable)
+            sizes = list(self.action_sizes)
+            index = split_index(sizes[axis], insertion)
+            for name in ("q", "visits", "trace"):
+                table = getattr(self, name).reshape(len(self.q), *sizes)
+                setattr(self, name, table.index_select(axis + 1, index))
+            self.action_sizes[axis] += 2
+            for name in ("q", "visits", "trace"):
+                setattr(self, name, getattr(self, name).reshape(len(self.q), self.n_actions))
+        elif insertion.variable in self.context:
+            axis = self.context.index(insertion.variable)
+            new_sizes = list(self.state_sizes)
+            new_sizes[axis] += 2
+            row_of, rows = {}, []
+            for state, row in sorted(self.row_of.items()):
+                codes = self._unflat(state, self.state_sizes)
+                old = codes[axis]
+                split = insertion.split_code
+                for new in ([old] if old < split else [split, split + 1, split + 2] if old == split else [old + 2]):
+                    codes[axis] = new
+                    row_of[self._flat(codes, new_sizes)] = len(rows)
+                    rows.append(row)
+            index = torch.tensor(rows, dtype=torch.long)
+            for name in ("q", "visits", "trace"):
+                setattr(self, name, getattr(self, name).index_select(0, index))
+            self.row_of, self.state_sizes = row_of, new_sizes
+        else:
             return
-        axis = axes.index(insertion.variable)
-        sizes = self.state_sizes + self.action_sizes
-        index = split_index(sizes[axis], insertion)
-        for name in ("q", "visits", "trace"):
-            table = getattr(self, name).reshape(sizes)
-            setattr(self, name, table.index_select(axis, index))
-        sizes[axis] += 2
-        self.state_sizes, self.action_sizes = sizes[: len(self.context)], sizes[len(self.context):]
-        for name in ("q", "visits", "trace"):
-            setattr(self, name, getattr(self, name).reshape(self.n_states, self.n_actions))
+        self.traced = self.trace.view(-1).nonzero().reshape(-1).tolist()
 
     def state_dict(self) -> dict:
         return {"rule_uid": self.rule_uid, "context": self.context, "state_sizes": self.state_sizes,
-                "motors": self.motors, "action_sizes": self.action_sizes, "q": self.q.clone(),
-                "visits": self.visits.clone(), "trace": self.trace.clone(), "episodes": self.episodes,
-                "reached": self.reached}
+                "motors": self.motors, "action_sizes": self.action_sizes, "row_of": dict(self.row_of),
+                "q": self.q.clone(), "visits": self.visits.clone(), "trace": self.trace.clone(),
+                "episodes": self.episodes, "reached": self.reached}
 
     @classmethod
     def from_state(cls, state: dict, settings: SarsaSettings) -> "RLProblem":
         problem = cls(state["rule_uid"], state["context"], state["state_sizes"], state["motors"],
                       state["action_sizes"], settings)
+        problem.row_of = dict(state["row_of"])
         problem.q, problem.visits, problem.trace = state["q"].clone(), state["visits"].clone(), state["trace"].clone()
         problem.episodes, problem.reached = state["episodes"], state["reached"]
+        problem.traced = problem.trace.view(-1).nonzero().reshape(-1).tolist()
         return problem
 
 

@@ -41,6 +41,7 @@ class AbstractionConfig:
     margin: float = 0.05
     min_z: float = 3.0
     identity_threshold: float = 0.9
+    antecedent_gate: bool = True
     interval_consequents: bool = True
     landmark_min_gain: float = 0.05
     predicted_reliability: float = 0.6
@@ -52,7 +53,7 @@ class AbstractionConfig:
     landmark_min_activations: int = 100
     drop_reliability: float = 0.3
     drop_after: int = 200
-    max_rules: int = 400
+    max_rules: int = 300
     max_new_rules: int = 10
     max_landmarks: int = 16
     tolerance_fraction: float = 1e-3
@@ -256,7 +257,8 @@ class Abstraction:
         # E1 occurrences, so a handful of chance co-occurrences makes no rule
         spread = torch.sqrt(base * (1 - base) / table.event_counts[:, None].clamp(min=1)).clamp(min=1e-12)
         significant = lift / spread >= config.min_z
-        antecedent_ok = (self.motor[index.variable_of] | self.predicted()) & (table.event_counts >= config.min_occurrences)
+        reachable = self.motor[index.variable_of] | self.predicted() if config.antecedent_gate else True
+        antecedent_ok = reachable & (table.event_counts >= config.min_occurrences)
         consequent_ok = ~self.motor[index.variable_of]
         if not config.interval_consequents:
             # E2 on a magnitude variable only at a landmark (d -> 0: contact), not "enters an interval"

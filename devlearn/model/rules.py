@@ -92,6 +92,16 @@ class ContextTables:
         n = int(self.present[rule].sum())
         return [(cell // int(self.strides[rule, i])) % int(self.sizes[rule, i]) for i in range(n)]
 
+    def best(self) -> torch.Tensor:
+        """[R] best reliability of each rule's current context: its best known cell, or the
+        estimate over all its stored activations when no cell has enough."""
+        owner = torch.repeat_interleave(torch.arange(len(self.cells)), self.cells)
+        known = torch.nan_to_num(self.probability, nan=-1.0)
+        best = torch.full((len(self.cells),), -1.0, dtype=torch.float64).scatter_reduce(0, owner, known, "amax")
+        counts = torch.zeros(len(self.cells), dtype=torch.float64).index_add_(0, owner, self.counts)
+        wins = torch.zeros(len(self.cells), dtype=torch.float64).index_add_(0, owner, self.wins)
+        return torch.where(best < 0, reliability_estimate(wins, counts), best)
+
     def good(self, rule: int, theta: float) -> list[list[int]]:
         """Good(CPT(r)) as lists of context codes."""
         return [self.cell_codes(rule, c) for c in self.good_mask(rule, theta).nonzero().reshape(-1).tolist()]
@@ -190,8 +200,14 @@ class RuleSet:
         """Grow each rule's context greedily (from empty) with the variable that most raises
         its best reliability, while the gain is at least `min_gain` (allowed [K, V]: the
         candidate variables of each rule). Rules with the same number of stored activations
-        are scored together, `batch` at a time, one bincount per greedy step."""
+        are scored together, `batch` at a time, one bincount per greedy step.
+
+        A rule keeps the context it has unless the new one is better by `min_gain` on the
+        same activations (our choice): contexts that flip on noise would re-pose the rule's
+        RL problem over another state space each time."""
         result = torch.zeros(len(rules), dtype=torch.float64)
+        previous = self.context[rules].clone()
+        previous_best = self.tables(spaces, min_count).best()[rules]
         groups: dict[int, list[int]] = {}
         for position, rule in enumerate(rules):
             groups.setdefault(int(self.stored[rule]), []).append(position)
@@ -201,6 +217,14 @@ class RuleSet:
                 chunk = positions[start:start + batch]
                 result[chunk] = self._learn_contexts([rules[p] for p in chunk], n, spaces, sizes,
                                                      allowed[chunk], min_count, min_gain)
+        had = (previous >= 0).any(dim=1)
+        changed = (self.context[rules] != previous).any(dim=1)
+        keep = had & changed & (result < previous_best + min_gain)
+        if keep.any():
+            kept = torch.tensor(rules)[keep]
+            self.context[kept] = previous[keep]
+            self.best_reliability[kept] = previous_best[keep]
+            result[keep] = previous_best[keep]
         return result
 
     def _learn_contexts(self, rules, n, spaces, sizes, allowed, min_count, min_gain) -> torch.Tensor:
@@ -220,12 +244,13 @@ class RuleSet:
             width = (int(base.max()) + 1) * int(sizes.max())  # cells in use x values of a new variable
             joint = base[:, :, None] * sizes[None, None, :] + codes  # [K, n, V] < width
             flat = ((rows[:, None, None] * v + torch.arange(v)[None, None, :]) * width + joint).reshape(-1)
-            counts = torch.bincount(flat, minlength=k * v * width).reshape(k, v, width)
-            wins = torch.bincount(flat, weights=success[:, :, None].expand(k, n, v).reshape(-1),
-                                  minlength=k * v * width).reshape(k, v, width)
-            rate = torch.where(counts >= min_count, reliability_estimate(wins, counts.to(torch.float64)),
-                               torch.full_like(wins, -1.0))
-            score = rate.max(dim=2).values.masked_fill(~allowed, -1.0)  # [K, V]
+            counts = torch.bincount(flat, minlength=k * v * width)
+            wins = torch.bincount(flat, weights=success[:, :, None].expand(k, n, v).reshape(-1), minlength=k * v * width)
+            # only cells with enough activations count (at most n / min_count per rule and variable)
+            known = (counts >= min_count).nonzero().reshape(-1)
+            rate = reliability_estimate(wins[known], counts[known].to(torch.float64))
+            score = torch.full((k * v,), -1.0, dtype=torch.float64).scatter_reduce(0, known // width, rate, "amax")
+            score = score.reshape(k, v).masked_fill(~allowed, -1.0)  # [K, V]
             score, choice = score.max(dim=1)
             take = active & (score >= best + min_gain)
             if not take.any():

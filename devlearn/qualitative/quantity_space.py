@@ -55,15 +55,17 @@ class QuantitySpaces:
         """[..., V] real values -> [..., V] long codes."""
         shape = observations.shape
         rows = observations.reshape(-1, self.n_variables).T  # [V, N]
-        return self.code_rows(rows, torch.arange(self.n_variables)).T.reshape(shape)
+        return self._code(rows, self.landmarks, self.tolerances[:, None]).T.reshape(shape)
 
     def code_rows(self, values: torch.Tensor, variables: torch.Tensor) -> torch.Tensor:
         """[B, M] real values, row b of variable variables[b] -> [B, M] codes."""
+        return self._code(values, self.landmarks[variables], self.tolerances[variables][:, None])
+
+    @staticmethod
+    def _code(values: torch.Tensor, landmarks: torch.Tensor, tolerance: torch.Tensor) -> torch.Tensor:
         # code = 2 x (landmarks clearly below) + (1 if within tolerance of a landmark); the
         # landmarks are sorted (padded with +inf), so both counts are binary searches
         values = values.to(torch.float64).contiguous()
-        landmarks = self.landmarks[variables].contiguous()
-        tolerance = self.tolerances[variables][:, None]
         below = torch.searchsorted(landmarks, values - tolerance, side="left")
         up_to = torch.searchsorted(landmarks, values + tolerance, side="right")
         return 2 * below + (up_to > below).long()
