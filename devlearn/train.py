@@ -84,10 +84,27 @@ def check(cfg: DictConfig) -> None:
             raise ValueError(f"unknown regime {regime!r} in train.regimes; the regimes are uniform, hard")
 
 
+def finished_run(run_dir: Path, cfg: DictConfig) -> dict | None:
+    """The summary of a run that already reached train.steps (a restarted sweep skips it)."""
+    summary = run_dir / "summary.json"
+    if not (cfg.train.resume and summary.exists()):
+        return None
+    done = json.loads(summary.read_text())
+    if done.get("steps") != int(cfg.train.steps) or done.get("agent") != cfg.agent.name:
+        return None
+    print(f"{run_dir}: already finished ({done['steps']} steps), skipped", file=sys.stderr)
+    return done
+
+
 def run(cfg: DictConfig) -> dict:
     check(cfg)
+    if cfg.train.get("threads"):
+        torch.set_num_threads(int(cfg.train.threads))
     torch.manual_seed(int(cfg.seed))
     run_dir = Path(cfg.train.run_dir)
+    finished = finished_run(run_dir, cfg)
+    if finished is not None:
+        return finished
     checkpoints = run_dir / "checkpoints"
     world_config = project_config.world_config(cfg)
     learner = make_learner(cfg.agent, project_config.learner_context(cfg))
