@@ -85,7 +85,8 @@ def check_group_choices(argv: list[str]) -> None:
             continue
         key, value = argument.split("=", 1)
         group = key.lstrip("+~")
-        if group.startswith("override ") or "." in group or not (CONF_DIR / group).is_dir():
+        if group.startswith(("override ", "hydra")) or "." in group or not (CONF_DIR / group).is_dir():
+            # hydra/* groups also hold the plugins' own choices (joblib, submitit_local, ...)
             continue
         choices = sorted(p.stem for p in (CONF_DIR / group).glob("*.yaml"))
         if value and value not in choices and "," not in value:
