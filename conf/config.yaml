@@ -2,6 +2,7 @@
 # evaluator), agent/ (one learner). `python -m devlearn.evaluate` and `python -m
 # devlearn.train` both read it.
 defaults:
+  - config_schema   # types of every key (devlearn/schema.py)
   - env: arm_block
   - eval: default
   - task: hit_block

@@ -35,6 +35,7 @@ def _settings(cls, values: dict | None, section: str):
 
 class AutonomousLearner(Learner):
     name = "autonomous"
+    config_sections = {"abstraction": AbstractionConfig, "rl": SarsaSettings, "explore": ExploreSettings}
 
     def __init__(self, context: LearnerContext, abstraction: dict | None = None, rl: dict | None = None,
                  explore: dict | None = None):

@@ -8,6 +8,7 @@ from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
+from devlearn import schema
 from devlearn.evaluation import Trials, goals_from_config, make_trials, select_goals
 from devlearn.learner import Goal, LearnerContext
 from devlearn.world.physics import Geometry, load_model
@@ -54,6 +55,7 @@ def one_line_errors():
 
 
 CONF_DIR = Path(__file__).resolve().parent.parent / "conf"
+schema.register()  # the structured configs conf/ names (config_schema, <agent>_schema)
 
 
 def check_overrides(argv: list[str], config_name: str) -> None:
@@ -70,9 +72,18 @@ def check_overrides(argv: list[str], config_name: str) -> None:
         with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
             compose(config_name=config_name, overrides=overrides)
     except Exception as error:  # hydra and omegaconf raise several kinds; all mean bad input
-        first = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
-        print(f"error: {first}", file=sys.stderr)
+        print(f"error: {first_line(error)}", file=sys.stderr)
         sys.exit(2)
+
+
+def first_line(error: BaseException) -> str:
+    """One line for a composition error: Hydra's own, plus the typed reason behind it
+    ("Value 'abc' of type 'str' could not be converted to Integer") when there is one."""
+    line = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
+    cause = error.__cause__
+    if cause is not None and str(cause).strip():
+        line += f": {str(cause).strip().splitlines()[0]}"
+    return line
 
 
 def check_group_choices(argv: list[str]) -> None:

@@ -1,5 +1,9 @@
 # The autonomous learner (paper sections 2-4): the learned abstraction (devlearn/model) and
 # the agent that acts on it (devlearn/control: backchaining, its own RL problems, exploration).
+defaults:
+  - autonomous_schema   # the knobs' types (devlearn/schema.py): a wrong key or type fails at once
+  - _self_
+
 name: autonomous
 abstraction:
   window: 5                    # paper 2: E2 "within a short time period (currently 0.25 seconds)": 5 steps of 0.05 s

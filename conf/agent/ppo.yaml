@@ -1,4 +1,8 @@
 # torchrl PPO reference (baselines/ppo.py), trained on the task itself (DESIGN 6).
+defaults:
+  - ppo_schema   # the knobs' types (devlearn/schema.py): a wrong key or type fails at once
+  - _self_
+
 name: ppo
 hidden: 64                # our choice: two tanh layers of 64, the standard PPO MLP for low-dimensional control
 layers: 2

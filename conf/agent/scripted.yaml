@@ -1,4 +1,8 @@
 # Hand-written controller from the geometry (baselines/scripted.py): proves the tasks solvable.
+defaults:
+  - scripted_schema   # the knobs' types (devlearn/schema.py): a wrong key or type fails at once
+  - _self_
+
 name: scripted
 stand_off: 0.5    # our choice: how far behind the block's face the hand lines up
 line_up: 0.3      # our choice: |offset across| below this counts as level with the block

@@ -1,5 +1,9 @@
 # The paper's hand-built learner (paper 5.1; baselines/tile_coding.py): linear gradient-descent
 # Sarsa(lambda) over binary tile-coding features, trained on the evaluation task itself.
+defaults:
+  - tile_sarsa_schema   # the knobs' types (devlearn/schema.py): a wrong key or type fails at once
+  - _self_
+
 name: tile_sarsa
 n_tilings: 16             # paper 5.1
 memory_size: 65536        # paper 5.1: hashed into a memory of 65,536

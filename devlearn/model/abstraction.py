@@ -18,7 +18,7 @@ the next one), so "ux -> (0, inf) => hx' -> (0, inf)" has the motor event first.
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
-from typing import Sequence
+from typing import ClassVar, Sequence
 
 import torch
 
@@ -32,6 +32,8 @@ from devlearn.world import perception
 @dataclass
 class AbstractionConfig:
     """Every threshold; conf/agent/autonomous.yaml gives each one's source."""
+
+    not_configured: ClassVar[tuple] = ("variable_ranges",)  # filled from the world's geometry
 
     window: int = 5
     memory: int = 200
