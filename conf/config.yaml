@@ -8,7 +8,7 @@ defaults:
   - task: hit_block
   - train: default
   - wandb: default
-  - agent: tile_sarsa
+  - agent: autonomous   # the paper's learner; agent=tile_sarsa | tile_sarsa_paper | ppo | scripted | random
   - _self_
 
 seed: 0              # one seed drives everything: trials, world resets, the learner

@@ -26,3 +26,42 @@ def read_curve(path: str | Path) -> list[dict]:
              "trials": int(r["trials"]), "success_rate": float(r["success_rate"])}
             for r in csv.DictReader(handle)
         ]
+
+
+# wandb's offline run file (run-<id>.wandb): a 7-byte header, then protobuf `Record`s in the
+# LevelDB log format (32 KiB blocks; each piece has a 4-byte checksum, a 2-byte length and a
+# type: 1 whole, 2 first, 3 middle, 4 last). wandb 0.31 ships no reader, so here is one.
+_WANDB_HEADER, _WANDB_BLOCK = 7, 32 * 1024
+
+
+def read_wandb_history(run_file: str | Path) -> list[dict]:
+    """The history rows (`wandb.log` calls) of an offline run, as {key: value} dicts."""
+    import json
+
+    from wandb.proto import wandb_internal_pb2
+
+    data = Path(run_file).read_bytes()
+    if not data.startswith(b":W&B"):
+        raise ValueError(f"{run_file} is not a wandb run file")
+    rows, pieces, offset = [], [], _WANDB_HEADER
+    while offset + 7 <= len(data):
+        room = _WANDB_BLOCK - offset % _WANDB_BLOCK
+        if room < 7:  # a piece header never straddles blocks: the rest is padding
+            offset += room
+            continue
+        length = int.from_bytes(data[offset + 4:offset + 6], "little")
+        kind = data[offset + 6]
+        if kind == 0:  # zero padding to the end of the block
+            offset += room
+            pieces = []
+            continue
+        pieces.append(data[offset + 7:offset + 7 + length])
+        offset += 7 + length
+        if kind in (1, 4):  # a record is complete
+            record = wandb_internal_pb2.Record()
+            record.ParseFromString(b"".join(pieces))
+            pieces = []
+            if record.WhichOneof("record_type") == "history":
+                rows.append({item.key or "/".join(item.nested_key): json.loads(item.value_json)
+                             for item in record.history.item})
+    return rows

@@ -9,10 +9,10 @@ from hydra import compose, initialize_config_dir
 
 from devlearn.checkpoints import read_checkpoint, save_checkpoint
 from devlearn.config import CONF_DIR
-from devlearn.results import read_curve
+from devlearn.results import read_curve, read_wandb_history
 from devlearn.train import run
 
-TINY = ["agent.training_worlds=4", "eval.trials=10", "train.checkpoint_every=400", "train.progress=false",
+TINY = ["agent=tile_sarsa", "agent.training_worlds=4", "eval.trials=10", "train.checkpoint_every=400", "train.progress=false",
         "wandb.mode=disabled"]
 
 
@@ -96,13 +96,11 @@ def test_wandb_logs_offline_by_default_and_the_curve_reads_back(tmp_path):
     run(cfg)
     runs = list((tmp_path / "wandb").glob("offline-run-*"))
     assert len(runs) == 1
-    history = runs[0] / f"run-{runs[0].name.split('-')[-1]}.wandb"
-    assert history.exists() and history.stat().st_size > 0
-    # The offline log is protobuf records; its keys are stored as plain strings.
-    data = history.read_bytes()
-    checkpoints = {r["timestep"] for r in read_curve(tmp_path / "curve.csv")}
-    assert data.count(b"hard/success_rate") >= len(checkpoints) == 3
-    assert b"uniform/success_rate" in data and b"train/episodes" in data
+    history = read_wandb_history(runs[0] / f"run-{runs[0].name.split('-')[-1]}.wandb")
+    curve = read_curve(tmp_path / "curve.csv")
+    logged = {(row["_step"], regime): row[f"{regime}/success_rate"] for row in history for regime in ("hard", "uniform")}
+    assert logged == {(r["timestep"], r["regime"]): r["success_rate"] for r in curve}
+    assert len(history) == 3 and all("train/episodes" in row for row in history[1:])
 
 
 def test_smoke_experiment_runs_end_to_end_from_the_command_line(tmp_path):
@@ -116,9 +114,9 @@ def test_smoke_experiment_runs_end_to_end_from_the_command_line(tmp_path):
 
 def test_joblib_multirun_of_two_learners_and_two_seeds_gives_the_figures(tmp_path):
     sweep = tmp_path / "sweep"
-    done = cli("devlearn.train", "-m", "agent=tile_sarsa,tile_sarsa_paper", "seed=0,1", "hydra/launcher=joblib",
+    done = cli("devlearn.train", "-m", "agent=tile_sarsa,tile_sarsa_paper", "seed=0,1", "hydra/launcher=local",
                "hydra.launcher.n_jobs=2", "train.steps=800", "train.checkpoint_every=400", "eval.trials=10",
-               "agent.training_worlds=4", "train.progress=false", "wandb.mode=disabled",
+               "train.progress=false", "wandb.mode=disabled",
                f"train.run_dir={sweep}/${{agent.name}}/seed_${{seed}}", f"hydra.sweep.dir={tmp_path}/hydra")
     assert done.returncode == 0, done.stderr[-2000:]
     summaries = sorted(p.parent.relative_to(sweep).as_posix() for p in sweep.rglob("summary.json"))
@@ -137,7 +135,7 @@ def test_a_killed_run_resumes_from_its_last_checkpoint_and_ends_the_same(tmp_pat
     import signal
     import time
 
-    arguments = ["agent.training_worlds=4", "eval.trials=10", "train.checkpoint_every=400", "train.steps=4000",
+    arguments = ["agent=tile_sarsa", "agent.training_worlds=4", "eval.trials=10", "train.checkpoint_every=400", "train.steps=4000",
                  "train.progress=false", "wandb.mode=disabled"]
     reference = cli("devlearn.train", *arguments, f"train.run_dir={tmp_path}/whole")
     assert reference.returncode == 0, reference.stderr
@@ -157,3 +155,56 @@ def test_a_killed_run_resumes_from_its_last_checkpoint_and_ends_the_same(tmp_pat
     b = read_checkpoint(killed_dir / "checkpoints" / "step_0004000.pt")
     assert torch.equal(a["learner"]["weights"], b["learner"]["weights"])
     assert read_curve(tmp_path / "whole" / "curve.csv") == read_curve(killed_dir / "curve.csv")
+
+
+# (no agent.* knobs: a multirun composes the default agent's schema before the sweep's choice)
+SWEEP = ["agent=tile_sarsa", "eval.trials=10", "train.checkpoint_every=400",
+         "train.progress=false", "wandb.mode=disabled"]
+
+
+def test_submitit_local_multirun_of_two_seeds_gives_the_figure(tmp_path):
+    """The cluster path (Hydra's submitit launcher) with submitit's local executor."""
+    sweep = tmp_path / "sweep"
+    done = cli("devlearn.train", "-m", "seed=0,1", "hydra/launcher=submitit_local", "hydra.launcher.timeout_min=10",
+               *SWEEP, "train.steps=800", f"train.run_dir={sweep}/${{agent.name}}/seed_${{seed}}",
+               f"hydra.sweep.dir={tmp_path}/hydra")
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert sorted(p.parent.name for p in sweep.rglob("summary.json")) == ["seed_0", "seed_1"]
+    assert list((tmp_path / "hydra" / ".submitit").glob("*/*_result.pkl"))  # ran as submitit jobs
+    plotted = cli("devlearn.plot", str(sweep))
+    assert plotted.returncode == 0, plotted.stderr
+    assert (sweep / "figure5_hard.png").exists() and "| tile_sarsa | hard | 2 |" in (sweep / "final_success_rates.md").read_text()
+
+
+def test_a_killed_sweep_restarts_without_redoing_finished_runs(tmp_path):
+    """Kill a sweep (SIGKILL, process group) once seed 0 has finished and seed 1 is part-way;
+    the same command again skips seed 0 untouched and resumes seed 1 from its checkpoint,
+    ending exactly as seed 1 run alone from scratch."""
+    import os
+    import signal
+    import time
+
+    sweep = tmp_path / "sweep"
+    command = [sys.executable, "-m", "devlearn.train", "-m", "seed=0,1", "hydra/launcher=local", "hydra.launcher.n_jobs=1",
+               *SWEEP, "train.steps=4000", f"train.run_dir={sweep}/${{agent.name}}/seed_${{seed}}",
+               f"hydra.sweep.dir={tmp_path}/hydra"]
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    part_way = sweep / "tile_sarsa" / "seed_1" / "checkpoints" / "step_0000800.pt"
+    deadline = time.time() + 300
+    while not part_way.exists() and time.time() < deadline:
+        time.sleep(0.05)
+    os.killpg(process.pid, signal.SIGKILL)
+    process.wait()
+    first = sweep / "tile_sarsa" / "seed_0"
+    assert (first / "summary.json").exists() and not (sweep / "tile_sarsa" / "seed_1" / "summary.json").exists()
+    stamps = {p: p.stat().st_mtime_ns for p in first.rglob("*") if p.is_file()}
+    again = subprocess.run(command, capture_output=True, text=True)
+    assert again.returncode == 0, again.stderr[-2000:]
+    assert "already finished" in again.stderr
+    assert {p: p.stat().st_mtime_ns for p in first.rglob("*") if p.is_file()} == stamps  # not redone
+    alone = cli("devlearn.train", *SWEEP, "seed=1", "train.steps=4000", f"train.run_dir={tmp_path}/alone")
+    assert alone.returncode == 0, alone.stderr
+    resumed = read_checkpoint(sweep / "tile_sarsa" / "seed_1" / "checkpoints" / "step_0004000.pt")
+    reference = read_checkpoint(tmp_path / "alone" / "checkpoints" / "step_0004000.pt")
+    assert torch.equal(resumed["learner"]["weights"], reference["learner"]["weights"])
+    assert read_curve(sweep / "tile_sarsa" / "seed_1" / "curve.csv") == read_curve(tmp_path / "alone" / "curve.csv")
