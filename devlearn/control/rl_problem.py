@@ -175,9 +175,8 @@ class RLProblem:
             row_of, rows = {}, []
             for state, row in sorted(self.row_of.items()):
                 codes = self._unflat(state, self.state_sizes)
-                old = codes[axis]
-                split = insertion.split_code
-                for new in ([old] if old < split else [split, split + 1, split + 2] if old == split else [old + 2]):
+                low, high = insertion.new_range(codes[axis], codes[axis])
+                for new in range(low, high + 1):
                     codes[axis] = new
                     row_of[self._flat(codes, new_sizes)] = len(rows)
                     rows.append(row)
