@@ -175,10 +175,10 @@ class Controller:
         state = problem.state(codes)
         action = problem.choose(state, explore, self.generator)
         self.mode = "rl"
-        self._take(problem, state, action, 0, codes)
+        self._take(problem, state, action, 0)
 
     # ------------------------------------------------------------------ getting into Good with RL
-    def _take(self, problem, state: int, action: int, taken: int, values_or_codes) -> None:
+    def _take(self, problem, state: int, action: int, taken: int) -> None:
         knowledge = self.knowledge
         spaces = knowledge.abstraction.spaces
         self.command = torch.tensor([sample_motor(spaces, m, c, c, knowledge.bounds, self.generator)
@@ -210,7 +210,7 @@ class Controller:
             problem.update(state, action, 0.0, new_state, next_action)
         if taken >= problem.settings.max_actions:
             return self.idle()  # the episode ends without reaching Good
-        self._take(problem, new_state, next_action, taken, codes)
+        self._take(problem, new_state, next_action, taken)
 
     # ------------------------------------------------------------------ bringing about E1
     def _fire(self, rule: int, codes: torch.Tensor) -> None:
