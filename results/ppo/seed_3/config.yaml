@@ -62,8 +62,13 @@ train:
   - uniform
   evaluate_at_start: true
   resume: true
-  progress: false
-  run_dir: /tmp/sweep2/ppo/seed_3
+  progress: true
+  threads: 1
+  run_dir: runs/paper/ppo/seed_3
+wandb:
+  mode: offline
+  project: devlearn
+  entity: null
 agent:
   name: ppo
   hidden: 64
@@ -83,4 +88,4 @@ agent:
   normalisation_frames: 2000
 seed: 3
 checkpoint: null
-experiment_name: hard
+experiment_name: paper

@@ -62,8 +62,13 @@ train:
   - uniform
   evaluate_at_start: true
   resume: true
-  progress: false
-  run_dir: /tmp/sweep2/tile_sarsa/seed_1
+  progress: true
+  threads: 1
+  run_dir: runs/paper/tile_sarsa/seed_1
+wandb:
+  mode: offline
+  project: devlearn
+  entity: null
 agent:
   name: tile_sarsa
   n_tilings: 16
@@ -92,4 +97,4 @@ agent:
     d: 2.0
 seed: 1
 checkpoint: null
-experiment_name: hard
+experiment_name: paper
