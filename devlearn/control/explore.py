@@ -218,8 +218,8 @@ class Controller:
         model = knowledge.abstraction
         event = tuple(int(x) for x in model.rules.e1[rule])
         command = knowledge.backchainer.command(event, model.rules, knowledge.tables, model.spaces, codes, self.generator)
-        if command is None:
-            return self.idle()
+        if command is None:  # no chain reaches a motor from here: babble rather than stand still
+            return self._babble()
         self.mode, self.age, self.command, self.fired_at = "fire", 0, command, None
         self.limit = knowledge.explore.backchain_limit
 
