@@ -79,16 +79,16 @@ agent:
     min_cooccurrences: 5
     margin: 0.05
     min_z: 3.0
-    interval_consequents: true
     identity_threshold: 0.9
     antecedent_gate: true
+    interval_consequents: true
+    landmark_min_gain: 0.05
     predicted_reliability: 0.6
     context_min_activations: 30
     context_min_gain: 0.05
     context_min_count: 5
     max_context: 3
     search_every: 20
-    landmark_min_gain: 0.05
     landmark_min_activations: 100
     drop_reliability: 0.3
     drop_after: 200
@@ -98,8 +98,8 @@ agent:
     tolerance_fraction: 0.001
     direction_dead_band: 0.01
     landmark_separation_fraction: 0.02
-    tau: 20
     chunk: 500
+    tau: 20
   rl:
     lam: 0.9
     gamma: 0.9
