@@ -198,3 +198,26 @@ def test_autonomous_training_resumes_to_the_same_knowledge(tmp_path):
     assert torch.equal(a["spaces"]["landmarks"], b["spaces"]["landmarks"])
     assert len(a["rules"]["e1"]) > 0  # it learned something from its own activity
     assert problems_a["generated"] == problems_b["generated"]
+
+
+def test_a_goal_added_in_the_config_reaches_the_agent_as_an_event(tmp_path):
+    """A fifth goal ("back": the block moves toward the agent) is config data only: the agent
+    turns it into by' -> (-inf, 0) and the evaluator runs it, with no agent code touched."""
+    from devlearn import config as project_config
+    from devlearn.evaluation import evaluate
+    from devlearn.learners import make_learner
+
+    back = "+eval.goals.back={target: [by_dot, -1], wrong: [[by_dot, 1], [bx_dot, 1], [bx_dot, -1]]}"
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=["agent=autonomous", back, "eval.trials=12"])
+    learner = make_learner(cfg.agent, project_config.learner_context(cfg))
+    names = [goal.name for goal in learner.context.goals]
+    assert names == ["left", "right", "forward", "back"]
+    spaces, by_dot = learner.abstraction.spaces, perception.index("by_dot")
+    zero = 2 * spaces.values(by_dot).index(0.0) + 1
+    assert learner.goal_event(names.index("back")) == (by_dot, 0, zero - 1)
+    assert learner.goal_event(names.index("forward")) == (by_dot, zero + 1, 2 * len(spaces.values(by_dot)))
+    trials = project_config.trials(cfg, "uniform")
+    assert (trials.goal == names.index("back")).any()
+    result = evaluate(learner, trials, project_config.world_config(cfg), steps=50)
+    assert len(result.outcome) == 12
