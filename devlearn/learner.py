@@ -74,10 +74,6 @@ class TrainingSession(abc.ABC):
     def load_state_dict(self, state: dict[str, Any]) -> None:
         pass
 
-    def training_session(self, setup: TrainingSetup) -> TrainingSession:
-        """How this learner trains; learners that do not learn refuse."""
-        raise ValueError(f"agent {self.name!r} does not learn: evaluate it with devlearn.evaluate")
-
     def close(self) -> None:
         pass
 

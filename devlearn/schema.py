@@ -13,6 +13,7 @@ import collections.abc
 import dataclasses
 import importlib
 import inspect
+import types
 import typing
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional
@@ -79,7 +80,7 @@ def _omegaconf_type(annotation):
         return annotation
     origin = typing.get_origin(annotation)
     args = [a for a in typing.get_args(annotation) if a is not type(None)]
-    if origin in (typing.Union, getattr(__import__("types"), "UnionType", None)) and len(args) == 1:
+    if origin in (typing.Union, types.UnionType) and len(args) == 1:
         inner = _omegaconf_type(args[0])
         return Optional[inner] if inner is not Any else Any
     if origin in (list, tuple, collections.abc.Sequence) and args and args[0] in (int, float, str):

@@ -5,5 +5,5 @@ regimes: [hard, uniform]  # paper 5: each checkpoint evaluated under both goal-s
 evaluate_at_start: true   # our choice: also evaluate the untrained learner (timestep 0)
 resume: true              # restart from the run directory's last checkpoint when one exists
 progress: true            # tqdm progress bar
-threads: null             # torch threads per run (null = torch's default); sweeps set 1 and run in parallel
+threads: null             # our choice: torch threads per run (null = torch's default); experiment=paper sets 1 and runs in parallel (docs/interpretation.md)
 run_dir: runs/${experiment_name}/${agent.name}/seed_${seed}

@@ -23,8 +23,8 @@ def sample_motor(spaces: QuantitySpaces, motor: int, low_code: int, high_code: i
     code = int(torch.randint(low_code, high_code + 1, (), generator=generator))
     low, high = spaces.value_range(motor, code)
     low, high = max(low, bounds[0]), min(high, bounds[1])
-    if low >= high:
-        return float(min(max(low, bounds[0]), bounds[1]))
+    if low >= high:  # a landmark value, or an interval outside the motor's range
+        return float(min(low, bounds[1]))
     return low + (high - low) * float(torch.rand((), generator=generator, dtype=torch.float64))
 
 
