@@ -141,3 +141,58 @@ def test_babbling_in_the_real_world_finds_the_dead_zone_and_motor_rules(tmp_path
     bad = subprocess.run([sys.executable, "-m", "devlearn.inspect", str(tmp_path / "none.pt")],
                          capture_output=True, text=True)
     assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1
+
+
+def _full_rule_set(replace_redundant):
+    """Two judged rules fill the set (max_rules = 2), both predicting y' -> (0, inf) from an
+    event that never happens (c has no landmark yet, so c never changes value)."""
+    model = Abstraction(AbstractionConfig(variable_ranges={"m": 2000.0, "x_dot": 2.0, "y_dot": 2.0, "c": 10.0},
+                                          max_rules=2, replace_redundant=replace_redundant),
+                        [MOTOR, RESPONSE, NOISE, CONTEXT])
+    y_up = model.spaces.codes_with_sign(2, +1)
+    model.rules.add(torch.tensor([[3, 0, 0], [3, 0, 0]]), torch.tensor([[2, *y_up], [2, *y_up]]), 0)
+    model.rules.activations[:] = 250
+    model.rules.best_reliability[:] = torch.tensor([0.8, 0.4], dtype=torch.float64)
+    return model
+
+
+def test_a_full_rule_set_makes_room_for_an_event_no_rule_predicts():
+    """With the rule set full, a planted contingency m -> (0, inf) => x' -> ... (an event no
+    rule predicts) replaces the less reliable of two rules for the same event; with
+    replacement off no rule for x' is ever learned."""
+    model = _full_rule_set(replace_redundant=True)
+    model.observe(planted_stream(20_000, seed=2))
+    model.flush()
+    described = [model.describe_rule(r) for r in range(len(model.rules))]
+    assert len(model.rules) == 2
+    assert any(": m -> (0, inf) => x' -> " in d for d in described), described
+    assert model.rules.best_reliability.tolist().count(0.8) == 1  # the more reliable one stays
+    assert any(h["kind"] == "replaced" for h in model.history)
+    kept = _full_rule_set(replace_redundant=False)
+    kept.observe(planted_stream(20_000, seed=2))
+    kept.flush()
+    assert not any("=> x'" in kept.describe_rule(r) for r in range(len(kept.rules)))
+
+
+def test_a_position_is_reachable_once_its_direction_is_predicted_both_ways():
+    """move_by_direction: every event on c counts as a possible antecedent once rules reliably
+    predict c' -> (-inf, 0) and c' -> (0, inf); one sign alone is not enough."""
+    position = Variable("c", "c", "continuous", "a position")
+    rate = Variable("c_dot", "c'", "direction", "its change")
+    model = Abstraction(AbstractionConfig(variable_ranges={"m": 2000.0, "c": 10.0, "c_dot": 2.0}),
+                        [MOTOR, position, rate])
+    model.insert_landmark(1, 2.0)
+    on_c = model.table.index.variable_of == 1
+    down, up = (model.spaces.codes_with_sign(2, sign) for sign in (-1, +1))
+    m_down, m_up = (model.spaces.codes_with_sign(0, sign) for sign in (-1, +1))
+    model.rules.add(torch.tensor([[0, *m_up]]), torch.tensor([[2, *up]]), 0)
+    model.rules.best_reliability[:] = 0.9
+    assert not model.reachable()[on_c].any()
+    model.rules.add(torch.tensor([[0, *m_down]]), torch.tensor([[2, *down]]), 0)
+    model.rules.best_reliability[:] = 0.9
+    assert model.reachable()[on_c].all()
+    model.rules.best_reliability[1] = 0.5  # no longer reliable
+    assert not model.reachable()[on_c].any()
+    off = Abstraction(AbstractionConfig(variable_ranges={"m": 2000.0, "c": 10.0, "c_dot": 2.0}, move_by_direction=False),
+                      [MOTOR, position, rate])
+    assert off.rates == {}

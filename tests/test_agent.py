@@ -57,6 +57,35 @@ def test_backchaining_brings_about_hand_motion_from_a_standing_start():
                          torch.Generator()) is None
 
 
+def test_backchaining_moves_a_position_no_rule_predicts():
+    """Asked for cx -> (-8, inf) with the hand at cx = -10 and only the rule
+    ux -> (300, inf) => cx' -> (0, inf), the backchainer moves cx up through its direction of
+    change, and the hand gets there in the real world; without the direction route, no command."""
+    world = ArmBlockWorld(1, seed=3)
+    variables = world.reset(hand_xy=torch.tensor([[-5.0, 0.0]]), block_xy=torch.tensor([[5.0, 5.0]]))
+    model = _model_with_dead_zone(world)
+    spaces = model.spaces
+    cx = perception.index("cx")
+    model.insert_landmark(cx, -8.0)
+    positive_ux = 2 * spaces.values(UX).index(300.0) + 2
+    model.rules.add(torch.tensor([[UX, positive_ux, positive_ux]]), torch.tensor([[CX_DOT, *spaces.codes_with_sign(CX_DOT, +1)]]), 0)
+    tables = model.rules.tables(spaces, 5)
+    above = 2 * spaces.values(cx).index(-8.0) + 2
+    target = (cx, above, above)
+    codes = spaces.code(variables[0])
+    assert int(codes[cx]) < above
+    bounds = (world.geometry.motor_low, world.geometry.motor_high)
+    command = Backchainer([UX, UY], bounds, rates=model.rates).command(target, model.rules, tables, spaces, codes,
+                                                                       torch.Generator().manual_seed(0))
+    assert command is not None and command[0] > 300 and command[1] == 0.0
+    reached = False
+    for _ in range(40):
+        variables = world.step(command[None])
+        reached |= int(spaces.code(variables[0])[cx]) == above
+    assert reached
+    assert Backchainer([UX, UY], bounds).command(target, model.rules, tables, spaces, codes, torch.Generator()) is None
+
+
 def _grid_problem(sizes=(5, 5)):
     """A planted world: state = two qualitative values, actions = (-, 0, +) per motor."""
     return RLProblem(0, [0, 1], list(sizes), [2, 3], [3, 3], SarsaSettings())

@@ -17,6 +17,7 @@ abstraction:
   identity_threshold: 0.9      # our choice: pairs that co-occur in the same step >= 90% of the time both ways are one change read twice, no rule
   antecedent_gate: true        # paper 4 / DESIGN 5: E1 must be a motor event or reliably predicted (false: any E1, a diagnostic)
   predicted_reliability: 0.6   # DESIGN 5: E1 "reliably predicted" = a rule for it with best reliability >= theta_sr
+  move_by_direction: true      # our choice: an event on a magnitude variable (d -> 0) counts as reachable, and is backchained, by moving the variable: through its direction variable (d'), when both signs of that are reliably predicted
   context_min_activations: 30  # DESIGN 5: context search after >= 30 activations
   context_min_gain: 0.05       # DESIGN 5: add a context variable if it raises best reliability by >= 0.05
   context_min_count: 5         # DESIGN 5: a context cell counts with >= 5 activations
@@ -28,7 +29,9 @@ abstraction:
   drop_after: 200              # DESIGN 5: ... after >= 200 activations
   max_rules: 300               # our choice: a hard cap at the top of the paper's range (paper 6: 250-300 rules per run)
   max_new_rules: 10            # our choice: rules made per learning pass, strongest contingencies first
+  replace_redundant: true      # our choice: with max_rules reached, a contingency for an event no rule predicts replaces the least reliable judged rule of an event others predict too
   max_landmarks: 16            # our choice: landmarks per variable (bounds every table)
+  direction_landmarks: false   # our choice: direction-of-change variables keep their one landmark, 0 (true: speed thresholds, which multiplied the motor landmarks to 15-16 and the RL action spaces to 300+)
   tolerance_fraction: 0.001    # DESIGN 5: "at a landmark" within 1e-3 of the variable's range
   direction_dead_band: 0.01    # our choice: |change| <= 0.01 per step reads as 0 (above the 0.006 joint-limit rebound)
   landmark_separation_fraction: 0.02  # our choice: no new landmark within 2% of the range of an existing one

@@ -6,6 +6,14 @@ about through a rule <C : E1 => E> whose consequent lies inside E: the rule most
 succeed in the current state (highest P_r) whose antecedent can itself be brought about,
 recursively, down to a motor, at most `depth` rules deep. The answer is the motor command
 to hold; the caller holds it until E happens or its time limit passes.
+
+Where no rule chain reaches a motor, an event `v -> a` on a magnitude variable with a
+direction-of-change variable v' (cx and cx', d and d', ...) is brought about by moving v
+toward a: bringing about `v' -> (0, inf)` if v is below a now, `v' -> (-inf, 0)` if above,
+through v''s own rules (the motor -> hand-motion rules the agent learns first). Our choice
+(docs/interpretation.md, "The acting agent"): the paper's backchaining reaches only events
+some rule predicts, and a position such as "the hand right of the block" is rarely a rule's
+consequent, while its direction of change almost always is.
 """
 
 from __future__ import annotations
@@ -29,11 +37,13 @@ def sample_motor(spaces: QuantitySpaces, motor: int, low_code: int, high_code: i
 
 
 class Backchainer:
-    def __init__(self, motors: list[int], bounds: tuple[float, float], rest: float = 0.0, depth: int = 3):
+    def __init__(self, motors: list[int], bounds: tuple[float, float], rest: float = 0.0, depth: int = 3,
+                 rates: dict[int, int] | None = None):
         self.motors = motors
         self.bounds = bounds
         self.rest = rest  # the command of a motor the chain does not set (inside the dead zone)
         self.depth = depth
+        self.rates = rates or {}  # magnitude variable -> its direction-of-change variable (empty: rules only)
 
     def predictors(self, rules: RuleSet, event: tuple[int, int, int]) -> torch.Tensor:
         """Rules whose consequent lies inside the event's code range."""
@@ -46,9 +56,9 @@ class Backchainer:
         """[len(motors)] motor command that brings about `event`, or None if no chain reaches
         a motor. codes: [V] the current qualitative state (for P_r)."""
         predicted = tables.predicted(codes) if len(rules) else None
-        return self._command(tuple(int(x) for x in event), rules, predicted, spaces, generator, self.depth, set())
+        return self._command(tuple(int(x) for x in event), rules, predicted, spaces, codes, generator, self.depth, set())
 
-    def _command(self, event, rules, predicted, spaces, generator, depth, visited):
+    def _command(self, event, rules, predicted, spaces, codes, generator, depth, visited):
         variable, low, high = event
         if variable in self.motors:
             command = torch.full((len(self.motors),), self.rest, dtype=torch.float64)
@@ -58,12 +68,15 @@ class Backchainer:
             return None
         visited = visited | {event}
         candidates = self.predictors(rules, event)
-        if len(candidates) == 0:
-            return None
         order = candidates[predicted[candidates].argsort(descending=True, stable=True)]
         for rule in order.tolist():
-            command = self._command(tuple(rules.e1[rule].tolist()), rules, predicted, spaces, generator,
+            command = self._command(tuple(rules.e1[rule].tolist()), rules, predicted, spaces, codes, generator,
                                     depth - 1, visited)
             if command is not None:
                 return command
-        return None
+        rate = self.rates.get(variable)
+        now = int(codes[variable])
+        if rate is None or low <= now <= high:  # no direction to move in (or already there)
+            return None
+        toward = (rate, *spaces.codes_with_sign(rate, 1 if now < low else -1))
+        return self._command(toward, rules, predicted, spaces, codes, generator, depth, visited)

@@ -63,7 +63,7 @@ class Knowledge:
         self.bounds = bounds
         self.explore = explore
         self.problems = RLProblems(motors, rl)
-        self.backchainer = Backchainer(motors, bounds, depth=explore.backchain_depth)
+        self.backchainer = Backchainer(motors, bounds, depth=explore.backchain_depth, rates=abstraction.rates)
         self.landmarks_seen = 0  # bumped on every new landmark: in-flight RL steps are void
         abstraction.on_landmark.append(self._on_landmark)
         self.refresh()

@@ -17,6 +17,8 @@ the next one), so "ux -> (0, inf) => hx' -> (0, inf)" has the motor event first.
 
 from __future__ import annotations
 
+from collections import Counter
+
 from dataclasses import asdict, dataclass, field
 from typing import ClassVar, Sequence
 
@@ -45,6 +47,7 @@ class AbstractionConfig:
     identity_threshold: float = 0.9
     antecedent_gate: bool = True
     interval_consequents: bool = True
+    move_by_direction: bool = True
     landmark_min_gain: float = 0.05
     predicted_reliability: float = 0.6
     context_min_activations: int = 30
@@ -57,7 +60,9 @@ class AbstractionConfig:
     drop_after: int = 200
     max_rules: int = 300
     max_new_rules: int = 10
+    replace_redundant: bool = True
     max_landmarks: int = 16
+    direction_landmarks: bool = False
     tolerance_fraction: float = 1e-3
     direction_dead_band: float = 0.01
     landmark_separation_fraction: float = 0.02
@@ -100,6 +105,10 @@ class Abstraction:
         self.table = ContingencyTable(EventIndex(self.spaces.n_values()), config.window)
         self.rules = RuleSet(n, config.memory, config.max_context, config.tau)
         self.motor = torch.tensor([k == "motor" for k in self.kinds])
+        # a direction of change is -, 0 or +: no speed thresholds unless configured
+        self.learns_landmarks = [config.direction_landmarks or kind != "direction" for kind in self.kinds]
+        # magnitude variable -> its direction-of-change variable: how a position is moved
+        self.rates = perception.rates_of(self.variables) if config.move_by_direction else {}
         self.carry = torch.zeros(0, n, dtype=torch.float64)  # last window + 1 rows, unresolved
         self.buffer: list[torch.Tensor] = []
         self.buffered = 0
@@ -187,7 +196,11 @@ class Abstraction:
         quantity space already draws is not drawn again a little to one side.
         """
         values, success = self.rules.samples(rule)
-        for _, variable, value in proposals[:tries]:
+        # a rule can use a landmark on its antecedent's variable or on a sensor (its context may
+        # hold sensors only): a motor distinction comes from the rules of that motor
+        antecedent = int(self.rules.e1[rule, 0])
+        usable = [p for p in proposals if self.learns_landmarks[p[1]] and (not self.motor[p[1]] or p[1] == antecedent)]
+        for _, variable, value in usable[:tries]:
             code = int(self.spaces.code(torch.full((1, len(self.variables)), value, dtype=torch.float64))[0, variable])
             inside = self.spaces.code(values)[:, variable] == code
             if code % 2 == 1 or int(inside.sum()) < 2:
@@ -248,10 +261,25 @@ class Abstraction:
         covers = (variable == index.variable_of[None, :]) & (low <= index.code_of[None, :]) & (index.code_of[None, :] <= high)
         return (covers & reliable[:, None]).any(dim=0)
 
+    def reachable(self) -> torch.Tensor:
+        """[E] bool: events the agent can bring about, the antecedents a new rule may have
+        (paper 4: learning spreads outward from the motors): motor events, events a rule
+        reliably predicts, and (move_by_direction) every event on a magnitude variable whose
+        direction of change is reliably predicted both ways (d -> 0 by making d' < 0)."""
+        index, predicted = self.table.index, self.predicted()
+        reachable = self.motor[index.variable_of] | predicted
+        for magnitude, direction in self.rates.items():
+            signs = [self.spaces.codes_with_sign(direction, sign) for sign in (-1, 1)]
+            if all(bool(predicted[index.offsets[direction] + low: index.offsets[direction] + high + 1].any())
+                   for low, high in signs):
+                reachable |= index.variable_of == magnitude
+        return reachable
+
     def _new_rules(self) -> None:
         config, table, index = self.config, self.table, self.table.index
         room = min(config.max_new_rules, config.max_rules - len(self.rules))
-        if room <= 0:
+        replacing = room <= 0 and config.replace_redundant
+        if room <= 0 and not replacing:
             return
         base = table.base_rate()[None, :]
         lift = table.conditional() - base
@@ -259,7 +287,7 @@ class Abstraction:
         # E1 occurrences, so a handful of chance co-occurrences makes no rule
         spread = torch.sqrt(base * (1 - base) / table.event_counts[:, None].clamp(min=1)).clamp(min=1e-12)
         significant = lift / spread >= config.min_z
-        reachable = self.motor[index.variable_of] | self.predicted() if config.antecedent_gate else True
+        reachable = self.reachable() if config.antecedent_gate else True
         antecedent_ok = reachable & (table.event_counts >= config.min_occurrences)
         consequent_ok = ~self.motor[index.variable_of]
         if not config.interval_consequents:
@@ -273,6 +301,8 @@ class Abstraction:
         if not candidate.any():
             return
         existing = {(tuple(a), tuple(b)) for a, b in zip(self.rules.e1.tolist(), self.rules.e2.tolist())}
+        predictors = Counter(tuple(b) for b in self.rules.e2.tolist())  # consequent -> rules predicting it
+        evicted = torch.zeros(len(self.rules), dtype=torch.bool)
         pairs = candidate.nonzero()
         order = lift[pairs[:, 0], pairs[:, 1]].argsort(descending=True)
         new_e1, new_e2 = [], []
@@ -281,15 +311,40 @@ class Abstraction:
             e2 = (int(index.variable_of[second]), int(index.code_of[second]), int(index.code_of[second]))
             if (e1, e2) in existing or (e1, e2) in self.rejected:
                 continue
+            if replacing:
+                # the rule set is full: a contingency for an event no rule predicts yet takes the
+                # place of the least reliable judged rule among those for an event others predict too
+                if predictors[e2] > 0:
+                    continue
+                victim = self._redundant_rule(predictors, evicted)
+                if victim is None:
+                    break
+                evicted[victim] = True
+                predictors[tuple(self.rules.e2[victim].tolist())] -= 1
+                self.history.append({"timestep": self.timestep, "kind": "replaced", "rule": self.describe_rule(victim)})
             new_e1.append(e1), new_e2.append(e2)
             existing.add((e1, e2))
-            if len(new_e1) >= room:
+            predictors[e2] += 1
+            if len(new_e1) >= config.max_new_rules or (not replacing and len(new_e1) >= room):
                 break
+        if evicted.any():
+            self.rules.keep(~evicted)
         if new_e1:
             first = len(self.rules)
             self.rules.add(torch.tensor(new_e1), torch.tensor(new_e2), self.timestep)
             for r in range(first, len(self.rules)):
                 self.history.append({"timestep": self.timestep, "kind": "rule", "rule": self.describe_rule(r)})
+
+    def _redundant_rule(self, predictors: Counter, evicted: torch.Tensor) -> int | None:
+        """The least reliable rule that has been judged (>= drop_after activations) and whose
+        consequent at least one other rule also predicts; None if there is none."""
+        rules = self.rules
+        shared = torch.tensor([predictors[tuple(b)] >= 2 for b in rules.e2.tolist()], dtype=torch.bool)
+        eligible = shared & ~evicted & (rules.activations >= self.config.drop_after)
+        if not eligible.any():
+            return None
+        reliability = torch.where(eligible, rules.best_reliability, torch.full_like(rules.best_reliability, float("inf")))
+        return int(reliability.argmin())
 
     # ------------------------------------------------------------------ reading the knowledge
     def describe_event(self, event) -> str:

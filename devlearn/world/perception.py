@@ -52,6 +52,14 @@ MOTORS: tuple[str, ...] = ("ux", "uy")
 DIRECTION_OF: dict[str, str] = {f"{name}_dot": name for name in CONTINUOUS}
 
 
+def rates_of(variables) -> dict[int, int]:
+    """Positions of (magnitude variable -> its direction-of-change variable) in a variable list,
+    by the naming rule above (`x_dot` is the direction of change of `x`)."""
+    names = [v.name for v in variables]
+    return {names.index(v.name[: -len("_dot")]): i for i, v in enumerate(variables)
+            if v.kind == "direction" and v.name.endswith("_dot") and v.name[: -len("_dot")] in names}
+
+
 def index(name: str) -> int:
     """Column of a variable in the [N, 17] tensor; a clear error for an unknown name."""
     try:
