@@ -196,13 +196,14 @@ class Abstraction:
         quantity space already draws is not drawn again a little to one side.
         """
         values, success = self.rules.samples(rule)
+        codes = self.spaces.code(values)  # [n, V], coded once for every proposal
         # a rule can use a landmark on its antecedent's variable or on a sensor (its context may
         # hold sensors only): a motor distinction comes from the rules of that motor
         antecedent = int(self.rules.e1[rule, 0])
         usable = [p for p in proposals if self.learns_landmarks[p[1]] and (not self.motor[p[1]] or p[1] == antecedent)]
         for _, variable, value in usable[:tries]:
-            code = int(self.spaces.code(torch.full((1, len(self.variables)), value, dtype=torch.float64))[0, variable])
-            inside = self.spaces.code(values)[:, variable] == code
+            code = int(self.spaces.code_rows(torch.tensor([[value]], dtype=torch.float64), torch.tensor([variable]))[0, 0])
+            inside = codes[:, variable] == code
             if code % 2 == 1 or int(inside.sum()) < 2:
                 continue
             sub_success = success[inside]
@@ -213,7 +214,7 @@ class Abstraction:
                 continue
             # ... and it must make the rule more predictable on its own: the best reliability
             # of a CPT over this variable rises by landmark_min_gain with the new landmark
-            before = self.spaces.code(values)[:, variable]
+            before = codes[:, variable]
             after = before + (values[:, variable] > float(cut[0])).long() * 2
             if self._single_reliability(after, success) >= self._single_reliability(before, success) + self.config.landmark_min_gain:
                 return variable, float(cut[0])

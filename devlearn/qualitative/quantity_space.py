@@ -66,6 +66,13 @@ class QuantitySpaces:
         # code = 2 x (landmarks clearly below) + (1 if within tolerance of a landmark); the
         # landmarks are sorted (padded with +inf), so both counts are binary searches
         values = values.to(torch.float64).contiguous()
+        if values.shape[1] <= 8:
+            # one or a few observations (every control step): counting with numpy broadcasts
+            # is several times cheaper than two batched searchsorted calls; same counts
+            marks, low, high = landmarks.numpy(), (values - tolerance).numpy(), (values + tolerance).numpy()
+            below = (marks[:, :, None] < low[:, None, :]).sum(axis=1)
+            up_to = (marks[:, :, None] <= high[:, None, :]).sum(axis=1)
+            return torch.from_numpy(2 * below + (up_to > below)).long()
         below = torch.searchsorted(landmarks, values - tolerance, side="left")
         up_to = torch.searchsorted(landmarks, values + tolerance, side="right")
         return 2 * below + (up_to > below).long()

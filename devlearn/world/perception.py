@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
 import torch
 
 from devlearn.world.physics import BLOCK_X, BLOCK_Y, BLOCK_Z, HAND_X, HAND_Y, Geometry
@@ -93,21 +94,24 @@ def perceive(
     qpos: [N, 5] physics positions; motors: [N, 2] commands applied this step;
     previous: last step's [N, 17] variables, or None at a reset (changes are then 0).
     """
-    hx, hy = qpos[:, HAND_X], qpos[:, HAND_Y]
-    bx, by = qpos[:, BLOCK_X], qpos[:, BLOCK_Y]
+    # numpy underneath (zero-copy views): this runs every control step, and a dozen small torch
+    # ops cost more than the physics step itself
+    q = qpos.numpy()
+    out = np.empty((len(q), N_VARIABLES), dtype=np.float64)
+    out[:, 0:2] = motors.numpy()
+    out[:, 2], out[:, 3], out[:, 4], out[:, 5] = q[:, HAND_X], q[:, HAND_Y], q[:, BLOCK_X], q[:, BLOCK_Y]
     # The block is out of view once it has dropped its own height below the tray top.
-    in_view = (qpos[:, BLOCK_Z] > -geometry.block_height).to(qpos.dtype)
-    cx, cy = hx - bx, hy - by
-    gap_x = (cx.abs() - geometry.contact_distance).clamp(min=0.0)
-    gap_y = (cy.abs() - geometry.contact_distance).clamp(min=0.0)
-    distance = torch.sqrt(gap_x * gap_x + gap_y * gap_y)
-    levels = torch.stack([hx, hy, bx, by, cx, cy, distance], dim=1)
+    out[:, 6] = q[:, BLOCK_Z] > -geometry.block_height
+    np.subtract(out[:, 2:4], out[:, 4:6], out=out[:, 7:9])  # cx, cy
+    gaps = np.maximum(np.abs(out[:, 7:9]) - geometry.contact_distance, 0.0)
+    out[:, 9] = np.sqrt((gaps * gaps).sum(axis=1))
     if previous is None:
-        changes = torch.zeros_like(levels)
+        out[:, 10:] = 0.0
     else:
-        changes = levels - previous[:, _CONTINUOUS_COLUMNS]
-    return torch.cat([motors.to(qpos.dtype), levels[:, :4], in_view[:, None], levels[:, 4:], changes], dim=1)
+        np.subtract(out[:, _CONTINUOUS_COLUMNS], previous.numpy()[:, _CONTINUOUS_COLUMNS], out=out[:, 10:])
+    return torch.from_numpy(out)
 
 
 _CONTINUOUS_COLUMNS = indices(CONTINUOUS)
 assert NAMES[: 2] == MOTORS and [f"{c}_dot" for c in CONTINUOUS] == list(NAMES[10:])
+assert NAMES[2:10] == ("hx", "hy", "bx", "by", "ba", "cx", "cy", "d") and _CONTINUOUS_COLUMNS == [2, 3, 4, 5, 7, 8, 9]

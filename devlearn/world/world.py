@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
 import torch
 
 from devlearn.world import perception
@@ -57,8 +58,8 @@ class ArmBlockWorld:
         self.generator = torch.Generator().manual_seed(seed)
         self.placement = Placement(self.geometry, self.config.placement_margin, self.config.start_gap)
         margin = self.config.out_of_reach_margin
-        self._reach_low = torch.tensor(self.geometry.reach_low, dtype=torch.float64) - margin
-        self._reach_high = torch.tensor(self.geometry.reach_high, dtype=torch.float64) + margin
+        self._reach_low = np.asarray(self.geometry.reach_low, dtype=np.float64) - margin
+        self._reach_high = np.asarray(self.geometry.reach_high, dtype=np.float64) + margin
         self.variables = torch.zeros(n_worlds, perception.N_VARIABLES, dtype=torch.float64)
         self.idle = torch.zeros(n_worlds, dtype=torch.long)
         self.resets = torch.zeros(n_worlds, dtype=torch.bool)  # block reset at the last step
@@ -99,8 +100,12 @@ class ArmBlockWorld:
         self.physics.step(motors.numpy())
         qpos = torch.from_numpy(self.physics.qpos.copy())
         self.variables = perception.perceive(qpos, motors, self.variables, self.geometry)
-        moved = self.variables[:, _BLOCK_CHANGE].abs().amax(dim=1) > self.config.idle_motion
-        self.idle = torch.where(moved, torch.zeros_like(self.idle), self.idle + 1)
+        # bookkeeping on numpy views of the tensors: per-step torch ops on a few numbers cost
+        # more than the arithmetic
+        moved = np.abs(self.variables.numpy()[:, _BLOCK_CHANGE]).max(axis=1) > self.config.idle_motion
+        idle = self.idle.numpy()
+        idle += 1
+        idle[moved] = 0
         self.resets = torch.zeros(self.n_worlds, dtype=torch.bool)
         if self.config.block_resets:
             self._reset_blocks(motors)
@@ -108,10 +113,11 @@ class ArmBlockWorld:
 
     def needs_block_reset(self) -> torch.Tensor:
         """Worlds whose block fell off, left reach, or has not moved for `idle_steps`."""
-        block = self.variables[:, _BLOCK_POSITION]
-        out_of_reach = ((block < self._reach_low) | (block > self._reach_high)).any(dim=1)
-        fell = self.variables[:, _BA] < 0.5
-        return fell | out_of_reach | (self.idle >= self.config.idle_steps)
+        values = self.variables.numpy()
+        block = values[:, _BLOCK_POSITION]
+        out_of_reach = ((block < self._reach_low) | (block > self._reach_high)).any(axis=1)
+        fell = values[:, _BA] < 0.5
+        return torch.from_numpy(fell | out_of_reach | (self.idle.numpy() >= self.config.idle_steps))
 
     def _reset_blocks(self, motors: torch.Tensor) -> None:
         worlds = self.needs_block_reset().nonzero().reshape(-1)
