@@ -196,3 +196,21 @@ def test_a_position_is_reachable_once_its_direction_is_predicted_both_ways():
     off = Abstraction(AbstractionConfig(variable_ranges={"m": 2000.0, "c": 10.0, "c_dot": 2.0}, move_by_direction=False),
                       [MOTOR, position, rate])
     assert off.rates == {}
+
+
+def test_babbling_in_the_real_world_finds_contact_rules_with_the_hand_block_context():
+    """Within 50,000 babbling timesteps the abstraction learns that touching the block moves it
+    (rules d -> 0 => bx' / by' -> ...), with the hand's position relative to the block (cx or
+    cy) as context and a landmark on cx within 0.1 of -2.0, where the two squares touch."""
+    from benchmarks.abstraction import make_abstraction
+    from devlearn.model.babble import babble
+
+    model, babbling = make_abstraction()
+    babble(model, 50_000, seed=0, **babbling)
+    touching = 1  # the code of d's landmark 0
+    contact = [r for name in ("bx_dot", "by_dot") for r in model.find_rules(e1=("d", touching), e2=(name, None))]
+    described = [model.describe_rule(r) for r in contact]
+    hand_block = {model.names.index("cx"), model.names.index("cy")}
+    assert any(hand_block & set(model.rules.context_of(r)) and float(model.rules.best_reliability[r]) >= 0.6
+               for r in contact), described
+    assert any(abs(mark + 2.0) < 0.1 for mark in model.spaces.values(model.names.index("cx")))

@@ -29,7 +29,7 @@ abstraction:
   drop_after: 200              # DESIGN 5: ... after >= 200 activations
   max_rules: 300               # our choice: a hard cap at the top of the paper's range (paper 6: 250-300 rules per run)
   max_new_rules: 10            # our choice: rules made per learning pass, strongest contingencies first
-  replace_redundant: true      # our choice: with max_rules reached, a contingency for an event no rule predicts replaces the least reliable judged rule of an event others predict too
+  replace_redundant: true      # our choice: with max_rules reached, a contingency for an event no rule predicts reliably replaces the least reliable judged rule of an event others predict too
   max_landmarks: 16            # our choice: landmarks per variable (bounds every table)
   direction_landmarks: false   # our choice: direction-of-change variables keep their one landmark, 0 (true: speed thresholds, which multiplied the motor landmarks to 15-16 and the RL action spaces to 300+)
   tolerance_fraction: 0.001    # DESIGN 5: "at a landmark" within 1e-3 of the variable's range

@@ -303,6 +303,10 @@ class Abstraction:
             return
         existing = {(tuple(a), tuple(b)) for a, b in zip(self.rules.e1.tolist(), self.rules.e2.tolist())}
         predictors = Counter(tuple(b) for b in self.rules.e2.tolist())  # consequent -> rules predicting it
+        # consequents some rule predicts reliably, or may still (not judged yet): no room is made for them
+        served = {tuple(b) for b, reliability, count in zip(self.rules.e2.tolist(), self.rules.best_reliability.tolist(),
+                                                            self.rules.activations.tolist())
+                  if reliability >= config.predicted_reliability or count < config.drop_after}
         evicted = torch.zeros(len(self.rules), dtype=torch.bool)
         pairs = candidate.nonzero()
         order = lift[pairs[:, 0], pairs[:, 1]].argsort(descending=True)
@@ -313,10 +317,12 @@ class Abstraction:
             if (e1, e2) in existing or (e1, e2) in self.rejected:
                 continue
             if replacing:
-                # the rule set is full: a contingency for an event no rule predicts yet takes the
-                # place of the least reliable judged rule among those for an event others predict too
-                if predictors[e2] > 0:
+                # the rule set is full: a contingency for an event no rule predicts reliably (every
+                # rule for it judged and found wanting, or none) takes the place of the least
+                # reliable judged rule among those for an event others predict too
+                if e2 in served:
                     continue
+                served.add(e2)  # one new rule per event and pass
                 victim = self._redundant_rule(predictors, evicted)
                 if victim is None:
                     break
