@@ -82,6 +82,7 @@ agent:
     identity_threshold: 0.9
     antecedent_gate: true
     interval_consequents: true
+    move_by_direction: true
     landmark_min_gain: 0.05
     predicted_reliability: 0.6
     context_min_activations: 30
@@ -94,7 +95,9 @@ agent:
     drop_after: 200
     max_rules: 300
     max_new_rules: 10
+    replace_redundant: true
     max_landmarks: 16
+    direction_landmarks: false
     tolerance_fraction: 0.001
     direction_dead_band: 0.01
     landmark_separation_fraction: 0.02
