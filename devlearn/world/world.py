@@ -26,12 +26,13 @@ _BLOCK_POSITION = perception.indices(["bx", "by"])
 def clip_motors(motors, geometry: Geometry, n_worlds: int) -> torch.Tensor:
     """Motor commands as the world applies them: NaN or infinity is rejected (nothing is
     stepped); values outside [-1000, 1000] are clipped, as MuJoCo's ctrlrange would."""
-    motors = torch.as_tensor(motors, dtype=torch.float64)
-    if motors.shape != (n_worlds, 2):
-        raise ValueError(f"motors must have shape ({n_worlds}, 2), got {tuple(motors.shape)}")
-    if not torch.isfinite(motors).all():
+    values = motors.detach().numpy() if isinstance(motors, torch.Tensor) else motors
+    values = np.asarray(values, dtype=np.float64)  # numpy: this runs every control step
+    if values.shape != (n_worlds, 2):
+        raise ValueError(f"motors must have shape ({n_worlds}, 2), got {tuple(values.shape)}")
+    if not np.isfinite(values).all():
         raise ValueError("motor command contains NaN or infinity; nothing was stepped")
-    return motors.clamp(geometry.motor_low, geometry.motor_high)
+    return torch.from_numpy(np.clip(values, geometry.motor_low, geometry.motor_high))
 
 
 @dataclass
