@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from dataclasses import fields
 
 from devlearn.checkpoints import read_checkpoint
 from devlearn.control.rl_problem import RLProblem, SarsaSettings
@@ -23,6 +24,10 @@ def load_knowledge(path) -> tuple[Abstraction, list[RLProblem]]:
     state = payload["learner"].get("abstraction") if isinstance(payload["learner"], dict) else None
     if state is None:
         raise ValueError(f"checkpoint {path} holds a {payload['agent']!r} learner, which has no learned abstraction")
+    unknown = sorted(set(state["config"]) - {f.name for f in fields(AbstractionConfig)})
+    if unknown:
+        raise ValueError(f"checkpoint {path} was written by another version of the abstraction "
+                         f"(settings this version does not know: {', '.join(unknown)})")
     config = AbstractionConfig(**state["config"])
     abstraction = Abstraction(config)
     abstraction.load_state_dict(state)

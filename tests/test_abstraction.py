@@ -214,3 +214,21 @@ def test_babbling_in_the_real_world_finds_contact_rules_with_the_hand_block_cont
     assert any(hand_block & set(model.rules.context_of(r)) and float(model.rules.best_reliability[r]) >= 0.6
                for r in contact), described
     assert any(abs(mark + 2.0) < 0.1 for mark in model.spaces.values(model.names.index("cx")))
+
+
+def test_inspect_names_a_checkpoint_from_another_version_in_one_line(tmp_path):
+    import subprocess
+    import sys
+
+    from benchmarks.abstraction import make_abstraction
+    from devlearn.checkpoints import atomic_write
+    from devlearn.model import save_abstraction
+
+    path = tmp_path / "knowledge.pt"
+    save_abstraction(path, make_abstraction()[0])
+    payload = torch.load(path, weights_only=False)
+    payload["learner"]["abstraction"]["config"]["a_setting_from_the_future"] = 1
+    atomic_write(path, lambda tmp: torch.save(payload, tmp))
+    shown = subprocess.run([sys.executable, "-m", "devlearn.inspect", str(path)], capture_output=True, text=True)
+    assert shown.returncode == 2 and len(shown.stderr.strip().splitlines()) == 1
+    assert "a_setting_from_the_future" in shown.stderr
