@@ -282,6 +282,7 @@ class Abstraction:
         replacing = room <= 0 and config.replace_redundant
         if room <= 0 and not replacing:
             return
+        limit = config.max_new_rules if replacing else room  # each replacement makes its own room
         base = table.base_rate()[None, :]
         lift = table.conditional() - base
         # "clearly above base rate": the margin, and a one-sided binomial z-score over the
@@ -332,7 +333,7 @@ class Abstraction:
             new_e1.append(e1), new_e2.append(e2)
             existing.add((e1, e2))
             predictors[e2] += 1
-            if len(new_e1) >= config.max_new_rules or (not replacing and len(new_e1) >= room):
+            if len(new_e1) >= limit:
                 break
         if evicted.any():
             self.rules.keep(~evicted)
