@@ -172,7 +172,8 @@ class Abstraction:
                & (self.rules.stored >= config.context_min_activations)).nonzero().reshape(-1).tolist()
         if due:
             searching = [r for r in due if int(self.rules.stored[r]) >= config.landmark_min_activations]
-            proposals = self.rules.cutpoints(searching)
+            # only variables that may take a landmark are searched (direction-of-change ones keep 0)
+            proposals = self.rules.cutpoints(searching, [i for i, learns in enumerate(self.learns_landmarks) if learns])
             for rule in searching:  # one at a time: each landmark changes the codes of the next
                 found = self._landmark_for(rule, proposals[rule])
                 if found is not None:

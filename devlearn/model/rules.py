@@ -38,10 +38,13 @@ class ContextTables:
     pass; a cell with fewer than `min_count` activations is unknown (NaN), and P_r there
     falls back to the rule's overall estimate."""
 
-    def __init__(self, rules: "RuleSet", spaces: QuantitySpaces, min_count: int):
-        n_rules, memory = len(rules), rules.memory
-        present = rules.context >= 0  # [R, C]
-        self.context = rules.context.clamp(min=0)
+    def __init__(self, rules: "RuleSet", spaces: QuantitySpaces, min_count: int, subset: list[int] | None = None):
+        # subset: the tables of those rules only (table i is rule subset[i])
+        pick = slice(None) if subset is None else torch.tensor(subset, dtype=torch.long)
+        context, stored = rules.context[pick], rules.stored[pick]
+        n_rules, memory = len(context), rules.memory
+        present = context >= 0  # [R, C]
+        self.context = context.clamp(min=0)
         self.present = present
         self.sizes = torch.where(present, spaces.n_values()[self.context], torch.ones_like(self.context))
         strides = torch.ones_like(self.sizes)
@@ -51,18 +54,18 @@ class ContextTables:
         self.cells = self.sizes.prod(dim=1)
         self.offsets = self.cells.cumsum(0) - self.cells
         total = int(self.cells.sum()) if n_rules else 0
-        values = rules.values.gather(2, self.context[:, None, :].expand(n_rules, memory, -1))  # [R, M, C]
+        values = rules.values[pick].gather(2, self.context[:, None, :].expand(n_rules, memory, -1))  # [R, M, C]
         width = self.context.shape[1]
         codes = spaces.code_rows(values.transpose(1, 2).reshape(n_rules * width, memory), self.context.reshape(-1))
         codes = codes.reshape(n_rules, width, memory).transpose(1, 2) * present[:, None, :]
         cell = (codes * strides[:, None, :]).sum(-1) + self.offsets[:, None]  # [R, M]
-        stored = torch.arange(memory)[None, :] < rules.stored[:, None]
-        success = rules.success[stored].to(torch.float64)
+        stored = torch.arange(memory)[None, :] < stored[:, None]
+        success = rules.success[pick][stored].to(torch.float64)
         self.counts = torch.bincount(cell[stored], minlength=total).to(torch.float64)
         self.wins = torch.bincount(cell[stored], weights=success, minlength=total)
         estimate = reliability_estimate(self.wins, self.counts)
         self.probability = torch.where(self.counts >= min_count, estimate, torch.full_like(estimate, float("nan")))
-        self.overall = reliability_estimate(rules.successes.to(torch.float64), rules.activations.to(torch.float64))
+        self.overall = reliability_estimate(rules.successes[pick].to(torch.float64), rules.activations[pick].to(torch.float64))
 
     def __len__(self) -> int:
         return len(self.cells)
@@ -192,8 +195,8 @@ class RuleSet:
     def context_of(self, rule: int) -> list[int]:
         return [int(v) for v in self.context[rule] if v >= 0]
 
-    def tables(self, spaces: QuantitySpaces, min_count: int) -> ContextTables:
-        return ContextTables(self, spaces, min_count)
+    def tables(self, spaces: QuantitySpaces, min_count: int, subset: list[int] | None = None) -> ContextTables:
+        return ContextTables(self, spaces, min_count, subset)
 
     def learn_contexts(self, rules: list[int], spaces: QuantitySpaces, allowed: torch.Tensor, min_count: int,
                        min_gain: float, batch: int = 32) -> torch.Tensor:
@@ -207,7 +210,7 @@ class RuleSet:
         RL problem over another state space each time."""
         result = torch.zeros(len(rules), dtype=torch.float64)
         previous = self.context[rules].clone()
-        previous_best = self.tables(spaces, min_count).best()[rules]
+        previous_best = self.tables(spaces, min_count, rules).best()
         groups: dict[int, list[int]] = {}
         for position, rule in enumerate(rules):
             groups.setdefault(int(self.stored[rule]), []).append(position)
@@ -270,22 +273,24 @@ class RuleSet:
             self.best_reliability[rule] = best[r]
         return best
 
-    def cutpoints(self, rules: list[int]) -> dict[int, list[tuple[float, int, float]]]:
-        """Accepted Fayyad-Irani cuts of each rule's activations, best first: {rule: [(gain,
-        variable, value), ...]}. Rules with the same number of activations go in one batch."""
+    def cutpoints(self, rules: list[int], variables: list[int] | None = None) -> dict[int, list[tuple[float, int, float]]]:
+        """Accepted Fayyad-Irani cuts of each rule's activations on `variables` (all by
+        default), best first: {rule: [(gain, variable, value), ...]}. Rules with the same
+        number of activations go in one batch."""
+        variables = list(range(self.n_variables)) if variables is None else list(variables)
         found: dict[int, list] = {}
         groups: dict[int, list[int]] = {}
         for rule in rules:
             groups.setdefault(int(self.stored[rule]), []).append(rule)
         for n, members in groups.items():
-            values = self.values[members, :n].to(torch.float64)
+            values = self.values[members, :n][:, :, variables].to(torch.float64)
             success = self.success[members, :n]
             cut, gain, accepted = best_cutpoints(values, success)
             mixed = success.any(dim=1) & ~success.all(dim=1)
             for i, rule in enumerate(members):
                 ok = accepted[i] & mixed[i]
-                found[rule] = sorted(((float(gain[i, j]), j, float(cut[i, j])) for j in ok.nonzero().reshape(-1).tolist()),
-                                     reverse=True)
+                found[rule] = sorted(((float(gain[i, j]), variables[j], float(cut[i, j]))
+                                      for j in ok.nonzero().reshape(-1).tolist()), reverse=True)
         return found
 
     def remap(self, insertion: Insertion) -> None:

@@ -15,57 +15,77 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import torch
 
 
-def _entropy(positives: torch.Tensor, totals: torch.Tensor) -> torch.Tensor:
-    p = positives / totals.clamp(min=1)
+def _entropies(*pairs) -> list[np.ndarray]:
+    """Class entropy (bits) of each (positives, totals) pair of arrays, in two xlogy calls."""
+    ps = [positives / np.maximum(totals, 1) for positives, totals in pairs]
+    p = np.concatenate([x.ravel() for x in ps])
     q = 1 - p
-    return -(torch.xlogy(p, p) + torch.xlogy(q, q)) / math.log(2)
+    # torch's xlogy: elementwise and independent of the array's layout (numpy's log differs
+    # from it in the last bit on a few values, which would move near-tied cuts)
+    plogp = torch.xlogy(torch.from_numpy(p), torch.from_numpy(p)).numpy()
+    qlogq = torch.xlogy(torch.from_numpy(q), torch.from_numpy(q)).numpy()
+    entropy = -(plogp + qlogq) / math.log(2)
+    out, start = [], 0
+    for x in ps:
+        out.append(entropy[start:start + x.size].reshape(x.shape))
+        start += x.size
+    return out
 
 
-def _classes(positives: torch.Tensor, totals: torch.Tensor) -> torch.Tensor:
-    return (positives > 0).to(torch.float64) + (positives < totals).to(torch.float64)
+def _classes(positives, totals):
+    return (positives > 0).astype(np.float64) + (positives < totals).astype(np.float64)
 
 
 def best_cutpoints(values: torch.Tensor, labels: torch.Tensor):
     """values [..., N, V] float, labels [..., N] bool -> per variable (cut, gain, accepted),
-    each [..., V]. Leading dimensions are independent problems (e.g. rules).
+    each [..., V] tensor. Leading dimensions are independent problems (e.g. rules).
 
     Cuts lie midway between consecutive distinct sorted values; a variable with no
-    boundary gets gain 0 and is not accepted.
+    boundary gets gain 0 and is not accepted. Computed with numpy: a call is a few dozen
+    small array operations, and it runs for every rule at every learning pass.
     """
+    values = values.detach().numpy() if isinstance(values, torch.Tensor) else np.asarray(values)
+    labels = labels.detach().numpy() if isinstance(labels, torch.Tensor) else np.asarray(labels)
+    values = values.astype(np.float64, copy=False)
     n = values.shape[-2]
-    order = values.argsort(dim=-2)
-    sorted_values = torch.gather(values, -2, order)
-    sorted_labels = torch.gather(labels.to(torch.float64)[..., None].expand_as(values), -2, order)
-    left_positive = sorted_labels.cumsum(dim=-2)[..., :-1, :]  # cut after row i: rows 0..i on the left
-    left_total = torch.arange(1, n, dtype=torch.float64)[:, None].expand_as(left_positive)
-    total_positive = sorted_labels.sum(dim=-2)  # [..., V]
+    if n < 2:  # no boundary to cut at
+        shape = values.shape[:-2] + values.shape[-1:]
+        return torch.zeros(shape, dtype=torch.float64), torch.zeros(shape, dtype=torch.float64), torch.zeros(shape, dtype=torch.bool)
+    order = values.argsort(axis=-2)
+    sorted_values = np.take_along_axis(values, order, axis=-2)
+    sorted_labels = np.take_along_axis(labels.astype(np.float64)[..., None], order, axis=-2)
+    left_positive = sorted_labels.cumsum(axis=-2)[..., :-1, :]  # cut after row i: rows 0..i on the left
+    left_total = np.arange(1, n, dtype=np.float64)[:, None]  # broadcasts over [..., N - 1, V]
+    total_positive = sorted_labels.sum(axis=-2)  # [..., V]
     right_positive = total_positive[..., None, :] - left_positive
     right_total = n - left_total
-    entropy_all = _entropy(total_positive, torch.tensor(float(n)))
-    entropy_left = _entropy(left_positive, left_total)
-    entropy_right = _entropy(right_positive, right_total)
+    entropy_all, entropy_left, entropy_right = _entropies(
+        (total_positive, float(n)), (left_positive, left_total), (right_positive, right_total))
     split_entropy = (left_total * entropy_left + right_total * entropy_right) / n
     distinct = sorted_values[..., 1:, :] > sorted_values[..., :-1, :]  # boundaries between different values
-    split_entropy = torch.where(distinct, split_entropy, torch.full_like(split_entropy, float("inf")))
-    best = split_entropy.argmin(dim=-2, keepdim=True)  # [..., 1, V]
+    split_entropy = np.where(distinct, split_entropy, np.inf)
+    best = split_entropy.argmin(axis=-2)  # [..., V]: the cut lies after sorted row `best`
+    # every statistic at the best cut, in one gather
+    stacked = np.stack([split_entropy, left_positive, entropy_left, entropy_right,
+                        sorted_values[..., :-1, :], sorted_values[..., 1:, :]])
+    at = np.take_along_axis(stacked, best[None, ..., None, :], axis=-2)[..., 0, :]
+    best_split, best_left_positive, best_entropy_left, best_entropy_right, below, above = at
+    best_left_total = best + 1.0
+    valid = distinct.any(axis=-2)
+    gain = np.where(valid, entropy_all - best_split, 0.0)
+    cut = (below + above) / 2
+    k = _classes(total_positive, float(n))
+    k1 = _classes(best_left_positive, best_left_total)
+    k2 = _classes(total_positive - best_left_positive, n - best_left_total)
+    accepted = valid & mdl_accepts(gain, n, k, k1, k2, entropy_all, best_entropy_left, best_entropy_right)
+    return torch.from_numpy(cut), torch.from_numpy(gain), torch.from_numpy(accepted)
 
-    def at(tensor, offset=0):
-        return torch.gather(tensor, -2, best + offset).squeeze(-2)
 
-    gain = entropy_all - at(split_entropy)
-    valid = distinct.any(dim=-2)
-    gain = torch.where(valid, gain, torch.zeros_like(gain))
-    cut = (at(sorted_values) + at(sorted_values, 1)) / 2
-    k = _classes(total_positive, torch.tensor(float(n)))
-    k1 = _classes(at(left_positive), at(left_total))
-    k2 = _classes(at(right_positive), at(right_total))
-    accepted = valid & mdl_accepts(gain, n, k, k1, k2, entropy_all, at(entropy_left), at(entropy_right))
-    return cut, gain, accepted
-
-
-def mdl_accepts(gain, n, k, k1, k2, entropy_all, entropy_left, entropy_right) -> torch.Tensor:
-    delta = torch.log2(3.0 ** k - 2) - (k * entropy_all - k1 * entropy_left - k2 * entropy_right)
+def mdl_accepts(gain, n, k, k1, k2, entropy_all, entropy_left, entropy_right):
+    """numpy arrays of the cut's statistics -> bool: the cut pays for itself."""
+    delta = np.log2(3.0 ** k - 2) - (k * entropy_all - k1 * entropy_left - k2 * entropy_right)
     return gain > (math.log2(n - 1) + delta) / n
