@@ -6,6 +6,7 @@ redrawn inside the window would blur every cut on the motors)."""
 
 from __future__ import annotations
 
+import numpy as np
 import torch
 
 from devlearn.model.abstraction import Abstraction
@@ -25,17 +26,19 @@ def babble(abstraction: Abstraction, steps: int, seed: int = 0, hold_min: int = 
     variables = world.reset()
     if not 1 <= hold_min <= hold_max:
         raise ValueError(f"need 1 <= hold_min <= hold_max, got {hold_min}, {hold_max}")
-    motors = torch.zeros(1, 2, dtype=torch.float64)
-    left = torch.zeros(1, 2, dtype=torch.long)  # timesteps each motor still holds its command
+    # numpy between the draws: a few tensor ops on two numbers cost more than the arithmetic,
+    # and this loop runs once per timestep (the generator's draws are the same either way)
+    motors = np.zeros((1, 2), dtype=np.float64)
+    left = np.zeros((1, 2), dtype=np.int64)  # timesteps each motor still holds its command
     for t in range(steps):
+        drawn = torch.rand(1, 2, generator=generator, dtype=torch.float64).numpy()
+        holds = torch.randint(hold_min, hold_max + 1, (1, 2), generator=generator).numpy()
         redraw = left <= 0
-        drawn = low + (high - low) * torch.rand(1, 2, generator=generator, dtype=torch.float64)
-        holds = torch.randint(hold_min, hold_max + 1, (1, 2), generator=generator)
-        motors = torch.where(redraw, drawn, motors)
-        left = torch.where(redraw, holds, left) - 1
-        row = variables[0].clone()
+        motors = np.where(redraw, low + (high - low) * drawn, motors)
+        left = np.where(redraw, holds, left) - 1
+        row = variables[0].numpy().copy()
         row[_MOTORS] = motors[0]  # the command issued now; its effect shows next step
-        abstraction.observe(row)
+        abstraction.observe(torch.from_numpy(row))
         variables = world.step(motors)
         if on_chunk is not None and (t + 1) % abstraction.config.chunk == 0:
             on_chunk(t + 1)

@@ -107,7 +107,7 @@ class ArmBlockWorld:
         idle = self.idle.numpy()
         idle += 1
         idle[moved] = 0
-        self.resets = torch.zeros(self.n_worlds, dtype=torch.bool)
+        self.resets = torch.from_numpy(np.zeros(self.n_worlds, dtype=np.bool_))
         if self.config.block_resets:
             self._reset_blocks(motors)
         return self.variables
@@ -121,9 +121,10 @@ class ArmBlockWorld:
         return torch.from_numpy(fell | out_of_reach | (self.idle.numpy() >= self.config.idle_steps))
 
     def _reset_blocks(self, motors: torch.Tensor) -> None:
-        worlds = self.needs_block_reset().nonzero().reshape(-1)
+        worlds = np.flatnonzero(self.needs_block_reset().numpy())
         if len(worlds) == 0:
             return
+        worlds = torch.from_numpy(worlds)
         hand = torch.from_numpy(self.physics.qpos[worlds.numpy(), :2].copy())
         block = self.placement.block_for(hand, self.generator)
         self.physics.place(worlds.numpy(), None, block.numpy())
