@@ -196,16 +196,20 @@ class Abstraction:
         interval it would split (the recursive Fayyad-Irani step), so a boundary the
         quantity space already draws is not drawn again a little to one side.
         """
-        values, success = self.rules.samples(rule)
-        codes = self.spaces.code(values)  # [n, V], coded once for every proposal
         # a rule can use a landmark on its antecedent's variable or on a sensor (its context may
         # hold sensors only): a motor distinction comes from the rules of that motor
         antecedent = int(self.rules.e1[rule, 0])
         usable = [p for p in proposals if self.learns_landmarks[p[1]] and (not self.motor[p[1]] or p[1] == antecedent)]
+        if not usable:
+            return None
+        values, success = self.rules.samples(rule)
         for _, variable, value in usable[:tries]:
-            code = int(self.spaces.code_rows(torch.tensor([[value]], dtype=torch.float64), torch.tensor([variable]))[0, 0])
-            inside = codes[:, variable] == code
-            if code % 2 == 1 or int(inside.sum()) < 2:
+            code = self.spaces.code_value(variable, value)
+            if code % 2 == 1:
+                continue
+            column = self.spaces.code_rows(values[:, variable][None, :], torch.tensor([variable]))[0]
+            inside = column == code
+            if int(inside.sum()) < 2:
                 continue
             sub_success = success[inside]
             if sub_success.all() or not sub_success.any():
@@ -215,9 +219,8 @@ class Abstraction:
                 continue
             # ... and it must make the rule more predictable on its own: the best reliability
             # of a CPT over this variable rises by landmark_min_gain with the new landmark
-            before = codes[:, variable]
-            after = before + (values[:, variable] > float(cut[0])).long() * 2
-            if self._single_reliability(after, success) >= self._single_reliability(before, success) + self.config.landmark_min_gain:
+            after = column + (values[:, variable] > float(cut[0])).long() * 2
+            if self._single_reliability(after, success) >= self._single_reliability(column, success) + self.config.landmark_min_gain:
                 return variable, float(cut[0])
         return None
 

@@ -61,6 +61,15 @@ class QuantitySpaces:
         """[B, M] real values, row b of variable variables[b] -> [B, M] codes."""
         return self._code(values, self.landmarks[variables], self.tolerances[variables][:, None])
 
+    def code_value(self, variable: int, value: float) -> int:
+        """The code of one real value of one variable (as `code` gives it, without tensors)."""
+        tolerance = float(self.tolerances[variable])
+        marks = self.values(variable)
+        low, high = value - tolerance, value + tolerance
+        below = sum(1 for m in marks if m < low)
+        up_to = sum(1 for m in marks if m <= high)
+        return 2 * below + int(up_to > below)
+
     @staticmethod
     def _code(values: torch.Tensor, landmarks: torch.Tensor, tolerance: torch.Tensor) -> torch.Tensor:
         # code = 2 x (landmarks clearly below) + (1 if within tolerance of a landmark); the
