@@ -1,6 +1,8 @@
-"""`python -m benchmarks.abstraction [--steps N]`: the learned abstraction under random motor
-babbling in the real world: timesteps/s with the model learning, where the time goes, and
-how the knowledge grows (events, contingency pairs, rules, landmarks) over time.
+"""`python -m benchmarks.abstraction [--steps N] [KEY=VALUE ...]`: the learned abstraction under
+random motor babbling in the real world: timesteps/s with the model learning, where the time
+goes, and how the knowledge grows (events, contingency pairs, rules, landmarks) over time.
+KEY=VALUE pairs override conf/agent/autonomous.yaml's abstraction section (e.g.
+landmark_min_gain=0.1).
 
 Writes the final knowledge to --out (a checkpoint `python -m devlearn.inspect` reads)."""
 
@@ -11,6 +13,7 @@ import resource
 import time
 
 import torch
+import yaml
 from omegaconf import OmegaConf
 
 from devlearn.config import CONF_DIR
@@ -20,9 +23,14 @@ from devlearn.model.babble import babble
 from devlearn.world.physics import Geometry, load_model
 
 
-def make_abstraction() -> tuple[Abstraction, float]:
+def make_abstraction(overrides: list[str] = ()) -> tuple[Abstraction, dict]:
     conf = OmegaConf.load(CONF_DIR / "agent" / "autonomous.yaml")
     settings = OmegaConf.to_container(conf.abstraction)
+    for override in overrides:
+        key, _, value = override.partition("=")
+        if key not in settings:
+            raise SystemExit(f"unknown abstraction setting {key!r}; known: {', '.join(sorted(settings))}")
+        settings[key] = yaml.safe_load(value)  # 0.1 -> float, true -> bool, as Hydra reads them
     config = AbstractionConfig(**settings, variable_ranges=default_ranges(Geometry.from_model(load_model())))
     return Abstraction(config), {"hold_min": conf.explore.babble_hold_min, "hold_max": conf.explore.babble_hold_max}
 
@@ -33,8 +41,9 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--report-every", type=int, default=5_000)
     parser.add_argument("--out", default="abstraction.pt")
+    parser.add_argument("overrides", nargs="*", metavar="KEY=VALUE")
     args = parser.parse_args()
-    abstraction, babbling = make_abstraction()
+    abstraction, babbling = make_abstraction(args.overrides)
     start = time.perf_counter()
     print(f"{'timestep':>9s} {'events':>7s} {'pairs':>7s} {'rules':>6s} {'landmarks':>10s} {'steps/s':>8s}")
 
@@ -50,6 +59,11 @@ def main() -> None:
     seconds = time.perf_counter() - start
     memory = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"{args.steps / seconds:.0f} timesteps/s with the model learning; peak memory {memory:.0f} MiB")
+    print("landmarks:")
+    for i, name in enumerate(abstraction.names):
+        marks = abstraction.spaces.values(i)
+        if len(marks) > 1 or abstraction.kinds[i] not in ("motor", "direction"):
+            print(f"  {name:6s} {len(marks):2d}  " + ", ".join(f"{m:.4g}" for m in marks))
     save_abstraction(args.out, abstraction)
     print(f"knowledge written to {args.out}")
 
