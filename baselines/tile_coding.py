@@ -222,8 +222,11 @@ class TileSarsa(Learner):
         return self.weights[features].sum(dim=-1)
 
     def choose(self, q_values: torch.Tensor, explore: bool) -> torch.Tensor:
-        """Greedy (ties broken at random) or epsilon-greedy over [B, n_actions] values."""
-        noise = torch.rand(q_values.shape, generator=self.generator, dtype=torch.float64) * 1e-9
+        """Greedy (ties broken at random) or epsilon-greedy over [B, n_actions] values; an
+        evaluation (explore False) breaks its ties with the evaluation generator, so it leaves
+        the training stream untouched."""
+        generator = self.generator if explore else self.evaluation_generator
+        noise = torch.rand(q_values.shape, generator=generator, dtype=torch.float64) * 1e-9
         greedy = (q_values + noise).argmax(dim=1)
         if not explore:
             return greedy

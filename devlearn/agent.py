@@ -46,8 +46,7 @@ class AutonomousLearner(Learner):
         geometry = context.geometry
         self.knowledge = Knowledge(self.abstraction, list(_MOTORS), (geometry.motor_low, geometry.motor_high),
                                    _settings(SarsaSettings, rl, "rl"), _settings(ExploreSettings, explore, "explore"))
-        self.generator = torch.Generator().manual_seed(context.seed + 7)
-        self.controllers: list[Controller] = []
+        self.controllers: list[Controller] = []  # one per evaluation world, drawing from evaluation_generator
 
     # ------------------------------------------------------------------ acting on a goal
     def goal_event(self, goal: int) -> tuple[int, int, int]:
@@ -58,7 +57,7 @@ class AutonomousLearner(Learner):
 
     def reset(self, worlds: torch.Tensor) -> None:
         while len(self.controllers) < len(worlds):
-            self.controllers.append(Controller(self.knowledge, self.generator))
+            self.controllers.append(Controller(self.knowledge, self.evaluation_generator))
         del self.controllers[len(worlds):]
         for w in worlds.nonzero().reshape(-1).tolist():
             self.controllers[w].idle()
@@ -85,13 +84,11 @@ class AutonomousLearner(Learner):
                 "activations_per_rule": {self.abstraction.describe_rule(r): int(rules.activations[r]) for r in range(len(rules))}}
 
     def state_dict(self) -> dict[str, Any]:
-        return {"abstraction": self.abstraction.state_dict(), "problems": self.knowledge.problems.state_dict(),
-                "generator": self.generator.get_state()}
+        return {"abstraction": self.abstraction.state_dict(), "problems": self.knowledge.problems.state_dict()}
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         self.abstraction.load_state_dict(state["abstraction"])
         self.knowledge.problems.load_state_dict(state["problems"])
-        self.generator.set_state(state["generator"])
         self.knowledge.refresh()
 
     def training_session(self, setup: TrainingSetup) -> TrainingSession:

@@ -209,6 +209,7 @@ def evaluate(
     world_config = WorldConfig(**{**world_config.__dict__, "block_resets": False})
     world = world or ArmBlockWorld(n, world_config, seed=trials.seed)
     variables = world.reset(hand_xy=trials.hand, block_xy=trials.block)
+    learner.begin_trials()
     learner.reset(torch.ones(n, dtype=torch.bool))
     outcome = torch.zeros(n, dtype=torch.long)
     when = torch.full((n,), steps, dtype=torch.long)

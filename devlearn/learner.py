@@ -109,9 +109,20 @@ class HeldActions:
 
 class Learner(abc.ABC):
     name: ClassVar[str]
+    evaluation_seed_offset: ClassVar[int] = 7  # the evaluation generator's seed: context.seed + this
 
     def __init__(self, context: LearnerContext):
         self.context = context
+        # the randomness of acting in an evaluation (ties, values inside a discrete action), kept
+        # apart from training's and restarted with every set of trials: an evaluation neither
+        # depends on nor changes what ran before it, so a checkpoint evaluated later repeats the
+        # number its training curve shows
+        self.evaluation_generator = torch.Generator()
+        self.begin_trials()
+
+    def begin_trials(self) -> None:
+        """A new set of trials begins (the evaluator calls this before its first step)."""
+        self.evaluation_generator.manual_seed(self.context.seed + self.evaluation_seed_offset)
 
     def reset(self, worlds: torch.Tensor) -> None:
         """Episodes (or trials) begin anew in the worlds where `worlds` [N] bool is True."""

@@ -4,6 +4,7 @@ import json
 import subprocess
 import sys
 
+import pytest
 import torch
 from hydra import compose, initialize_config_dir
 
@@ -87,6 +88,33 @@ def test_evaluate_reads_a_trained_checkpoint(tmp_path):
     assert done.returncode == 0, done.stderr
     record = json.loads(done.stdout)
     assert record["agent"] == "tile_sarsa" and record["trials"] == 10 and record["regime"] == "hard"
+
+
+@pytest.mark.parametrize("agent,steps", [(["agent=tile_sarsa", "agent.training_worlds=4"], 400), (["agent=autonomous"], 2000)],
+                         ids=["tile_sarsa", "autonomous"])
+def test_a_checkpoint_evaluated_later_repeats_its_curve(tmp_path, agent, steps):
+    """An evaluation's randomness (ties, motor values inside a qualitative action) restarts
+    with every set of trials: evaluating a saved checkpoint again gives every trial the same
+    motor commands as the evaluation the training loop ran, and training never sees it."""
+    from devlearn import config as project_config
+    from devlearn.checkpoints import load_learner_state
+    from devlearn.evaluation import evaluate
+    from devlearn.learners import make_learner
+
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=[*agent, *TINY[2:], f"train.run_dir={tmp_path}",
+                                                       f"train.steps={steps}", f"train.checkpoint_every={steps}"])
+    run(cfg)
+    trials, world_config = project_config.trials(cfg, "uniform"), project_config.world_config(cfg)
+    learner = make_learner(cfg.agent, project_config.learner_context(cfg))
+    load_learner_state(learner, tmp_path / "checkpoints" / f"step_{steps:07d}.pt")
+    settings = int(cfg.eval.steps), float(cfg.eval.motion_threshold)
+    first = evaluate(learner, trials, world_config, *settings)
+    again = evaluate(learner, trials, world_config, *settings)
+    assert torch.equal(first.block_motion, again.block_motion) and torch.equal(first.steps, again.steps)
+    assert first.block_motion.abs().sum() > 0  # the learner moved the block: the comparison has teeth
+    recorded = [r for r in read_curve(tmp_path / "curve.csv") if r["timestep"] == steps and r["regime"] == "uniform"]
+    assert recorded[0]["successes"] == first.successes
 
 
 def test_wandb_logs_offline_by_default_and_the_curve_reads_back(tmp_path):
