@@ -35,6 +35,21 @@ def test_quantity_space_codes_and_insertion_map():
     assert insertion.new_range(1, 2) == (1, 4) and insertion.new_range(0, 1) == (0, 1)
 
 
+def test_one_value_codes_as_the_batched_coder_does():
+    """Values on, near (inside and just outside the tolerance) and between landmarks."""
+    spaces = QuantitySpaces(2, torch.tensor([1e-3, 0.5]), max_landmarks=4)
+    for variable, value in ((0, -1.0), (0, 2.0), (1, 0.0), (1, 3.0), (1, 7.5)):
+        spaces.insert(variable, value)
+    generator = torch.Generator().manual_seed(0)
+    marks = torch.tensor([-1.0, 2.0, 0.0, 3.0, 7.5], dtype=torch.float64)
+    offsets = torch.tensor([0.0, 1e-3, -1e-3, 1.1e-3, 0.5, -0.5, 0.51, 0.3])
+    values = torch.cat([marks[:, None] + offsets[None, :] * scale for scale in (1.0, 1.0 + 1e-9)]).reshape(-1)
+    values = torch.cat([values, torch.empty(200).uniform_(-10, 10, generator=generator).double()])
+    for variable in (0, 1):
+        batched = spaces.code_rows(values[None, :], torch.tensor([variable]))[0].tolist()
+        assert [spaces.code_value(variable, float(v)) for v in values] == batched
+
+
 MOTOR = Variable("m", "m", "motor", "planted motor")
 RESPONSE = Variable("x_dot", "x'", "direction", "follows m -> (0, inf)")
 NOISE = Variable("y_dot", "y'", "direction", "independent of m")
