@@ -62,11 +62,11 @@ train:
   - uniform
   evaluate_at_start: true
   resume: true
-  progress: true
+  progress: false
   threads: 1
   run_dir: runs/paper/autonomous/seed_0
 wandb:
-  mode: offline
+  mode: disabled
   project: devlearn
   entity: null
 agent:

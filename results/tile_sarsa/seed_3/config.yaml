@@ -62,11 +62,11 @@ train:
   - uniform
   evaluate_at_start: true
   resume: true
-  progress: true
+  progress: false
   threads: 1
   run_dir: runs/paper/tile_sarsa/seed_3
 wandb:
-  mode: offline
+  mode: disabled
   project: devlearn
   entity: null
 agent:
@@ -74,15 +74,12 @@ agent:
   n_tilings: 16
   memory_size: 65536
   alpha: 0.1
-  alpha_per_feature: false
   gamma: 0.9
   lam: 0.9
-  traces: replacing
   epsilon: 0.05
   action_hold: 10
   motor_bins: 10
   direction_threshold: 0.05
-  training_worlds: 16
   state_variables:
   - cx
   - cy
@@ -95,6 +92,9 @@ agent:
     cx: 2.0
     cy: 2.0
     d: 2.0
+  alpha_per_feature: false
+  traces: replacing
+  training_worlds: 16
 seed: 3
 checkpoint: null
 experiment_name: paper

@@ -63,21 +63,23 @@ train:
   evaluate_at_start: true
   resume: true
   progress: false
-  run_dir: /tmp/sweep2/tile_sarsa_paper/seed_1
+  threads: 1
+  run_dir: runs/paper/tile_sarsa_paper/seed_1
+wandb:
+  mode: disabled
+  project: devlearn
+  entity: null
 agent:
   name: tile_sarsa_paper
   n_tilings: 16
   memory_size: 65536
   alpha: 0.1
-  alpha_per_feature: false
   gamma: 0.9
   lam: 0.9
-  traces: replacing
   epsilon: 0.05
   action_hold: 10
   motor_bins: 10
   direction_threshold: 0.05
-  training_worlds: 16
   state_variables:
   - ux
   - uy
@@ -105,6 +107,9 @@ agent:
     cx: 2.0
     cy: 2.0
     d: 2.0
+  alpha_per_feature: false
+  traces: replacing
+  training_worlds: 16
 seed: 1
 checkpoint: null
-experiment_name: hard
+experiment_name: paper
