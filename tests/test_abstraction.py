@@ -214,14 +214,16 @@ def test_a_position_is_reachable_once_its_direction_is_predicted_both_ways():
 
 
 def test_babbling_in_the_real_world_finds_contact_rules_with_the_hand_block_context():
-    """Within 50,000 babbling timesteps the abstraction learns that touching the block moves it
-    (rules d -> 0 => bx' / by' -> ...), with the hand's position relative to the block (cx or
-    cy) as context and a landmark on cx within 0.1 of -2.0, where the two squares touch."""
+    """Within 100,000 babbling timesteps (issue 4's horizon) the abstraction learns that touching
+    the block moves it (rules d -> 0 => bx' / by' -> ...), with the hand's position relative to
+    the block (cx or cy) as context and a landmark on cx within 0.1 of -2.0, where the two
+    squares touch. (A context cell counts from 20 activations: at 50,000 steps the contact
+    rules still have only the hand's motion as context.)"""
     from benchmarks.abstraction import make_abstraction
     from devlearn.model.babble import babble
 
     model, babbling = make_abstraction()
-    babble(model, 50_000, seed=0, **babbling)
+    babble(model, 100_000, seed=0, **babbling)
     touching = 1  # the code of d's landmark 0
     contact = [r for name in ("bx_dot", "by_dot") for r in model.find_rules(e1=("d", touching), e2=(name, None))]
     described = [model.describe_rule(r) for r in contact]

@@ -20,7 +20,7 @@ abstraction:
   move_by_direction: true      # our choice: an event on a magnitude variable (d -> 0) counts as reachable, and is backchained, by moving the variable: through its direction variable (d'), when both signs of that are reliably predicted
   context_min_activations: 30  # DESIGN 5: context search after >= 30 activations
   context_min_gain: 0.05       # DESIGN 5: add a context variable if it raises best reliability by >= 0.05
-  context_min_count: 5         # DESIGN 5: a context cell counts with >= 5 activations
+  context_min_count: 20        # our choice (DESIGN 5 starts at 5): a CPT cell counts with >= 20 activations, a tenth of the 200 kept; with 5, lucky pockets made contexts of absolute positions (docs/interpretation.md)
   max_context: 3               # DESIGN 5: at most 3 context variables
   search_every: 20             # DESIGN 5: landmark (and context) search every 20 activations, over the last 200
   landmark_min_gain: 0.05      # our choice: a landmark must raise the best reliability of the rule's CPT over its variable by 0.05

@@ -52,7 +52,7 @@ class AbstractionConfig:
     predicted_reliability: float = 0.6
     context_min_activations: int = 30
     context_min_gain: float = 0.05
-    context_min_count: int = 5
+    context_min_count: int = 20
     max_context: int = 3
     search_every: int = 20
     landmark_min_activations: int = 100

@@ -87,7 +87,7 @@ agent:
     predicted_reliability: 0.6
     context_min_activations: 30
     context_min_gain: 0.05
-    context_min_count: 5
+    context_min_count: 20
     max_context: 3
     search_every: 20
     landmark_min_activations: 100
