@@ -229,6 +229,30 @@ def test_autonomous_training_resumes_to_the_same_knowledge(tmp_path):
     assert problems_a["generated"] == problems_b["generated"]
 
 
+def test_the_practice_diagnostic_runs_from_a_checkpoint(tmp_path):
+    """scripts/practice_goal_rules (the issue-5 diagnostic) runs end to end from a checkpoint:
+    one JSON line per evaluation, the goals' rules unchanged (the knowledge is frozen), and a
+    bad argument is refused. (Its findings need a full run: README, "Practice alone".)"""
+    import json
+    import subprocess
+    import sys
+
+    run(_config(tmp_path, "train.steps=6000", "train.checkpoint_every=6000", "train.evaluate_at_start=false"))
+    checkpoint = tmp_path / "checkpoints" / "step_0006000.pt"
+    done = subprocess.run([sys.executable, "-m", "scripts.practice_goal_rules", str(checkpoint), "--steps", "400",
+                           "--every", "200", "eval.trials=6", "eval.steps=60"], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr[-2000:]
+    lines = [json.loads(line) for line in done.stdout.splitlines()]
+    assert "rules_for_each_goal" in lines[0]
+    reports = lines[1:]
+    assert [r["practice_steps"] for r in reports] == [0, 200, 400]
+    assert all(set(r) >= {"hard", "uniform", "goal_rules"} for r in reports)
+    assert reports[0]["goal_rules"].keys() == reports[-1]["goal_rules"].keys()  # frozen knowledge
+    bad = subprocess.run([sys.executable, "-m", "scripts.practice_goal_rules", str(checkpoint), "--every", "0"],
+                         capture_output=True, text=True)
+    assert bad.returncode != 0 and "--every" in bad.stderr
+
+
 def test_a_goal_added_in_the_config_reaches_the_agent_as_an_event(tmp_path):
     """A fifth goal ("back": the block moves toward the agent) is config data only: the agent
     turns it into by' -> (-inf, 0) and the evaluator runs it, with no agent code touched."""
