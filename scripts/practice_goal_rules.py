@@ -1,5 +1,9 @@
 """`python -m scripts.practice_goal_rules CHECKPOINT [--steps N] [--every N] [--seed K] [overrides]`
 
+CHECKPOINT: an autonomous agent's (devlearn.train) or an abstraction alone
+(benchmarks.abstraction --out, e.g. after random babbling): its RL problems are then posed
+from its rules, untrained.
+
 A diagnostic of the autonomous agent's failure on the task (issue 5): is it what the agent
 chooses to practise, or what its knowledge is?
 
@@ -26,7 +30,7 @@ from hydra import compose, initialize_config_dir
 from tqdm import tqdm
 
 from devlearn import config as project_config
-from devlearn.checkpoints import load_learner_state
+from devlearn.checkpoints import load_learner_state, read_checkpoint
 from devlearn.config import CONF_DIR
 from devlearn.control.explore import Controller
 from devlearn.evaluation import evaluate
@@ -48,7 +52,12 @@ def main() -> None:
         cfg = compose(config_name="config", overrides=["agent=autonomous", f"seed={args.seed}", *args.overrides])
     torch.set_num_threads(1)
     learner = make_learner(cfg.agent, project_config.learner_context(cfg))
-    load_learner_state(learner, args.checkpoint)
+    payload = read_checkpoint(args.checkpoint)
+    if payload["agent"] == "abstraction":  # knowledge without an agent around it: pose its RL problems
+        learner.abstraction.load_state_dict(payload["learner"]["abstraction"])
+        learner.knowledge.refresh()
+    else:
+        load_learner_state(learner, args.checkpoint)
     knowledge, model = learner.knowledge, learner.abstraction
     world_config = project_config.world_config(cfg)
     trial_sets = {regime: project_config.trials(cfg, regime) for regime in ("hard", "uniform")}

@@ -230,9 +230,9 @@ def test_autonomous_training_resumes_to_the_same_knowledge(tmp_path):
 
 
 def test_the_practice_diagnostic_runs_from_a_checkpoint(tmp_path):
-    """scripts/practice_goal_rules (the issue-5 diagnostic) runs end to end from a checkpoint:
-    one JSON line per evaluation, the goals' rules unchanged (the knowledge is frozen), and a
-    bad argument is refused. (Its findings need a full run: README, "Practice alone".)"""
+    """scripts/practice_goal_rules (the issue-5 diagnostic) runs end to end from an agent's
+    checkpoint and from an abstraction alone: one JSON line per evaluation, the goals' rules
+    unchanged (the knowledge is frozen), and a bad argument is refused. (Its findings need a full run: README, "Practice alone".)"""
     import json
     import subprocess
     import sys
@@ -251,6 +251,19 @@ def test_the_practice_diagnostic_runs_from_a_checkpoint(tmp_path):
     bad = subprocess.run([sys.executable, "-m", "scripts.practice_goal_rules", str(checkpoint), "--every", "0"],
                          capture_output=True, text=True)
     assert bad.returncode != 0 and "--every" in bad.stderr
+    # an abstraction alone (benchmarks.abstraction --out) is read too: its RL problems are posed afresh
+    from benchmarks.abstraction import make_abstraction
+    from devlearn.model import save_abstraction
+    from devlearn.model.babble import babble
+
+    model, babbling = make_abstraction()
+    babble(model, 3000, seed=0, **babbling)
+    save_abstraction(tmp_path / "abstraction.pt", model)
+    alone = subprocess.run([sys.executable, "-m", "scripts.practice_goal_rules", str(tmp_path / "abstraction.pt"),
+                            "--steps", "100", "--every", "100", "eval.trials=6", "eval.steps=60"],
+                           capture_output=True, text=True)
+    assert alone.returncode == 0, alone.stderr[-2000:]
+    assert [json.loads(line).get("practice_steps") for line in alone.stdout.splitlines()] == [None, 0, 100]
 
 
 def test_a_goal_added_in_the_config_reaches_the_agent_as_an_event(tmp_path):
