@@ -13,6 +13,7 @@ with +inf, so coding N observations is two comparisons and a sum.
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass
 
 import torch
@@ -62,12 +63,12 @@ class QuantitySpaces:
         return self._code(values, self.landmarks[variables], self.tolerances[variables][:, None])
 
     def code_value(self, variable: int, value: float) -> int:
-        """The code of one real value of one variable (as `code` gives it, without tensors)."""
+        """The code of one real value of one variable: `_code`'s two counts as binary searches
+        on the sorted landmarks, without building tensors for a single number."""
         tolerance = float(self.tolerances[variable])
         marks = self.values(variable)
-        low, high = value - tolerance, value + tolerance
-        below = sum(1 for m in marks if m < low)
-        up_to = sum(1 for m in marks if m <= high)
+        below = bisect.bisect_left(marks, value - tolerance)
+        up_to = bisect.bisect_right(marks, value + tolerance)
         return 2 * below + int(up_to > below)
 
     @staticmethod

@@ -121,13 +121,13 @@ class ArmBlockWorld:
         return torch.from_numpy(fell | out_of_reach | (self.idle.numpy() >= self.config.idle_steps))
 
     def _reset_blocks(self, motors: torch.Tensor) -> None:
-        worlds = np.flatnonzero(self.needs_block_reset().numpy())
-        if len(worlds) == 0:
+        rows = np.flatnonzero(self.needs_block_reset().numpy())  # numpy: almost always empty
+        if len(rows) == 0:
             return
-        worlds = torch.from_numpy(worlds)
-        hand = torch.from_numpy(self.physics.qpos[worlds.numpy(), :2].copy())
+        worlds = torch.from_numpy(rows)
+        hand = torch.from_numpy(self.physics.qpos[rows, :2].copy())
         block = self.placement.block_for(hand, self.generator)
-        self.physics.place(worlds.numpy(), None, block.numpy())
+        self.physics.place(rows, None, block.numpy())
         # A teleported block has no direction of change: the reset step reads as rest.
         self._perceive_reset(worlds, motors[worlds])
         self.idle[worlds] = 0
