@@ -62,24 +62,20 @@ def main() -> None:
     world_config = project_config.world_config(cfg)
     trial_sets = {regime: project_config.trials(cfg, regime) for regime in ("hard", "uniform")}
     goals = [learner.goal_event(g) for g in range(len(learner.context.goals))]
-    predictors = {learner.context.goals[g].name: [model.describe_rule(int(r)) for r in
-                                                  knowledge.backchainer.predictors(model.rules, event)]
+    # the knowledge is frozen, so each goal's candidate rules (those whose consequent is its
+    # event; the controller picks among them as it goes) stay the same rule numbers throughout
+    goal_rules = {learner.context.goals[g].name: knowledge.backchainer.predictors(model.rules, event).tolist()
                   for g, event in enumerate(goals)}
+    predictors = {name: [model.describe_rule(r) for r in rules] for name, rules in goal_rules.items()}
 
     def practised() -> dict:
-        """Episodes / episodes that reached Good of the RL problem of each goal's chosen rule."""
-        out = {}
-        for g, event in enumerate(goals):
-            candidates = knowledge.backchainer.predictors(model.rules, event)
-            if len(candidates) == 0:
-                continue
-            rule = int(candidates[model.rules.best_reliability[candidates].argmax()])
+        """Each goal's rules with their RL problem's size, episodes and episodes that reached Good."""
+        def problem_of(rule):
             problem = knowledge.problems.get(int(model.rules.uid[rule]))
-            out[learner.context.goals[g].name] = {
-                "rule": model.describe_rule(rule),
-                "rl_problem": None if problem is None else
-                f"{problem.n_states} states x {problem.n_actions} actions, {problem.episodes} episodes, {problem.reached} reached Good"}
-        return out
+            return None if problem is None else (f"{problem.n_states} states x {problem.n_actions} actions, "
+                                                 f"{problem.episodes} episodes, {problem.reached} reached Good")
+        return {name: [{"rule": model.describe_rule(r), "rl_problem": problem_of(r)} for r in rules]
+                for name, rules in goal_rules.items() if rules}
 
     def report(at: int) -> None:
         rates = {}
