@@ -28,7 +28,7 @@ from torchrl.modules import MLP, ProbabilisticActor, TanhNormal, ValueOperator
 from torchrl.objectives import ClipPPOLoss
 from torchrl.objectives.value import GAE
 
-from devlearn.hit_task import observation_size, task_observation
+from devlearn.task.hit_block import observation_size, task_observation
 from devlearn.learner import HeldActions, Learner, LearnerContext, TrainingSession, TrainingSetup
 
 
@@ -193,11 +193,11 @@ class PPOTraining(TrainingSession):
     One env step = `action_hold` timesteps of every world; the budget counts timesteps."""
 
     def __init__(self, learner: PPO, setup: TrainingSetup):
-        from devlearn.world.hit_env import HitBlockEnv
+        from devlearn.task.envs import HitBlockEnv
 
         self.learner, self.setup = learner, setup
-        base = HitBlockEnv(learner.training_worlds, setup.world_config, learner.context.goals, setup.task_config,
-                           learner.action_hold, seed=setup.seed)
+        base = HitBlockEnv(learner.training_worlds, setup.world_config, setup.task_config, learner.action_hold,
+                           seed=setup.seed)
         self.norm = ObservationNorm(in_keys=["observation"], standard_normal=True)
         self.env = TransformedEnv(base, self.norm)
         if bool((learner.observation_scale == 1).all() and (learner.observation_loc == 0).all()):

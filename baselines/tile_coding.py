@@ -277,11 +277,11 @@ class TileSarsaTraining(TrainingSession):
     """
 
     def __init__(self, learner: TileSarsa, setup: TrainingSetup):
-        from devlearn.hit_task import HitBlockTask
+        from devlearn.task.hit_block import HitBlockTask
 
         self.learner = learner
         n = learner.training_worlds
-        self.task = HitBlockTask(n, setup.world_config, learner.context.goals, setup.task_config, seed=setup.seed)
+        self.task = HitBlockTask(n, setup.world_config, setup.task_config, seed=setup.seed)
         self.sarsa = SarsaLambda(learner.weights, n, learner.n_active, learner.alpha, learner.gamma,
                                  learner.lam, alpha_per_feature=learner.alpha_per_feature, traces=learner.traces)
         self.held = HeldActions(n, learner.action_hold)

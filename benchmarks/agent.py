@@ -15,8 +15,7 @@ from hydra import compose, initialize_config_dir
 
 from devlearn import config as project_config
 from devlearn.learner import TrainingSetup
-from devlearn.learners import make_learner
-from devlearn.train import task_config
+from devlearn.registry import make_learner
 
 
 def timed(seconds: dict, name: str, function):
@@ -39,7 +38,7 @@ def main() -> None:
     with initialize_config_dir(config_dir=str(project_config.CONF_DIR), version_base="1.3"):
         cfg = compose(config_name="config", overrides=["agent=autonomous", f"seed={args.seed}", *args.overrides])
     learner = make_learner(cfg.agent, project_config.learner_context(cfg))
-    session = learner.training_session(TrainingSetup(project_config.world_config(cfg), task_config(cfg), args.seed))
+    session = learner.training_session(TrainingSetup(project_config.world_config(cfg), project_config.task(cfg), args.seed))
     seconds: dict[str, float] = defaultdict(float)
     model = learner.abstraction
     session.world.step = timed(seconds, "world (physics + perception)", session.world.step)

@@ -18,10 +18,9 @@ from hydra import compose, initialize_config_dir
 
 from devlearn import config as project_config
 from devlearn.config import CONF_DIR
-from devlearn.evaluation import evaluate
+from devlearn.task.evaluator import evaluate
 from devlearn.learner import TrainingSetup
-from devlearn.learners import make_learner
-from devlearn.train import task_config
+from devlearn.registry import make_learner
 
 
 def main() -> None:
@@ -35,7 +34,7 @@ def main() -> None:
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
         cfg = compose(config_name="config", overrides=[f"agent={args.agent}", *args.overrides])
     learner = make_learner(cfg.agent, project_config.learner_context(cfg))
-    session = learner.training_session(TrainingSetup(project_config.world_config(cfg), task_config(cfg), 0))
+    session = learner.training_session(TrainingSetup(project_config.world_config(cfg), project_config.task(cfg), 0))
     session.advance(int(cfg.train.checkpoint_every) // 10 if args.agent == "ppo" else 1_600)  # warm up
     profiler = cProfile.Profile() if args.profile else None
     start = time.perf_counter()
@@ -47,7 +46,7 @@ def main() -> None:
     train_rate = args.steps / (time.perf_counter() - start)
     trials = project_config.trials(cfg, "uniform")
     start = time.perf_counter()
-    result = evaluate(learner, trials, project_config.world_config(cfg))
+    result = evaluate(learner, trials, project_config.world_config(cfg), project_config.task(cfg))
     seconds = time.perf_counter() - start
     print(f"{args.agent} training: {train_rate:,.0f} timesteps/s ({cfg.agent.training_worlds} worlds)")
     if "collect_seconds" in stats:

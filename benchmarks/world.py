@@ -42,7 +42,7 @@ def raw_physics(steps: int) -> float:
 
 
 def dm_control_env(steps: int) -> float:
-    from devlearn.world.task import make_environment
+    from devlearn.world.suite import make_environment
 
     env = make_environment(seed=0)
     env.reset()
@@ -69,15 +69,17 @@ def torchrl_env(n_worlds: int, steps: int) -> float:
 
 def batched_evaluator(n_trials: int) -> tuple[float, float]:
     from baselines.scripted import ScriptedController
-    from devlearn.evaluation import evaluate, goals_from_config, make_trials
     from devlearn.learner import LearnerContext
+    from devlearn.task import TaskConfig
+    from devlearn.task.evaluator import evaluate
+    from devlearn.task.trials import make_trials
     from devlearn.world.physics import Geometry, load_model
     from devlearn.world.world import WorldConfig
-    from omegaconf import OmegaConf
 
-    goals = goals_from_config(OmegaConf.to_container(OmegaConf.load("conf/eval/default.yaml").goals))
+    task = TaskConfig()
+    goals = task.goal_list()
     geometry, config = Geometry.from_model(load_model()), WorldConfig()
-    trials = make_trials(0, "uniform", n_trials, goals, geometry, config, 0.5)
+    trials = make_trials(0, "uniform", n_trials, task, geometry, config)
 
 
     start = time.perf_counter()

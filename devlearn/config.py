@@ -1,4 +1,4 @@
-"""From the Hydra config to the project's objects: world config, goals, trials, learner."""
+"""From the Hydra config to the project's objects: world config, task, goals, trials, learner."""
 
 from __future__ import annotations
 
@@ -9,8 +9,9 @@ from pathlib import Path
 from omegaconf import DictConfig, OmegaConf
 
 from devlearn import schema
-from devlearn.evaluation import Trials, goals_from_config, make_trials, select_goals
-from devlearn.learner import Goal, LearnerContext
+from devlearn.learner import LearnerContext
+from devlearn.task import Goal, TaskConfig
+from devlearn.task.trials import Trials, make_trials
 from devlearn.world.physics import Geometry, load_model
 from devlearn.world.world import WorldConfig
 
@@ -19,8 +20,12 @@ def world_config(cfg: DictConfig) -> WorldConfig:
     return WorldConfig(**OmegaConf.to_container(cfg.env, resolve=True))
 
 
+def task(cfg: DictConfig) -> TaskConfig:
+    return TaskConfig(**OmegaConf.to_container(cfg.task, resolve=True))
+
+
 def goals(cfg: DictConfig) -> list[Goal]:
-    return select_goals(goals_from_config(OmegaConf.to_container(cfg.eval.goals, resolve=True)), cfg.eval.goal_names)
+    return task(cfg).goal_list()
 
 
 def geometry() -> Geometry:
@@ -32,15 +37,8 @@ def learner_context(cfg: DictConfig) -> LearnerContext:
 
 
 def trials(cfg: DictConfig, regime: str | None = None) -> Trials:
-    return make_trials(
-        int(cfg.seed),
-        regime or cfg.eval.regime,
-        int(cfg.eval.trials),
-        goals(cfg),
-        geometry(),
-        world_config(cfg),
-        float(cfg.eval.approach_margin),
-    )
+    return make_trials(int(cfg.seed), regime or cfg.eval.regime, int(cfg.eval.trials), task(cfg), geometry(),
+                       world_config(cfg))
 
 
 @contextmanager

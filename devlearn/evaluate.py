@@ -12,8 +12,8 @@ import hydra
 from omegaconf import DictConfig
 
 from devlearn import config as project_config
-from devlearn.evaluation import evaluate
-from devlearn.learners import make_learner
+from devlearn.registry import make_learner
+from devlearn.task.evaluator import evaluate
 
 
 def run(cfg: DictConfig) -> dict:
@@ -24,9 +24,7 @@ def run(cfg: DictConfig) -> dict:
 
         load_learner_state(learner, cfg.checkpoint)
     trials = project_config.trials(cfg)
-    result = evaluate(
-        learner, trials, project_config.world_config(cfg), int(cfg.eval.steps), float(cfg.eval.motion_threshold)
-    )
+    result = evaluate(learner, trials, project_config.world_config(cfg), project_config.task(cfg))
     return {"agent": learner.name, "seed": int(cfg.seed), "checkpoint": cfg.checkpoint, **result.summary()}
 
 

@@ -13,31 +13,9 @@ from typing import Any, ClassVar, Sequence
 
 import torch
 
+from devlearn.task.config import TaskConfig
+from devlearn.task.goals import Goal
 from devlearn.world.physics import Geometry
-
-
-@dataclass(frozen=True)
-class Goal:
-    """A task goal as data: the target event and the block motions that count as wrong.
-
-    An event (variable, sign) fires when sign * variable exceeds the evaluator's motion
-    threshold, e.g. ("bx_dot", -1): the block moves left.
-    """
-
-    name: str
-    target: tuple[str, int]
-    wrong: tuple[tuple[str, int], ...]
-
-    @property
-    def direction(self) -> tuple[float, float]:
-        """Unit vector of the block motion the goal asks for (for geometric predicates)."""
-        variable, sign = self.target
-        axes = {"bx_dot": (1.0, 0.0), "by_dot": (0.0, 1.0)}
-        if variable not in axes:
-            raise ValueError(
-                f"goal {self.name!r}: geometric filters need a block-motion target (bx_dot or by_dot), got {variable!r}"
-            )
-        return (sign * axes[variable][0], sign * axes[variable][1])
 
 
 @dataclass(frozen=True)
@@ -54,7 +32,7 @@ class TrainingSetup:
     """What a training session is built from (devlearn.train fills it from the config)."""
 
     world_config: Any  # devlearn.world.world.WorldConfig
-    task_config: Any  # devlearn.hit_task.TaskConfig: rewards, for learners trained on the task
+    task_config: TaskConfig  # the task, for learners trained on it (the autonomous agent never reads it)
     seed: int = 0
 
 

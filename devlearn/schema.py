@@ -16,10 +16,11 @@ import inspect
 import types
 import typing
 from dataclasses import dataclass, field
-from typing import Any, Dict, List, Optional
+from typing import Any, List, Optional
 
 from hydra.core.config_store import ConfigStore
 
+from devlearn.task.config import TaskConfig
 from devlearn.world.world import WorldConfig
 
 
@@ -27,19 +28,6 @@ from devlearn.world.world import WorldConfig
 class EvalConf:
     regime: str = "uniform"
     trials: int = 100
-    steps: int = 300
-    motion_threshold: float = 0.02
-    approach_margin: float = 0.5
-    goal_names: Optional[List[str]] = None
-    goals: Dict[str, Any] = field(default_factory=dict)
-
-
-@dataclass
-class TaskConf:
-    success_reward: float = 1.0
-    wrong_reward: float = -1.0
-    step_reward: float = 0.0
-    regimes: List[str] = field(default_factory=lambda: ["uniform", "hard"])
 
 
 @dataclass
@@ -65,7 +53,7 @@ class WandbConf:
 class Config:
     env: WorldConfig = field(default_factory=WorldConfig)
     eval: EvalConf = field(default_factory=EvalConf)
-    task: TaskConf = field(default_factory=TaskConf)
+    task: Any = None  # typed by TaskConfig's own schema (task_schema, registered below)
     train: TrainConf = field(default_factory=TrainConf)
     wandb: WandbConf = field(default_factory=WandbConf)
     agent: Any = None  # typed by conf/agent/<name>.yaml's own schema (agent_schema)
@@ -89,10 +77,20 @@ def _omegaconf_type(annotation):
 
 
 def _section_schema(cls) -> type:
-    """A dataclass's fields, minus the ones filled in code (not knobs)."""
+    """A dataclass's fields as config knobs, minus the ones filled in code. Container defaults
+    start empty: their values come from conf/ (a default dict would be merged with conf/'s, so
+    goals removed in conf/ would stay)."""
     hints = typing.get_type_hints(cls)
-    fields = [(f.name, _omegaconf_type(hints[f.name]), field(default=f.default)) for f in dataclasses.fields(cls)
-              if f.name not in getattr(cls, "not_configured", ()) and f.default is not dataclasses.MISSING]
+    fields = []
+    for f in dataclasses.fields(cls):
+        if f.name in getattr(cls, "not_configured", ()):
+            continue
+        kind = _omegaconf_type(hints[f.name])
+        if f.default is not dataclasses.MISSING:
+            fields.append((f.name, kind, field(default=f.default)))
+        elif f.default_factory is not dataclasses.MISSING:
+            empty = type(f.default_factory())
+            fields.append((f.name, kind, field(default_factory=list if issubclass(empty, (list, tuple)) else dict)))
     return dataclasses.make_dataclass(f"{cls.__name__}Conf", fields)
 
 
@@ -118,10 +116,11 @@ def agent_schema(name: str, learner_class: type) -> type:
 
 def register() -> None:
     """Store the schemas (idempotent); conf/config.yaml and conf/agent/*.yaml name them."""
-    from devlearn.learners import REGISTRY
+    from devlearn.registry import REGISTRY
 
     store = ConfigStore.instance()
     store.store(name="config_schema", node=Config)
+    store.store(group="task", name="task_schema", node=_section_schema(TaskConfig))
     for name, target in REGISTRY.items():
         module, cls = target.split(":")
         store.store(group="agent", name=f"{name}_schema", node=agent_schema(name, getattr(importlib.import_module(module), cls)))

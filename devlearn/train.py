@@ -25,23 +25,10 @@ from tqdm import tqdm
 
 from devlearn import config as project_config
 from devlearn.checkpoints import atomic_write_text, load_learner_state, save_checkpoint
-from devlearn.evaluation import evaluate
-from devlearn.hit_task import TaskConfig
 from devlearn.learner import TrainingSetup
-from devlearn.learners import make_learner
+from devlearn.registry import make_learner
 from devlearn.results import write_curve
-
-
-def task_config(cfg: DictConfig) -> TaskConfig:
-    return TaskConfig(
-        success_reward=float(cfg.task.success_reward),
-        wrong_reward=float(cfg.task.wrong_reward),
-        step_reward=float(cfg.task.step_reward),
-        regimes=tuple(cfg.task.regimes),
-        steps=int(cfg.eval.steps),
-        motion_threshold=float(cfg.eval.motion_threshold),
-        approach_margin=float(cfg.eval.approach_margin),
-    )
+from devlearn.task.evaluator import evaluate
 
 
 def provenance() -> dict:
@@ -106,9 +93,9 @@ def run(cfg: DictConfig) -> dict:
     if finished is not None:
         return finished
     checkpoints = run_dir / "checkpoints"
-    world_config = project_config.world_config(cfg)
+    world_config, task = project_config.world_config(cfg), project_config.task(cfg)
     learner = make_learner(cfg.agent, project_config.learner_context(cfg))
-    session = learner.training_session(TrainingSetup(world_config, task_config(cfg), int(cfg.seed)))
+    session = learner.training_session(TrainingSetup(world_config, task, int(cfg.seed)))
     trial_sets = {regime: project_config.trials(cfg, regime) for regime in cfg.train.regimes}
     total, every = int(cfg.train.steps), int(cfg.train.checkpoint_every)
 
@@ -126,7 +113,7 @@ def run(cfg: DictConfig) -> dict:
 
     def checkpoint_and_evaluate(at: int) -> None:
         for regime, trials in trial_sets.items():
-            result = evaluate(learner, trials, world_config, int(cfg.eval.steps), float(cfg.eval.motion_threshold))
+            result = evaluate(learner, trials, world_config, task)
             curve.append({"timestep": at, "regime": regime, "successes": result.successes,
                           "trials": len(trials), "success_rate": result.success_rate})
         # what the learner knows at this checkpoint (rules, landmarks, RL problems, activations

@@ -1,16 +1,12 @@
 import pytest
 import torch
 
-from devlearn.evaluation import goals_from_config
 from devlearn.learner import LearnerContext
+from devlearn.task import PAPER_GOALS, TaskConfig, goals_from_config
 from devlearn.world.physics import Geometry, load_model
 from devlearn.world.world import WorldConfig
 
-GOALS = {
-    "left": {"target": ["bx_dot", -1], "wrong": [["bx_dot", 1], ["by_dot", 1], ["by_dot", -1]]},
-    "right": {"target": ["bx_dot", 1], "wrong": [["bx_dot", -1], ["by_dot", 1], ["by_dot", -1]]},
-    "forward": {"target": ["by_dot", 1], "wrong": [["by_dot", -1], ["bx_dot", 1], ["bx_dot", -1]]},
-}
+GOALS = PAPER_GOALS
 
 
 @pytest.fixture(scope="session")
@@ -21,6 +17,11 @@ def geometry():
 @pytest.fixture(scope="session")
 def goals():
     return goals_from_config(GOALS)
+
+
+@pytest.fixture
+def task():
+    return TaskConfig()
 
 
 @pytest.fixture

@@ -119,7 +119,7 @@ def test_checkpoint_round_trip_keeps_the_knowledge(tmp_path):
     state = model.state_dict()
     torch.save(state, tmp_path / "model.pt")
     again = abstraction([MOTOR, RESPONSE, NOISE, CONTEXT])
-    again.load_state_dict(torch.load(tmp_path / "model.pt", weights_only=False))
+    again.load_state_dict(torch.load(tmp_path / "model.pt", weights_only=True))
     assert again.knowledge() == model.knowledge()
     more = planted_stream(2_000, seed=5)
     model.observe(more), again.observe(more)
@@ -243,7 +243,7 @@ def test_inspect_names_a_checkpoint_from_another_version_in_one_line(tmp_path):
 
     path = tmp_path / "knowledge.pt"
     save_abstraction(path, make_abstraction()[0])
-    payload = torch.load(path, weights_only=False)
+    payload = torch.load(path, weights_only=True)
     payload["learner"]["abstraction"]["config"]["a_setting_from_the_future"] = 1
     atomic_write(path, lambda tmp: torch.save(payload, tmp))
     shown = subprocess.run([sys.executable, "-m", "devlearn.inspect", str(path)], capture_output=True, text=True)

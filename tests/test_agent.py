@@ -1,5 +1,7 @@
 """The autonomous agent's acting half: backchaining, its RL problems, exploration, training."""
 
+import dataclasses
+
 import torch
 from hydra import compose, initialize_config_dir
 
@@ -230,7 +232,7 @@ def test_autonomous_training_resumes_to_the_same_knowledge(tmp_path):
 
 
 def test_the_practice_diagnostic_runs_from_a_checkpoint(tmp_path):
-    """scripts/practice_goal_rules (the issue-5 diagnostic) runs end to end from an agent's
+    """benchmarks/practice_goal_rules (the issue-5 diagnostic) runs end to end from an agent's
     checkpoint and from an abstraction alone: one JSON line per evaluation, the goals' rules
     unchanged (the knowledge is frozen), and a bad argument is refused. (Its findings need a full run: README, "Practice alone".)"""
     import json
@@ -239,8 +241,8 @@ def test_the_practice_diagnostic_runs_from_a_checkpoint(tmp_path):
 
     run(_config(tmp_path, "train.steps=6000", "train.checkpoint_every=6000", "train.evaluate_at_start=false"))
     checkpoint = tmp_path / "checkpoints" / "step_0006000.pt"
-    done = subprocess.run([sys.executable, "-m", "scripts.practice_goal_rules", str(checkpoint), "--steps", "400",
-                           "--every", "200", "eval.trials=6", "eval.steps=60"], capture_output=True, text=True)
+    done = subprocess.run([sys.executable, "-m", "benchmarks.practice_goal_rules", str(checkpoint), "--steps", "400",
+                           "--every", "200", "eval.trials=6", "task.steps=60"], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr[-2000:]
     lines = [json.loads(line) for line in done.stdout.splitlines()]
     assert "rules_for_each_goal" in lines[0]
@@ -248,7 +250,7 @@ def test_the_practice_diagnostic_runs_from_a_checkpoint(tmp_path):
     assert [r["practice_steps"] for r in reports] == [0, 200, 400]
     assert all(set(r) >= {"hard", "uniform", "goal_rules"} for r in reports)
     assert reports[0]["goal_rules"].keys() == reports[-1]["goal_rules"].keys()  # frozen knowledge
-    bad = subprocess.run([sys.executable, "-m", "scripts.practice_goal_rules", str(checkpoint), "--every", "0"],
+    bad = subprocess.run([sys.executable, "-m", "benchmarks.practice_goal_rules", str(checkpoint), "--every", "0"],
                          capture_output=True, text=True)
     assert bad.returncode != 0 and "--every" in bad.stderr
     # an abstraction alone (benchmarks.abstraction --out) is read too: its RL problems are posed afresh
@@ -259,8 +261,8 @@ def test_the_practice_diagnostic_runs_from_a_checkpoint(tmp_path):
     model, babbling = make_abstraction()
     babble(model, 3000, seed=0, **babbling)
     save_abstraction(tmp_path / "abstraction.pt", model)
-    alone = subprocess.run([sys.executable, "-m", "scripts.practice_goal_rules", str(tmp_path / "abstraction.pt"),
-                            "--steps", "100", "--every", "100", "eval.trials=6", "eval.steps=60"],
+    alone = subprocess.run([sys.executable, "-m", "benchmarks.practice_goal_rules", str(tmp_path / "abstraction.pt"),
+                            "--steps", "100", "--every", "100", "eval.trials=6", "task.steps=60"],
                            capture_output=True, text=True)
     assert alone.returncode == 0, alone.stderr[-2000:]
     assert [json.loads(line).get("practice_steps") for line in alone.stdout.splitlines()] == [None, 0, 100]
@@ -270,10 +272,10 @@ def test_a_goal_added_in_the_config_reaches_the_agent_as_an_event(tmp_path):
     """A fifth goal ("back": the block moves toward the agent) is config data only: the agent
     turns it into by' -> (-inf, 0) and the evaluator runs it, with no agent code touched."""
     from devlearn import config as project_config
-    from devlearn.evaluation import evaluate
-    from devlearn.learners import make_learner
+    from devlearn.task.evaluator import evaluate
+    from devlearn.registry import make_learner
 
-    back = "+eval.goals.back={target: [by_dot, -1], wrong: [[by_dot, 1], [bx_dot, 1], [bx_dot, -1]]}"
+    back = "+task.goals.back={target: [by_dot, -1], wrong: [[by_dot, 1], [bx_dot, 1], [bx_dot, -1]]}"
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
         cfg = compose(config_name="config", overrides=["agent=autonomous", back, "eval.trials=12"])
     learner = make_learner(cfg.agent, project_config.learner_context(cfg))
@@ -285,5 +287,5 @@ def test_a_goal_added_in_the_config_reaches_the_agent_as_an_event(tmp_path):
     assert learner.goal_event(names.index("forward")) == (by_dot, zero + 1, 2 * len(spaces.values(by_dot)))
     trials = project_config.trials(cfg, "uniform")
     assert (trials.goal == names.index("back")).any()
-    result = evaluate(learner, trials, project_config.world_config(cfg), steps=50)
+    result = evaluate(learner, trials, project_config.world_config(cfg), dataclasses.replace(project_config.task(cfg), steps=50))
     assert len(result.outcome) == 12

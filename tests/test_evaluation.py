@@ -9,8 +9,10 @@ import pytest
 import torch
 
 from baselines.scripted import RandomMotors, ScriptedController
-from devlearn.evaluation import block_outcomes, easy, evaluate, make_trials, possible
 from devlearn.learner import Learner
+from devlearn.task import TaskConfig, block_outcomes
+from devlearn.task.evaluator import evaluate
+from devlearn.task.trials import easy, make_trials, possible
 from devlearn.world import perception
 from tests.conftest import xy
 
@@ -18,7 +20,8 @@ LEFT, RIGHT, FORWARD = 0, 1, 2
 
 
 def trials(seed, regime, n, goals, geometry, world_config):
-    return make_trials(seed, regime, n, goals, geometry, world_config, approach_margin=0.5)
+    task = TaskConfig(goals={g.name: {"target": list(g.target), "wrong": [list(w) for w in g.wrong]} for g in goals})
+    return make_trials(seed, regime, n, task, geometry, world_config)
 
 
 def test_far_left_block_has_no_right_goal(goals, geometry):
@@ -87,7 +90,7 @@ class StandStill(Learner):
 
 def test_no_success_without_the_block_moving(context, goals, geometry, world_config):
     t = trials(0, "uniform", 20, goals, geometry, world_config)
-    result = evaluate(StandStill(context), t, world_config, steps=50)
+    result = evaluate(StandStill(context), t, world_config, TaskConfig(steps=50))
     assert result.successes == 0 and (result.outcome == 0).all()
 
 
@@ -128,7 +131,7 @@ def test_cli_prints_one_json_line():
 @pytest.mark.parametrize("arguments,message", [
     (["agent=nobody"], "unknown agent 'nobody'"),
     (["eval.trials=0"], "positive"),
-    (["eval.goal_names=[up]"], "unknown goal 'up'"),
+    (["task.goal_names=[up]"], "unknown goal 'up'"),
     (["eval.regime=easy"], "unknown regime"),
 ])
 def test_cli_bad_input_gives_one_clear_line(arguments, message):

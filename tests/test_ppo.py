@@ -55,13 +55,13 @@ def test_ppo_improves_its_return_on_a_tiny_task():
     assert last > first + 0.15, returns  # mean |x| shrinks markedly (random policy: ~0.5)
 
 
-def test_hit_block_torchrl_env_passes_check_env_specs(goals):
-    from devlearn.hit_task import TaskConfig
-    from devlearn.world.hit_env import HitBlockEnv
+def test_hit_block_torchrl_env_passes_check_env_specs():
+    from devlearn.task import TaskConfig
+    from devlearn.task.envs import HitBlockEnv
     from devlearn.world.world import WorldConfig
 
     for hold in (1, 10):
-        check_env_specs(HitBlockEnv(4, WorldConfig(), goals, TaskConfig(), action_hold=hold))
+        check_env_specs(HitBlockEnv(4, WorldConfig(), TaskConfig(), action_hold=hold))
 
 
 def test_hit_block_gymnasium_env_passes_env_checker_and_takes_trials():
@@ -70,7 +70,7 @@ def test_hit_block_gymnasium_env_passes_env_checker_and_takes_trials():
 
     import devlearn.world  # noqa: F401  (registers)
 
-    env = gym.make("devlearn/HitBlock-v0")
+    env = gym.make("devlearn.gym_envs:devlearn/HitBlock-v0")  # imports the registering module itself
     check_env(env.unwrapped, skip_render_check=True)
     observation, info = env.reset(options={"hand": (5.0, 0.0), "block": (0.0, 0.0), "goal": "left"})
     assert info["goal"] == "left" and observation.shape == (18,)

@@ -123,8 +123,8 @@ def test_tile_sarsa_learns_the_task_beyond_random(tmp_path):
     from devlearn import config as project_config
     from devlearn.checkpoints import load_learner_state
     from devlearn.config import CONF_DIR
-    from devlearn.evaluation import evaluate
-    from devlearn.learners import make_learner
+    from devlearn.task.evaluator import evaluate
+    from devlearn.registry import make_learner
     from devlearn.train import run
 
     overrides = ["agent=tile_sarsa", "train.steps=100000", "train.checkpoint_every=100000",

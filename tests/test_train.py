@@ -81,6 +81,33 @@ def test_bad_input_gives_one_clear_line(tmp_path, context):
         assert len(lines) == 1 and message in lines[0], done.stderr
 
 
+class _ShellCommand:
+    """A pickled callable: unpickling it runs `touch marker` (what a crafted checkpoint could do)."""
+
+    def __init__(self, marker):
+        self.marker = str(marker)
+
+    def __reduce__(self):
+        import os
+
+        return (os.system, (f"touch {self.marker}",))
+
+
+def test_a_crafted_checkpoint_is_refused_without_running_its_payload(tmp_path):
+    marker = tmp_path / "payload_ran"
+    crafted = tmp_path / "crafted.pt"
+    torch.save({"format": "devlearn-checkpoint", "version": 2, "agent": "tile_sarsa",
+                "learner": {"weights": _ShellCommand(marker)}, "extra": {}}, crafted)
+    done = cli("devlearn.evaluate", "agent=tile_sarsa", f"checkpoint={crafted}")
+    assert not marker.exists(), "loading the checkpoint ran its payload"
+    assert done.returncode == 2
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and "refused" in lines[0] and "nothing in it was run" in lines[0], done.stderr
+    with pytest.raises(ValueError, match="refused"):
+        read_checkpoint(crafted)
+    assert not marker.exists()
+
+
 def test_evaluate_reads_a_trained_checkpoint(tmp_path):
     run(config(tmp_path, "train.steps=400"))
     done = cli("devlearn.evaluate", "agent=tile_sarsa", f"checkpoint={tmp_path}/checkpoints/step_0000400.pt",
@@ -98,8 +125,8 @@ def test_a_checkpoint_evaluated_later_repeats_its_curve(tmp_path, agent, steps):
     motor commands as the evaluation the training loop ran, and training never sees it."""
     from devlearn import config as project_config
     from devlearn.checkpoints import load_learner_state
-    from devlearn.evaluation import evaluate
-    from devlearn.learners import make_learner
+    from devlearn.task.evaluator import evaluate
+    from devlearn.registry import make_learner
 
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
         cfg = compose(config_name="config", overrides=[*agent, *TINY[2:], f"train.run_dir={tmp_path}",
@@ -108,9 +135,8 @@ def test_a_checkpoint_evaluated_later_repeats_its_curve(tmp_path, agent, steps):
     trials, world_config = project_config.trials(cfg, "uniform"), project_config.world_config(cfg)
     learner = make_learner(cfg.agent, project_config.learner_context(cfg))
     load_learner_state(learner, tmp_path / "checkpoints" / f"step_{steps:07d}.pt")
-    settings = int(cfg.eval.steps), float(cfg.eval.motion_threshold)
-    first = evaluate(learner, trials, world_config, *settings)
-    again = evaluate(learner, trials, world_config, *settings)
+    first = evaluate(learner, trials, world_config, project_config.task(cfg))
+    again = evaluate(learner, trials, world_config, project_config.task(cfg))
     assert torch.equal(first.block_motion, again.block_motion) and torch.equal(first.steps, again.steps)
     assert first.block_motion.abs().sum() > 0  # the learner moved the block: the comparison has teeth
     recorded = [r for r in read_curve(tmp_path / "curve.csv") if r["timestep"] == steps and r["regime"] == "uniform"]

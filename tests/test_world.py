@@ -151,7 +151,7 @@ def test_training_resets_fallen_and_idle_blocks(geometry):
 
 
 def test_dm_control_environment_matches_batched_world():
-    from devlearn.world.task import make_environment
+    from devlearn.world.suite import make_environment
 
     env = make_environment(seed=11)
     step = env.reset()
@@ -197,7 +197,7 @@ def test_gymnasium_registration_passes_env_checker():
 
     import devlearn.world  # noqa: F401  (registers)
 
-    env = gym.make("devlearn/ArmBlock-v0")
+    env = gym.make("devlearn.gym_envs:devlearn/ArmBlock-v0")  # imports the registering module itself
     check_env(env.unwrapped, skip_render_check=True)
     observation, _ = env.reset(seed=0, options={"hand": (0.0, 0.0), "block": (4.0, 0.0)})
     assert observation["cx"][0] == -4.0 and set(observation) == set(perception.NAMES)

@@ -5,19 +5,18 @@ N worlds each run episodes: at an episode's start a regime is drawn at random (p
 trial of that regime (block, hand start, goal) exactly as the evaluator draws them. The
 episode ends as a trial does: success (the block first moves in the goal direction),
 failure (a wrong direction first) or the time limit (a truncation, not a terminal state).
-Rewards come from conf/task. The tile coder, PPO and the gymnasium `HitBlock` environment
-all use this one class.
+Trials, goals and rewards come from one `TaskConfig` (conf/task). The tile coder, PPO and
+the environments of devlearn/task/envs.py all use this one class.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Sequence
-
 import torch
 
-from devlearn.evaluation import REGIMES, block_outcomes, draw_trials
-from devlearn.learner import Goal
+from devlearn.task.config import TaskConfig
+from devlearn.task.goals import block_outcomes
+from devlearn.task.trials import draw_trials
 from devlearn.world import perception
 from devlearn.world.physics import Geometry
 from devlearn.world.placement import Placement
@@ -39,17 +38,6 @@ def task_observation(variables: torch.Tensor, goals: torch.Tensor, n_goals: int)
 
 
 @dataclass
-class TaskConfig:
-    success_reward: float = 1.0
-    wrong_reward: float = -1.0
-    step_reward: float = 0.0
-    regimes: tuple[str, ...] = REGIMES
-    steps: int = 300  # the evaluator's trial length
-    motion_threshold: float = 0.02
-    approach_margin: float = 0.5
-
-
-@dataclass
 class TaskStep:
     variables: torch.Tensor  # [N, 17] after the step
     reward: torch.Tensor  # [N] float64
@@ -59,14 +47,11 @@ class TaskStep:
 
 
 class HitBlockTask:
-    def __init__(self, n_worlds: int, world_config: WorldConfig, goals: Sequence[Goal], config: TaskConfig, seed: int = 0):
-        for regime in config.regimes:
-            if regime not in REGIMES:
-                raise ValueError(f"unknown regime {regime!r}; the regimes are {', '.join(REGIMES)}")
+    def __init__(self, n_worlds: int, world_config: WorldConfig, config: TaskConfig, seed: int = 0):
         world_config = WorldConfig(**{**world_config.__dict__, "block_resets": False})
         self.world = ArmBlockWorld(n_worlds, world_config, seed=seed)
         self.geometry: Geometry = self.world.geometry
-        self.goals, self.config, self.n_worlds = list(goals), config, n_worlds
+        self.goals, self.config, self.n_worlds = config.goal_list(), config, n_worlds
         self.generator = torch.Generator().manual_seed(seed + 7919)
         self.placement = Placement(self.geometry, world_config.placement_margin, world_config.start_gap)
         self.goal = torch.zeros(n_worlds, dtype=torch.long)

@@ -1,4 +1,4 @@
-"""`python -m scripts.practice_goal_rules CHECKPOINT [--steps N] [--every N] [--seed K] [overrides]`
+"""`python -m benchmarks.practice_goal_rules CHECKPOINT [--steps N] [--every N] [--seed K] [overrides]`
 
 CHECKPOINT: an autonomous agent's (devlearn.train) or an abstraction alone
 (benchmarks.abstraction --out, e.g. after random babbling): its RL problems are then posed
@@ -33,8 +33,8 @@ from devlearn import config as project_config
 from devlearn.checkpoints import load_learner_state, read_checkpoint
 from devlearn.config import CONF_DIR
 from devlearn.control.explore import Controller
-from devlearn.evaluation import evaluate
-from devlearn.learners import make_learner
+from devlearn.task.evaluator import evaluate
+from devlearn.registry import make_learner
 from devlearn.world.world import ArmBlockWorld, WorldConfig
 
 
@@ -80,7 +80,7 @@ def main() -> None:
     def report(at: int) -> None:
         rates = {}
         for regime, trials in trial_sets.items():
-            result = evaluate(learner, trials, world_config, int(cfg.eval.steps), float(cfg.eval.motion_threshold))
+            result = evaluate(learner, trials, world_config, project_config.task(cfg))
             summary = result.summary()
             rates[regime] = {k: summary[k] for k in ("success_rate", "wrong_direction", "timeouts")}
         print(json.dumps({"practice_steps": at, **rates, "goal_rules": practised()}), flush=True)

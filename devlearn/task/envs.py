@@ -1,7 +1,7 @@
 """The evaluation task as environments: a batched torchrl `HitBlockEnv` and the gymnasium
-`devlearn/HitBlock-v0` (registered by `import devlearn.world`).
+`devlearn/HitBlock-v0` (registered through gymnasium's plugin entry point, pyproject.toml).
 
-Both wrap `devlearn.hit_task.HitBlockTask`, so rewards, episode ends and trial draws are
+Both wrap `devlearn.task.hit_block.HitBlockTask`, so rewards, episode ends and trial draws are
 the ones the tile coder trains on. Observation: the 15 sensor variables and the goal
 one-hot ("observation", float32). One environment step holds the action for
 `action_hold` timesteps (rewards summed; a world whose episode ends mid-hold stops there).
@@ -16,18 +16,19 @@ from tensordict import TensorDict, TensorDictBase
 from torchrl.data import Bounded, Composite, Unbounded
 from torchrl.envs import EnvBase
 
-from devlearn.hit_task import HitBlockTask, TaskConfig, observation_size, task_observation
+from devlearn.task.config import TaskConfig
+from devlearn.task.hit_block import HitBlockTask, observation_size, task_observation
 from devlearn.world.world import WorldConfig
 
 
 class HitBlockEnv(EnvBase):
-    def __init__(self, n_worlds: int, world_config: WorldConfig, goals, task_config: TaskConfig,
-                 action_hold: int = 1, seed: int = 0):
+    def __init__(self, n_worlds: int, world_config: WorldConfig, task_config: TaskConfig, action_hold: int = 1,
+                 seed: int = 0):
         super().__init__(device="cpu", batch_size=torch.Size([n_worlds]))
         if action_hold < 1:
             raise ValueError(f"action_hold must be >= 1, got {action_hold}")
-        self.task = HitBlockTask(n_worlds, world_config, goals, task_config, seed=seed)
-        self.n_worlds, self.action_hold, self.n_goals = n_worlds, action_hold, len(goals)
+        self.task = HitBlockTask(n_worlds, world_config, task_config, seed=seed)
+        self.n_worlds, self.action_hold, self.n_goals = n_worlds, action_hold, len(self.task.goals)
         geometry = self.task.geometry
         size = observation_size(self.n_goals)
         self.observation_spec = Composite(observation=Unbounded((n_worlds, size), dtype=torch.float32), shape=(n_worlds,))
@@ -78,18 +79,10 @@ class HitBlockGymEnv(gym.Env):
 
     metadata = {"render_modes": []}
 
-    def __init__(self, action_hold: int = 1, goals=None, world_config: WorldConfig | None = None,
+    def __init__(self, action_hold: int = 1, world_config: WorldConfig | None = None,
                  task_config: TaskConfig | None = None):
-        from devlearn.evaluation import goals_from_config
-
-        if goals is None:
-            from omegaconf import OmegaConf
-
-            from devlearn.config import CONF_DIR
-
-            goals = goals_from_config(OmegaConf.to_container(OmegaConf.load(CONF_DIR / "eval" / "default.yaml").goals))
-        self.goals = list(goals)
-        self.env = HitBlockEnv(1, world_config or WorldConfig(), self.goals, task_config or TaskConfig(), action_hold)
+        self.env = HitBlockEnv(1, world_config or WorldConfig(), task_config or TaskConfig(), action_hold)
+        self.goals = self.env.task.goals
         geometry = self.env.task.geometry
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (observation_size(len(self.goals)),), np.float32)
         self.action_space = gym.spaces.Box(geometry.motor_low, geometry.motor_high, (2,), np.float32)

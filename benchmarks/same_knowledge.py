@@ -1,0 +1,81 @@
+"""`python -m benchmarks.same_knowledge A B`: are two runs (or two checkpoints) the same, tensor
+for tensor? The check a refactor owes (a change that keeps behaviour keeps every number).
+
+A and B are run directories (`runs/.../seed_K`: curve.csv, knowledge.jsonl and every
+checkpoint are compared) or two checkpoint files. Settings (`config` entries) are not
+compared: a refactor may reorganise them; the knowledge they produced must not move.
+Prints `IDENTICAL` or the first differences, and exits 1 when they differ.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import torch
+
+
+def flatten(value, path: str = "") -> dict[str, object]:
+    """Nested dicts/lists/tuples -> {dotted path: leaf}; `config` subtrees are left out."""
+    if isinstance(value, dict):
+        leaves = {}
+        for key, item in value.items():
+            if key == "config":
+                continue
+            leaves.update(flatten(item, f"{path}.{key}" if path else str(key)))
+        return leaves
+    if isinstance(value, (list, tuple)):
+        leaves = {}
+        for i, item in enumerate(value):
+            leaves.update(flatten(item, f"{path}[{i}]"))
+        return leaves
+    return {path: value}
+
+
+def same(a, b) -> bool:
+    if isinstance(a, torch.Tensor) or isinstance(b, torch.Tensor):
+        return (isinstance(a, torch.Tensor) and isinstance(b, torch.Tensor) and a.dtype == b.dtype
+                and a.shape == b.shape and bool(torch.equal(a, b)))
+    return type(a) is type(b) and a == b
+
+
+def differences(a, b, limit: int = 10) -> list[str]:
+    left, right = flatten(a), flatten(b)
+    found = [f"only in A: {k}" for k in sorted(set(left) - set(right))]
+    found += [f"only in B: {k}" for k in sorted(set(right) - set(left))]
+    found += [f"differs: {k}" for k in sorted(set(left) & set(right)) if not same(left[k], right[k])]
+    return found[:limit]
+
+
+def load(path: Path):
+    return torch.load(path, map_location="cpu", weights_only=True)
+
+
+def compare(a: Path, b: Path) -> list[str]:
+    if a.is_file():
+        return differences(load(a), load(b))
+    found = []
+    for name in ("curve.csv", "knowledge.jsonl"):
+        if (a / name).read_text() != (b / name).read_text():
+            found.append(f"{name} differs")
+    names = sorted(p.name for p in (a / "checkpoints").glob("step_*.pt"))
+    if names != sorted(p.name for p in (b / "checkpoints").glob("step_*.pt")):
+        found.append("the checkpoints differ in number")
+    for name in names:
+        found += [f"{name}: {d}" for d in differences(load(a / "checkpoints" / name), load(b / "checkpoints" / name))]
+    return found
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("a", type=Path)
+    parser.add_argument("b", type=Path)
+    args = parser.parse_args(argv)
+    found = compare(args.a, args.b)
+    print("IDENTICAL" if not found else "\n".join(found))
+    sys.exit(1 if found else 0)
+
+
+if __name__ == "__main__":
+    main()

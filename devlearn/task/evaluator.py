@@ -1,0 +1,86 @@
+"""The shared evaluator (DESIGN 4; paper 5): every learner is scored here.
+
+A trial gives the learner `task.steps` (300) timesteps. It succeeds when the block first
+moves in the goal's direction; it fails when the block first moves in a wrong direction, or
+when time runs out. All trials of a checkpoint run side by side in one batched world; the
+learner acts greedily.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import torch
+
+from devlearn.task.config import TaskConfig
+from devlearn.task.goals import block_outcomes
+from devlearn.task.trials import Trials
+from devlearn.world import perception
+from devlearn.world.world import ArmBlockWorld, WorldConfig
+
+if TYPE_CHECKING:
+    from devlearn.learner import Learner
+
+
+@dataclass
+class EvaluationResult:
+    outcome: torch.Tensor  # [n] +1 success, -1 wrong direction first, 0 time ran out
+    steps: torch.Tensor  # [n] timestep of the outcome (the time limit for time-outs)
+    block_motion: torch.Tensor  # [n, 2] block displacement from its start at the outcome (or the end)
+    trials: Trials
+
+    @property
+    def successes(self) -> int:
+        return int((self.outcome == 1).sum())
+
+    @property
+    def success_rate(self) -> float:
+        return self.successes / len(self.outcome)
+
+    def summary(self) -> dict:
+        per_goal = {}
+        for i, goal in enumerate(self.trials.goals):
+            mask = self.trials.goal == i
+            per_goal[goal.name] = {"trials": int(mask.sum()), "successes": int((self.outcome[mask] == 1).sum())}
+        return {
+            "regime": self.trials.regime,
+            "trials": len(self.outcome),
+            "successes": self.successes,
+            "success_rate": self.success_rate,
+            "wrong_direction": int((self.outcome == -1).sum()),
+            "timeouts": int((self.outcome == 0).sum()),
+            "per_goal": per_goal,
+        }
+
+
+def evaluate(learner: Learner, trials: Trials, world_config: WorldConfig, task: TaskConfig | None = None,
+             world: ArmBlockWorld | None = None) -> EvaluationResult:
+    """Run every trial side by side in one batched world; the learner acts greedily."""
+    task = task or TaskConfig()
+    steps, motion_threshold = task.steps, task.motion_threshold
+    n = len(trials)
+    world_config = WorldConfig(**{**world_config.__dict__, "block_resets": False})
+    world = world or ArmBlockWorld(n, world_config, seed=trials.seed)
+    variables = world.reset(hand_xy=trials.hand, block_xy=trials.block)
+    learner.begin_trials()
+    learner.reset(torch.ones(n, dtype=torch.bool))
+    outcome = torch.zeros(n, dtype=torch.long)
+    when = torch.full((n,), steps, dtype=torch.long)
+    done = torch.zeros(n, dtype=torch.bool)
+    block_columns = perception.indices(["bx", "by"])
+    block_start = variables[:, block_columns].clone()
+    block_motion = torch.zeros(n, 2, dtype=torch.float64)
+    for t in range(1, steps + 1):
+        motors = learner.act(variables.clone(), trials.goal, explore=False)
+        motors = torch.where(done[:, None], torch.zeros_like(motors), motors)
+        variables = world.step(motors)
+        now = block_outcomes(variables, trials.goal, trials.goals, motion_threshold)
+        fresh = (~done) & (now != 0)
+        outcome[fresh], when[fresh] = now[fresh], t
+        live = ~done
+        block_motion[live] = variables[live][:, block_columns] - block_start[live]
+        done |= fresh
+        if done.all():
+            break
+    return EvaluationResult(outcome, when, block_motion, trials)

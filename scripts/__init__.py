@@ -1,1 +1,0 @@
-"""Experiments and diagnostics too long for the tests (each file says what it measures)."""
