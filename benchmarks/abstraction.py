@@ -1,8 +1,8 @@
 """`python -m benchmarks.abstraction [--steps N] [KEY=VALUE ...]`: the learned abstraction under
 random motor babbling in the real world: timesteps/s with the model learning, where the time
 goes, and how the knowledge grows (events, contingency pairs, rules, landmarks) over time.
-KEY=VALUE pairs override conf/agent/autonomous.yaml's abstraction section (e.g.
-landmark_min_gain=0.1).
+SECTION.KEY=VALUE pairs override conf/agent/autonomous.yaml's abstraction section (e.g.
+landmarks.min_gain=0.1, contexts.min_count=10).
 
 Writes the final knowledge to --out (a checkpoint `python -m devlearn.inspect` reads)."""
 
@@ -28,10 +28,12 @@ def make_abstraction(overrides: list[str] = ()) -> tuple[Abstraction, dict]:
     settings = OmegaConf.to_container(conf.abstraction)
     for override in overrides:
         key, _, value = override.partition("=")
-        if key not in settings:
-            raise SystemExit(f"unknown abstraction setting {key!r}; known: {', '.join(sorted(settings))}")
-        settings[key] = yaml.safe_load(value)  # 0.1 -> float, true -> bool, as Hydra reads them
-    config = AbstractionConfig(**settings, variable_ranges=default_ranges(Geometry.from_model(load_model())))
+        section, _, name = key.partition(".")
+        if name not in settings.get(section, {}):
+            known = ", ".join(f"{s}.{k}" for s in settings for k in settings[s])
+            raise SystemExit(f"unknown abstraction setting {key!r}; known: {known}")
+        settings[section][name] = yaml.safe_load(value)  # 0.1 -> float, true -> bool, as Hydra reads them
+    config = AbstractionConfig.from_dict({**settings, "variable_ranges": default_ranges(Geometry.from_model(load_model()))})
     return Abstraction(config), {"hold_min": conf.explore.babble_hold_min, "hold_max": conf.explore.babble_hold_max}
 
 
@@ -41,13 +43,14 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--report-every", type=int, default=5_000)
     parser.add_argument("--out", default="abstraction.pt")
-    parser.add_argument("overrides", nargs="*", metavar="KEY=VALUE")
+    parser.add_argument("overrides", nargs="*", metavar="SECTION.KEY=VALUE")
     args = parser.parse_args()
     abstraction, babbling = make_abstraction(args.overrides)
     start = time.perf_counter()
     print(f"{'timestep':>9s} {'events':>7s} {'pairs':>7s} {'rules':>6s} {'landmarks':>10s} {'steps/s':>8s}")
 
-    def report(t):
+    def report():
+        t = abstraction.timestep
         if t % args.report_every == 0:
             pairs = int((abstraction.table.pair_counts > 0).sum())
             landmarks = int(abstraction.spaces.counts.sum())
@@ -55,7 +58,8 @@ def main() -> None:
             print(f"{t:9d} {abstraction.table.index.n_events:7d} {pairs:7d} {len(abstraction.rules):6d} "
                   f"{landmarks:10d} {rate:8.0f}", flush=True)
 
-    babble(abstraction, args.steps, seed=args.seed, **babbling, on_chunk=report)
+    abstraction.on_learning_pass.append(report)
+    babble(abstraction, args.steps, seed=args.seed, **babbling)
     seconds = time.perf_counter() - start
     memory = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"{args.steps / seconds:.0f} timesteps/s with the model learning; peak memory {memory:.0f} MiB")

@@ -45,7 +45,7 @@ def main() -> None:
     session.controller.act = timed(seconds, "activation loop (backchaining, RL problems)", session.controller.act)
     model._update = timed(seconds, "abstraction: events, contingency counts, activations", model._update)
     model.learn = timed(seconds, "abstraction: learning pass (landmarks, contexts, rules)", model.learn)
-    learner.knowledge.refresh = timed(seconds, "CPT tables + RL problem sync", learner.knowledge.refresh)
+    model.on_learning_pass[:] = [timed(seconds, "CPT tables + RL problem sync", refresh) for refresh in model.on_learning_pass]
     model.spaces.code = timed(seconds, "qualitative coding", model.spaces.code)
     print(f"{'timestep':>9s} {'rules':>6s} {'landmarks':>10s} {'RL problems':>12s} {'steps/s':>8s}")
     start, done = time.perf_counter(), 0

@@ -2,8 +2,9 @@
 for tensor? The check a refactor owes (a change that keeps behaviour keeps every number).
 
 A and B are run directories (`runs/.../seed_K`: curve.csv, knowledge.jsonl and every
-checkpoint are compared) or two checkpoint files. Settings (`config` entries) are not
-compared: a refactor may reorganise them; the knowledge they produced must not move.
+checkpoint are compared) or two checkpoint files. Settings (`config` entries), the checkpoint format's version and wall-clock
+timings are not compared: a refactor may reorganise or bump them; the knowledge they
+produced must not move.
 Prints `IDENTICAL` or the first differences, and exits 1 when they differ.
 """
 
@@ -16,12 +17,15 @@ from pathlib import Path
 import torch
 
 
+IGNORED = {"config", "version", "train_seconds", "collect_seconds", "update_seconds"}
+
+
 def flatten(value, path: str = "") -> dict[str, object]:
-    """Nested dicts/lists/tuples -> {dotted path: leaf}; `config` subtrees are left out."""
+    """Nested dicts/lists/tuples -> {dotted path: leaf}; IGNORED keys are left out."""
     if isinstance(value, dict):
         leaves = {}
         for key, item in value.items():
-            if key == "config":
+            if key in IGNORED:
                 continue
             leaves.update(flatten(item, f"{path}.{key}" if path else str(key)))
         return leaves

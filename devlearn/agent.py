@@ -23,9 +23,6 @@ from devlearn.model.abstraction import Abstraction, AbstractionConfig, default_r
 from devlearn.world import perception
 from devlearn.world.world import ArmBlockWorld, WorldConfig
 
-_MOTORS = perception.indices(perception.MOTORS)
-
-
 def _settings(cls, values: dict | None, section: str):
     try:
         return cls(**(values or {}))
@@ -40,11 +37,13 @@ class AutonomousLearner(Learner):
     def __init__(self, context: LearnerContext, abstraction: dict | None = None, rl: dict | None = None,
                  explore: dict | None = None):
         super().__init__(context)
-        config = _settings(AbstractionConfig, {**(abstraction or {}),
-                                               "variable_ranges": default_ranges(context.geometry)}, "abstraction")
+        try:
+            config = AbstractionConfig.from_dict({**(abstraction or {}), "variable_ranges": default_ranges(context.geometry)})
+        except (TypeError, ValueError) as error:
+            raise ValueError(f"agent.abstraction: {error}") from None
         self.abstraction = Abstraction(config)
         geometry = context.geometry
-        self.knowledge = Knowledge(self.abstraction, list(_MOTORS), (geometry.motor_low, geometry.motor_high),
+        self.knowledge = Knowledge(self.abstraction, perception.indices(perception.MOTORS), (geometry.motor_low, geometry.motor_high),
                                    _settings(SarsaSettings, rl, "rl"), _settings(ExploreSettings, explore, "explore"))
         self.controllers: list[Controller] = []  # one per evaluation world, drawing from evaluation_generator
 
@@ -104,41 +103,29 @@ class AutonomousTraining(TrainingSession):
         self.world = ArmBlockWorld(1, world_config, seed=setup.seed)
         self.generator = torch.Generator().manual_seed(setup.seed + 11)
         self.controller = Controller(learner.knowledge, self.generator)
-        self.chunk = learner.abstraction.config.chunk
-        self.rows = torch.zeros(self.chunk, perception.N_VARIABLES, dtype=torch.float64)
-        self.filled = 0
         self.needs_reset = True
         self.block_resets = 0
 
     def advance(self, steps: int) -> dict[str, Any]:
-        model, knowledge = self.learner.abstraction, self.learner.knowledge
+        model = self.learner.abstraction
         if self.needs_reset:
             self.world.reset()
             self.needs_reset = False
         variables = self.world.variables[0]
         for _ in range(steps):
             command = self.controller.act(model.spaces.code(variables), variables, None, explore=True)
-            row = self.rows[self.filled]
-            row.copy_(variables)
-            row[_MOTORS] = command  # the command issued now; its effect shows next step
-            self.filled += 1
+            # the command issued now (its effect shows next step); a full chunk runs a learning
+            # pass, after which the knowledge the controller reads is refreshed
+            model.observe(variables, command)
             variables = self.world.step(command[None])[0]
             self.block_resets += int(self.world.resets[0])
-            if self.filled == self.chunk:
-                model.observe(self.rows)
-                self.filled = 0
-                knowledge.refresh()
         return {"activations": self.controller.activations, "babbles": self.controller.babbles,
                 "block_resets": self.block_resets, **self.learner.statistics()}
 
     def end_episodes(self) -> None:
-        """At a checkpoint: hand the stream so far to the model and start the world afresh, so
-        a run resumed from this checkpoint goes on exactly as an uninterrupted one."""
-        if self.filled:
-            self.learner.abstraction.observe(self.rows[: self.filled])
-            self.filled = 0
+        """At a checkpoint: the model learns from the stream so far and the world starts afresh,
+        so a run resumed from this checkpoint goes on exactly as an uninterrupted one."""
         self.learner.abstraction.restart_stream()
-        self.learner.knowledge.refresh()
         self.needs_reset = True  # at the next advance: the generators' state is saved before it
         self.controller.idle()
 

@@ -13,7 +13,7 @@ import torch
 from devlearn.learner import Learner
 
 FORMAT = "devlearn-checkpoint"
-VERSION = 1
+VERSION = 2  # 2: the abstraction's settings nested by concern, checkpoints loaded weights-only
 
 
 def atomic_write(path: str | Path, write) -> None:

@@ -12,11 +12,11 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from dataclasses import fields
 
 from devlearn.checkpoints import read_checkpoint
 from devlearn.control.rl_problem import RLProblem, SarsaSettings
 from devlearn.model.abstraction import Abstraction, AbstractionConfig
+from devlearn.qualitative import cells
 
 
 def load_knowledge(path) -> tuple[Abstraction, list[RLProblem]]:
@@ -24,19 +24,14 @@ def load_knowledge(path) -> tuple[Abstraction, list[RLProblem]]:
     state = payload["learner"].get("abstraction") if isinstance(payload["learner"], dict) else None
     if state is None:
         raise ValueError(f"checkpoint {path} holds a {payload['agent']!r} learner, which has no learned abstraction")
-    unknown = sorted(set(state["config"]) - {f.name for f in fields(AbstractionConfig)})
-    if unknown:
-        raise ValueError(f"checkpoint {path} was written by another version of the abstraction "
-                         f"(settings this version does not know: {', '.join(unknown)})")
-    config = AbstractionConfig(**state["config"])
+    try:
+        config = AbstractionConfig.from_dict(state["config"])
+    except (TypeError, ValueError) as error:
+        raise ValueError(f"checkpoint {path} was written by another version of the abstraction ({error})") from None
     abstraction = Abstraction(config)
     abstraction.load_state_dict(state)
     problems = payload["learner"].get("problems", {"problems": []})["problems"]
     return abstraction, [RLProblem.from_state(p, SarsaSettings()) for p in problems]
-
-
-def load_abstraction(path) -> Abstraction:
-    return load_knowledge(path)[0]
 
 
 def describe_problems(abstraction: Abstraction, problems: list[RLProblem]) -> list[dict]:
@@ -48,7 +43,7 @@ def describe_problems(abstraction: Abstraction, problems: list[RLProblem]) -> li
         rule = rule_of.get(problem.rule_uid)
         policy = []
         for state, action in problem.greedy_policy().items():
-            codes = problem._unflat(state, problem.state_sizes)
+            codes = cells.cell_codes(state, problem.state_sizes)
             policy.append({
                 "state": {names[v]: spaces.describe(v, c, "") for v, c in zip(problem.context, codes)},
                 "action": {names[m]: spaces.describe(m, c, "") for m, c in zip(problem.motors, problem.action_codes(action))},

@@ -85,6 +85,10 @@ def _section_schema(cls) -> type:
     for f in dataclasses.fields(cls):
         if f.name in getattr(cls, "not_configured", ()):
             continue
+        if dataclasses.is_dataclass(hints[f.name]):  # a nested section (the abstraction's concerns)
+            section = _section_schema(hints[f.name])
+            fields.append((f.name, section, field(default_factory=section)))
+            continue
         kind = _omegaconf_type(hints[f.name])
         if f.default is not dataclasses.MISSING:
             fields.append((f.name, kind, field(default=f.default)))

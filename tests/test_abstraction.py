@@ -3,6 +3,7 @@
 import torch
 
 from devlearn.model import Abstraction, AbstractionConfig
+from devlearn.model.abstraction import RuleSettings, StreamSettings
 from devlearn.qualitative import QuantitySpaces, best_cutpoints
 from devlearn.world.perception import Variable
 
@@ -80,14 +81,23 @@ def planted_stream(steps, seed, gate=False, probability=0.9):
     return rows
 
 
+def settings(ranges, **rules) -> AbstractionConfig:
+    """Learning every 100 timesteps on these short planted streams."""
+    return AbstractionConfig(stream=StreamSettings(chunk=100), rules=RuleSettings(**rules), variable_ranges=ranges)
+
+
 def abstraction(variables):
-    ranges = {"m": 2000.0, "x_dot": 2.0, "y_dot": 2.0, "c": 10.0}
-    return Abstraction(AbstractionConfig(variable_ranges=ranges), variables)
+    return Abstraction(settings({"m": 2000.0, "x_dot": 2.0, "y_dot": 2.0, "c": 10.0}), variables)
+
+
+def feed(model, rows):
+    """A planted stream's rows carry their motor command in the motor columns."""
+    model.observe(rows, rows[:, model.motor])
 
 
 def test_planted_contingency_becomes_a_rule_and_an_independent_pair_does_not():
     model = abstraction([MOTOR, RESPONSE, NOISE, CONTEXT])
-    model.observe(planted_stream(20_000, seed=2))
+    feed(model, planted_stream(20_000, seed=2))
     model.flush()
     described = [model.describe_rule(r) for r in range(len(model.rules))]
     assert any("m -> (0, inf) => x' -> (0, inf)" in d for d in described), described
@@ -97,7 +107,7 @@ def test_planted_contingency_becomes_a_rule_and_an_independent_pair_does_not():
 def test_context_sign_learns_landmark_and_good_side():
     model = abstraction([MOTOR, RESPONSE, CONTEXT])
     stream = planted_stream(30_000, seed=3, gate=True)
-    model.observe(stream[:, [0, 1, 3]])
+    feed(model, stream[:, [0, 1, 3]])
     model.flush()
     rules = model.find_rules(e1=("m", None), e2=("x_dot", None))
     rules = [r for r in rules if "x' -> (0, inf)" in model.describe_rule(r)]
@@ -106,7 +116,7 @@ def test_context_sign_learns_landmark_and_good_side():
     landmarks = model.spaces.values(2)
     assert any(abs(l) < 0.3 for l in landmarks), landmarks
     assert model.rules.context_of(rule) == [2]
-    good = model.rules.tables(model.spaces, model.config.context_min_count).good(rule, model.config.theta_sr)
+    good = model.context_tables().good(rule)
     zero = next(i for i, l in enumerate(landmarks) if abs(l) < 0.3)
     right_side = {2 * i for i in range(zero + 1, len(landmarks) + 1)}  # intervals above the landmark
     assert good and {cell[0] for cell in good} <= right_side | {2 * zero + 2}
@@ -115,14 +125,14 @@ def test_context_sign_learns_landmark_and_good_side():
 
 def test_checkpoint_round_trip_keeps_the_knowledge(tmp_path):
     model = abstraction([MOTOR, RESPONSE, NOISE, CONTEXT])
-    model.observe(planted_stream(5_000, seed=4))
+    feed(model, planted_stream(5_000, seed=4))
     state = model.state_dict()
     torch.save(state, tmp_path / "model.pt")
     again = abstraction([MOTOR, RESPONSE, NOISE, CONTEXT])
     again.load_state_dict(torch.load(tmp_path / "model.pt", weights_only=True))
     assert again.knowledge() == model.knowledge()
     more = planted_stream(2_000, seed=5)
-    model.observe(more), again.observe(more)
+    feed(model, more), feed(again, more)
     model.flush(), again.flush()
     assert again.knowledge() == model.knowledge()
 
@@ -161,8 +171,8 @@ def test_babbling_in_the_real_world_finds_the_dead_zone_and_motor_rules(tmp_path
 def _full_rule_set(replace_redundant):
     """Two judged rules fill the set (max_rules = 2), both predicting y' -> (0, inf) from an
     event that never happens (c has no landmark yet, so c never changes value)."""
-    model = Abstraction(AbstractionConfig(variable_ranges={"m": 2000.0, "x_dot": 2.0, "y_dot": 2.0, "c": 10.0},
-                                          max_rules=2, replace_redundant=replace_redundant),
+    model = Abstraction(settings({"m": 2000.0, "x_dot": 2.0, "y_dot": 2.0, "c": 10.0},
+                                 max_rules=2, replace_redundant=replace_redundant),
                         [MOTOR, RESPONSE, NOISE, CONTEXT])
     y_up = model.spaces.codes_with_sign(2, +1)
     model.rules.add(torch.tensor([[3, 0, 0], [3, 0, 0]]), torch.tensor([[2, *y_up], [2, *y_up]]), 0)
@@ -176,7 +186,7 @@ def test_a_full_rule_set_makes_room_for_an_event_no_rule_predicts():
     rule predicts) replaces the less reliable of two rules for the same event; with
     replacement off no rule for x' is ever learned."""
     model = _full_rule_set(replace_redundant=True)
-    model.observe(planted_stream(20_000, seed=2))
+    feed(model, planted_stream(20_000, seed=2))
     model.flush()
     described = [model.describe_rule(r) for r in range(len(model.rules))]
     assert len(model.rules) == 2
@@ -184,7 +194,7 @@ def test_a_full_rule_set_makes_room_for_an_event_no_rule_predicts():
     assert model.rules.best_reliability.tolist().count(0.8) == 1  # the more reliable one stays
     assert any(h["kind"] == "replaced" for h in model.history)
     kept = _full_rule_set(replace_redundant=False)
-    kept.observe(planted_stream(20_000, seed=2))
+    feed(kept, planted_stream(20_000, seed=2))
     kept.flush()
     assert not any("=> x'" in kept.describe_rule(r) for r in range(len(kept.rules)))
 
@@ -194,7 +204,7 @@ def test_a_position_is_reachable_once_its_direction_is_predicted_both_ways():
     predict c' -> (-inf, 0) and c' -> (0, inf); one sign alone is not enough."""
     position = Variable("c", "c", "continuous", "a position")
     rate = Variable("c_dot", "c'", "direction", "its change")
-    model = Abstraction(AbstractionConfig(variable_ranges={"m": 2000.0, "c": 10.0, "c_dot": 2.0}),
+    model = Abstraction(settings({"m": 2000.0, "c": 10.0, "c_dot": 2.0}),
                         [MOTOR, position, rate])
     model.insert_landmark(1, 2.0)
     on_c = model.table.index.variable_of == 1
@@ -208,7 +218,7 @@ def test_a_position_is_reachable_once_its_direction_is_predicted_both_ways():
     assert model.reachable()[on_c].all()
     model.rules.best_reliability[1] = 0.5  # no longer reliable
     assert not model.reachable()[on_c].any()
-    off = Abstraction(AbstractionConfig(variable_ranges={"m": 2000.0, "c": 10.0, "c_dot": 2.0}, move_by_direction=False),
+    off = Abstraction(settings({"m": 2000.0, "c": 10.0, "c_dot": 2.0}, move_by_direction=False),
                       [MOTOR, position, rate])
     assert off.rates == {}
 
@@ -244,7 +254,7 @@ def test_inspect_names_a_checkpoint_from_another_version_in_one_line(tmp_path):
     path = tmp_path / "knowledge.pt"
     save_abstraction(path, make_abstraction()[0])
     payload = torch.load(path, weights_only=True)
-    payload["learner"]["abstraction"]["config"]["a_setting_from_the_future"] = 1
+    payload["learner"]["abstraction"]["config"]["contexts"]["a_setting_from_the_future"] = 1
     atomic_write(path, lambda tmp: torch.save(payload, tmp))
     shown = subprocess.run([sys.executable, "-m", "devlearn.inspect", str(path)], capture_output=True, text=True)
     assert shown.returncode == 2 and len(shown.stderr.strip().splitlines()) == 1

@@ -11,7 +11,9 @@ from devlearn.control.backchain import Backchainer
 from devlearn.control.explore import exploration_weights
 from devlearn.control.rl_problem import RLProblem, SarsaSettings
 from devlearn.model.abstraction import Abstraction, AbstractionConfig, default_ranges
-from devlearn.model.rules import RuleSet, reliability_estimate
+from devlearn.model.context import ContextSettings, ContextTables, reliability_estimate
+from devlearn.model.rules import RuleSet
+from devlearn.qualitative import cells
 from devlearn.qualitative.quantity_space import QuantitySpaces
 from devlearn.results import read_curve
 from devlearn.train import run
@@ -41,7 +43,7 @@ def test_backchaining_brings_about_hand_motion_from_a_standing_start():
     positive = {v: spaces.codes_with_sign(v, +1) for v in (HX_DOT, CX_DOT)}
     model.rules.add(torch.tensor([[UX, positive_ux, positive_ux], [HX_DOT, *positive[HX_DOT]]]),
                     torch.tensor([[HX_DOT, *positive[HX_DOT]], [CX_DOT, *positive[CX_DOT]]]), 0)
-    tables = model.rules.tables(spaces, 5)
+    tables = ContextTables(model.rules, spaces, ContextSettings(min_count=5))
     chain = Backchainer([UX, UY], (world.geometry.motor_low, world.geometry.motor_high))
     codes = spaces.code(variables[0])
     assert codes[CX_DOT] == spaces.values(CX_DOT).index(0.0) * 2 + 1  # at rest: cx' = 0
@@ -71,7 +73,7 @@ def test_backchaining_moves_a_position_no_rule_predicts():
     model.insert_landmark(cx, -8.0)
     positive_ux = 2 * spaces.values(UX).index(300.0) + 2
     model.rules.add(torch.tensor([[UX, positive_ux, positive_ux]]), torch.tensor([[CX_DOT, *spaces.codes_with_sign(CX_DOT, +1)]]), 0)
-    tables = model.rules.tables(spaces, 5)
+    tables = ContextTables(model.rules, spaces, ContextSettings(min_count=5))
     above = 2 * spaces.values(cx).index(-8.0) + 2
     target = (cx, above, above)
     codes = spaces.code(variables[0])
@@ -95,14 +97,14 @@ def _grid_problem(sizes=(5, 5)):
 
 def _run_episode(problem, generator, start, goal, explore, learn=True):
     state = list(start)
-    index = problem._flat(state, problem.state_sizes)
+    index = cells.cell_index(state, problem.state_sizes)
     action = problem.choose(index, explore, generator)
     if learn:
         problem.start_episode()
     for _ in range(problem.settings.max_actions):
         moves = problem.action_codes(action)
         state = [min(max(s + m - 1, 0), size - 1) for s, m, size in zip(state, moves, problem.state_sizes)]
-        new = problem._flat(state, problem.state_sizes)
+        new = cells.cell_index(state, problem.state_sizes)
         if tuple(state) == goal:
             if learn:
                 problem.update(index, action, 1.0, None, None)
@@ -184,7 +186,7 @@ def test_exploration_weights_follow_the_formula_on_hand_built_rules():
     for t in range(80):
         rules.best_reliability = torch.tensor([0.1 + 0.01 * t, 0.5, 0.3], dtype=torch.float64)
         rules.record(torch.ones(1, 3, dtype=torch.bool), success[t:t + 1], values[t:t + 1])
-    tables = rules.tables(spaces, 5)
+    tables = ContextTables(rules, spaces, ContextSettings(min_count=5))
     state = spaces.code(torch.tensor([0.0, 0.0, 2.0]))  # v2 > 0
     improvement = rules.improvement()
     # I_r = brel now - brel tau = 4 activations ago (logged at activation 76)
@@ -198,8 +200,8 @@ def test_exploration_weights_follow_the_formula_on_hand_built_rules():
     assert torch.allclose(predicted, wilson)
     weights = exploration_weights(rules.improvement(), predicted, 0.001)
     assert torch.allclose(weights, torch.tensor([0.03 * float(wilson[0]), 0.001, 0.001], dtype=torch.float64))
-    assert tables.in_good(state, 0.6).tolist() == [True, False, True]
-    assert tables.in_good(spaces.code(torch.tensor([0.0, 0.0, -2.0])), 0.6).tolist() == [False, False, True]
+    assert tables.in_good(state).tolist() == [True, False, True]
+    assert tables.in_good(spaces.code(torch.tensor([0.0, 0.0, -2.0]))).tolist() == [False, False, True]
 
 
 TINY = ["agent=autonomous", "eval.trials=10", "train.checkpoint_every=1000", "train.progress=false",

@@ -20,7 +20,8 @@ from __future__ import annotations
 
 import torch
 
-from devlearn.model.rules import ContextTables, RuleSet
+from devlearn.model.context import ContextTables
+from devlearn.model.rules import RuleSet
 from devlearn.qualitative.quantity_space import QuantitySpaces
 
 

@@ -23,11 +23,12 @@ One `Controller` drives one world; all controllers share one `Knowledge`.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from enum import Enum
 
 import torch
 
 from devlearn.control.backchain import Backchainer, sample_motor
-from devlearn.control.rl_problem import RLProblems, SarsaSettings
+from devlearn.control.rl_problem import RLProblem, RLProblems, SarsaSettings
 from devlearn.model.abstraction import Abstraction
 
 
@@ -54,7 +55,8 @@ def exploration_weights(improvement: torch.Tensor, predicted: torch.Tensor, min_
 
 class Knowledge:
     """What every controller reads: the abstraction, its rules' CPTs, the RL problems.
-    `refresh` after each learning pass; a landmark remaps the RL problems at once."""
+    Refreshed after each learning pass (the abstraction announces it); a landmark remaps the
+    RL problems at once."""
 
     def __init__(self, abstraction: Abstraction, motors: list[int], bounds: tuple[float, float],
                  rl: SarsaSettings, explore: ExploreSettings):
@@ -66,6 +68,7 @@ class Knowledge:
         self.backchainer = Backchainer(motors, bounds, depth=explore.backchain_depth, rates=abstraction.rates)
         self.landmarks_seen = 0  # bumped on every new landmark: in-flight RL steps are void
         abstraction.on_landmark.append(self._on_landmark)
+        abstraction.on_learning_pass.append(self.refresh)
         self.refresh()
 
     def _on_landmark(self, insertion) -> None:
@@ -74,18 +77,38 @@ class Knowledge:
 
     def refresh(self) -> None:
         model = self.abstraction
-        self.tables = model.rules.tables(model.spaces, model.config.context_min_count)
-        self.problems.sync(model.rules, self.tables, model.spaces, model.config.theta_sr)
+        self.tables = model.context_tables()
+        self.problems.sync(model.rules, self.tables, model.spaces)
         self.index_of = {uid: i for i, uid in enumerate(model.rules.uid.tolist())}
         self.improvement = model.rules.improvement()
 
-    @property
-    def theta(self) -> float:
-        return self.abstraction.config.theta_sr
+
+class Mode(Enum):
+    """Where one world's activation stands."""
+
+    IDLE = "idle"  # choose what to do next
+    BABBLE = "babble"  # a random motor command, held
+    REACH = "reach"  # backchaining into a one-variable Good set
+    RL = "rl"  # the rule's RL policy on the way into Good(CPT(r))
+    FIRE = "fire"  # bringing about E1, then holding on so E2 can follow
+
+
+@dataclass
+class RLStep:
+    """The primitive RL action under way (paper 3): held until the context's state changes or
+    its real values stop changing."""
+
+    problem: RLProblem
+    state: int
+    action: int
+    taken: int  # primitive actions completed this episode before this one
+    landmarks_seen: int  # Knowledge.landmarks_seen when it began: a landmark since voids it
+    still: int = 0  # steps the context's real values have not moved
+    previous: torch.Tensor | None = None  # the context's real values a step ago
 
 
 class Controller:
-    """One world's activation in progress: idle | babble | reach | rl | fire."""
+    """One world's activation in progress: its Mode, the rule, and the RL step under way."""
 
     def __init__(self, knowledge: Knowledge, generator: torch.Generator):
         self.knowledge = knowledge
@@ -96,9 +119,9 @@ class Controller:
         self.babbles = 0
 
     def idle(self) -> None:
-        self.mode, self.rule_uid, self.age, self.limit = "idle", None, 0, 0
-        self.fired_at = None
-        self.rl = None  # (problem, state, action, actions taken, still steps, context values, landmarks seen)
+        self.mode, self.rule_uid, self.age, self.limit = Mode.IDLE, None, 0, 0
+        self.fired_at: int | None = None  # the age at which E1 happened
+        self.rl: RLStep | None = None
 
     # ------------------------------------------------------------------ one timestep
     def act(self, codes: torch.Tensor, values: torch.Tensor, goal: tuple[int, int, int] | None = None,
@@ -106,20 +129,20 @@ class Controller:
         """[V] codes and real values of this world now -> [motors] command to apply."""
         knowledge = self.knowledge
         rule = None if self.rule_uid is None else knowledge.index_of.get(self.rule_uid)
-        if self.mode in ("reach", "rl", "fire") and rule is None:
+        if self.mode in (Mode.REACH, Mode.RL, Mode.FIRE) and rule is None:
             self.idle()  # the rule was dropped under us
-        elif self.mode == "babble" and self.age >= self.limit:
+        elif self.mode is Mode.BABBLE and self.age >= self.limit:
             self.idle()
-        elif self.mode == "reach":
-            if bool(knowledge.tables.in_good(codes, knowledge.theta)[rule]):
+        elif self.mode is Mode.REACH:
+            if bool(knowledge.tables.in_good(codes)[rule]):
                 self._fire(rule, codes)
             elif self.age >= self.limit:
                 self.idle()
-        elif self.mode == "rl":
+        elif self.mode is Mode.RL:
             self._rl_step(rule, codes, values, explore)
-        elif self.mode == "fire":
+        elif self.mode is Mode.FIRE:
             self._fire_step(rule, codes)
-        if self.mode == "idle":
+        if self.mode is Mode.IDLE:
             self._choose(codes, goal, explore)
         self.age += 1
         return self.command
@@ -142,7 +165,7 @@ class Controller:
 
     def _babble(self) -> None:
         settings, low, high = self.knowledge.explore, *self.knowledge.bounds
-        self.mode, self.age = "babble", 0
+        self.mode, self.age = Mode.BABBLE, 0
         self.limit = int(torch.randint(settings.babble_hold_min, settings.babble_hold_max + 1, (),
                                        generator=self.generator))
         self.command = low + (high - low) * torch.rand(len(self.command), generator=self.generator, dtype=torch.float64)
@@ -154,10 +177,10 @@ class Controller:
         self.activations += 1
         self.rule_uid = int(rules.uid[rule])
         context = rules.context_of(rule)
-        if not context or bool(knowledge.tables.in_good(codes, knowledge.theta)[rule]):
+        if not context or bool(knowledge.tables.in_good(codes)[rule]):
             return self._fire(rule, codes)
         if len(context) == 1:
-            good = knowledge.tables.good(rule, knowledge.theta)
+            good = knowledge.tables.good(rule)
             if not good:
                 return self._fire(rule, codes)  # nowhere better known: activate here
             target = good[int(torch.randint(len(good), (), generator=self.generator))][0]
@@ -165,7 +188,7 @@ class Controller:
                                                     knowledge.abstraction.spaces, codes, self.generator)
             if command is None:
                 return self._fire(rule, codes)
-            self.mode, self.age, self.limit, self.command = "reach", 0, knowledge.explore.reach_limit, command
+            self.mode, self.age, self.limit, self.command = Mode.REACH, 0, knowledge.explore.reach_limit, command
             return
         problem = knowledge.problems.get(self.rule_uid)
         if problem is None:  # Good(CPT(r)) empty: no RL problem posed
@@ -174,7 +197,7 @@ class Controller:
             problem.start_episode()
         state = problem.state(codes)
         action = problem.choose(state, explore, self.generator)
-        self.mode = "rl"
+        self.mode = Mode.RL
         self._take(problem, state, action, 0)
 
     # ------------------------------------------------------------------ getting into Good with RL
@@ -184,24 +207,24 @@ class Controller:
         self.command = torch.tensor([sample_motor(spaces, m, c, c, knowledge.bounds, self.generator)
                                      for m, c in zip(problem.motors, problem.action_codes(action))], dtype=torch.float64)
         self.age = 0
-        self.rl = [problem, state, action, taken, 0, None, knowledge.landmarks_seen]
+        self.rl = RLStep(problem, state, action, taken, knowledge.landmarks_seen)
 
     def _rl_step(self, rule: int, codes: torch.Tensor, values: torch.Tensor, explore: bool) -> None:
-        knowledge = self.knowledge
-        problem, state, action, taken, still, previous, seen = self.rl
-        if seen != knowledge.landmarks_seen:  # a landmark re-indexed the tables under this step
+        knowledge, step = self.knowledge, self.rl
+        problem, state, action = step.problem, step.state, step.action
+        if step.landmarks_seen != knowledge.landmarks_seen:  # a landmark re-indexed the tables under this step
             return self.idle()
         context_values = values[problem.context]
-        if previous is not None:
+        if step.previous is not None:
             tolerance = knowledge.abstraction.spaces.tolerances[problem.context]
-            still = still + 1 if bool(((context_values - previous).abs() <= tolerance).all()) else 0
-        self.rl[4], self.rl[5] = still, context_values
+            step.still = step.still + 1 if bool(((context_values - step.previous).abs() <= tolerance).all()) else 0
+        step.previous = context_values
         new_state = problem.state(codes)
         settings = knowledge.explore
-        if new_state == state and still < settings.still_steps and self.age < settings.max_action_steps:
+        if new_state == state and step.still < settings.still_steps and self.age < settings.max_action_steps:
             return  # the action continues
-        taken += 1
-        if bool(knowledge.tables.in_good(codes, knowledge.theta)[rule]):
+        taken = step.taken + 1
+        if bool(knowledge.tables.in_good(codes)[rule]):
             if explore:
                 problem.update(state, action, 1.0, None, None)
             return self._fire(rule, codes)
@@ -220,7 +243,7 @@ class Controller:
         command = knowledge.backchainer.command(event, model.rules, knowledge.tables, model.spaces, codes, self.generator)
         if command is None:  # no chain reaches a motor from here: babble rather than stand still
             return self._babble()
-        self.mode, self.age, self.command, self.fired_at = "fire", 0, command, None
+        self.mode, self.age, self.command, self.fired_at = Mode.FIRE, 0, command, None
         self.limit = knowledge.explore.backchain_limit
 
     def _fire_step(self, rule: int, codes: torch.Tensor) -> None:

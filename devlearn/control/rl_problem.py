@@ -3,7 +3,8 @@
 For a rule r = <C : E1 => E2> with |C| > 1 and Good(CPT(r)) non-empty the agent poses:
 
   states   S = Q(v1) x ... x Q(vn)      the qualitative values of the context variables
-                                        (the same mixed-radix cells as CPT(r))
+                                        (the same mixed-radix cells as CPT(r):
+                                        devlearn/qualitative/cells.py)
   actions  A = Q(ux) x Q(uy)            a qualitative value per motor; the motor takes a
                                         random real value inside it, held until the state
                                         changes or the context's real values stop changing
@@ -24,6 +25,7 @@ from dataclasses import dataclass
 
 import torch
 
+from devlearn.qualitative import cells
 from devlearn.qualitative.quantity_space import Insertion
 
 
@@ -74,28 +76,13 @@ class RLProblem:
         return math.prod(self.action_sizes)
 
     # ------------------------------------------------------------------ indices
-    @staticmethod
-    def _flat(codes: list[int], sizes: list[int]) -> int:
-        index = 0
-        for code, size in zip(codes, sizes):
-            index = index * size + int(code)
-        return index
-
-    @staticmethod
-    def _unflat(index: int, sizes: list[int]) -> list[int]:
-        codes = []
-        for size in reversed(sizes):
-            codes.append(index % size)
-            index //= size
-        return list(reversed(codes))
-
     def state(self, codes: torch.Tensor) -> int:
         """[V] codes of the current qualitative state -> state index."""
-        return self._flat(codes[self.context].tolist(), self.state_sizes)
+        return cells.cell_index(codes[self.context].tolist(), self.state_sizes)
 
     def action_codes(self, action: int) -> list[int]:
         """Action index -> one qualitative value per motor."""
-        return self._unflat(action, self.action_sizes)
+        return cells.cell_codes(action, self.action_sizes)
 
     def values(self, state: int) -> torch.Tensor:
         """[A] Q(s, .) (zeros for a state never visited)."""
@@ -174,11 +161,11 @@ class RLProblem:
             new_sizes[axis] += 2
             row_of, rows = {}, []
             for state, row in sorted(self.row_of.items()):
-                codes = self._unflat(state, self.state_sizes)
+                codes = cells.cell_codes(state, self.state_sizes)
                 low, high = insertion.new_range(codes[axis], codes[axis])
                 for new in range(low, high + 1):
                     codes[axis] = new
-                    row_of[self._flat(codes, new_sizes)] = len(rows)
+                    row_of[cells.cell_index(codes, new_sizes)] = len(rows)
                     rows.append(row)
             index = torch.tensor(rows, dtype=torch.long)
             for name in ("q", "visits", "trace"):
@@ -225,7 +212,7 @@ class RLProblems:
     def get(self, rule_uid: int) -> RLProblem | None:
         return self.problems.get(rule_uid)
 
-    def sync(self, rules, tables, spaces, theta: float) -> None:
+    def sync(self, rules, tables, spaces) -> None:
         alive = {}
         sizes = spaces.n_values()
         for r, uid in enumerate(rules.uid.tolist()):
@@ -233,7 +220,7 @@ class RLProblems:
             existing = self.problems.get(uid)
             if existing is not None and existing.context == context:
                 alive[uid] = existing
-            elif len(context) > 1 and bool(tables.good_mask(r, theta).any()):
+            elif len(context) > 1 and bool(tables.good_mask(r).any()):
                 alive[uid] = RLProblem(uid, context, [int(sizes[v]) for v in context], self.motors,
                                        [int(sizes[m]) for m in self.motors], self.settings)
                 self.generated += 1

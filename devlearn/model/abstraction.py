@@ -1,12 +1,14 @@
 """The learned abstraction, online (paper section 2; DESIGN 5), read top to bottom:
 
-  observe(rows)      the stream of all variables, whoever chose the motors; buffered and
-                     processed a chunk at a time (a few tensor ops per chunk).
+  observe(v, u)      the stream: every variable and the motor command issued then, whoever
+                     chose it; buffered and processed a chunk at a time (a few tensor ops
+                     per chunk), each chunk ending in a learning pass that is announced
+                     to `on_learning_pass` (the agent re-reads its knowledge then).
   _update()          codes -> atomic events -> contingency counts; rule activations and
                      whether each succeeded -> the rules' activation memories.
   learn()            for each rule with enough new activations: a Fayyad-Irani landmark
                      (which remaps every table over its variable), then a greedy context
-                     and best reliability; drop rules that stay unreliable; turn
+                     and best reliability (devlearn/model/context.py); drop rules that stay unreliable; turn
                      contingencies into rules (clearly above base rate, enough evidence,
                      and E1 a motor event or reliably predicted by a rule) so learning
                      spreads outward from the motors.
@@ -19,56 +21,109 @@ from __future__ import annotations
 
 from collections import Counter
 
-from dataclasses import asdict, dataclass, field
-from typing import ClassVar, Sequence
+from dataclasses import asdict, dataclass, field, fields
+from typing import ClassVar, Mapping, Sequence
 
+import numpy as np
 import torch
 
 from devlearn.model.contingency import ContingencyTable, EventIndex
-from devlearn.model.rules import RuleSet, reliability_estimate
+from devlearn.model.context import ContextSettings, ContextTables, best_cell_reliability, learn_contexts
+from devlearn.model.rules import RuleSet
 from devlearn.qualitative.cutpoint import best_cutpoints
 from devlearn.qualitative.quantity_space import QuantitySpaces
 from devlearn.world import perception
 
 
 @dataclass
-class AbstractionConfig:
-    """Every threshold; conf/agent/autonomous.yaml gives each one's source."""
-
-    not_configured: ClassVar[tuple] = ("variable_ranges",)  # filled from the world's geometry
+class StreamSettings:
+    """How the stream is read: qualitative values, events, the contingency window."""
 
     window: int = 5
-    memory: int = 200
-    theta_sr: float = 0.6
+    chunk: int = 500
+    tolerance_fraction: float = 1e-3
+    direction_dead_band: float = 0.01
+
+
+@dataclass
+class ContingencySettings:
+    """When E1 => E2 is a contingency: clearly above base rate, on enough evidence."""
+
     min_occurrences: int = 25
     min_cooccurrences: int = 5
     margin: float = 0.05
     min_z: float = 3.0
     identity_threshold: float = 0.9
-    antecedent_gate: bool = True
-    interval_consequents: bool = True
-    move_by_direction: bool = True
-    landmark_min_gain: float = 0.05
-    predicted_reliability: float = 0.6
-    context_min_activations: int = 30
-    context_min_gain: float = 0.05
-    context_min_count: int = 20
-    max_context: int = 3
+
+
+@dataclass
+class LandmarkSettings:
+    """New landmarks from the rules' activations (Fayyad-Irani)."""
+
+    min_activations: int = 100
+    min_gain: float = 0.05
+    separation_fraction: float = 0.02
+    max_per_variable: int = 16
+    direction_landmarks: bool = False
+
+
+@dataclass
+class RuleSettings:
+    """Rules: their activation memory, which contingencies become rules, which rules go."""
+
+    memory: int = 200
     search_every: int = 20
-    landmark_min_activations: int = 100
+    tau: int = 20
+    antecedent_gate: bool = True
+    predicted_reliability: float = 0.6
+    move_by_direction: bool = True
+    interval_consequents: bool = True
     drop_reliability: float = 0.3
     drop_after: int = 200
     max_rules: int = 300
     max_new_rules: int = 10
     replace_redundant: bool = True
-    max_landmarks: int = 16
-    direction_landmarks: bool = False
-    tolerance_fraction: float = 1e-3
-    direction_dead_band: float = 0.01
-    landmark_separation_fraction: float = 0.02
-    chunk: int = 100
-    tau: int = 20
+
+
+@dataclass
+class AbstractionConfig:
+    """Every threshold, by concern; conf/agent/autonomous.yaml gives each one's source."""
+
+    not_configured: ClassVar[tuple] = ("variable_ranges",)  # filled from the world's geometry
+
+    stream: StreamSettings = field(default_factory=StreamSettings)
+    contingencies: ContingencySettings = field(default_factory=ContingencySettings)
+    landmarks: LandmarkSettings = field(default_factory=LandmarkSettings)
+    contexts: ContextSettings = field(default_factory=ContextSettings)
+    rules: RuleSettings = field(default_factory=RuleSettings)
     variable_ranges: dict = field(default_factory=dict)
+
+    @classmethod
+    def from_dict(cls, values: dict) -> "AbstractionConfig":
+        """From nested plain data (a config section, or a checkpoint's); one clear error for a
+        key this version does not know."""
+        sections = {f.name: f.type for f in fields(cls)}
+        unknown = sorted(set(values) - set(sections))
+        if unknown:
+            raise ValueError(f"unknown abstraction setting(s): {', '.join(unknown)}; "
+                             f"the sections are {', '.join(sections)}")
+        built = {}
+        for name, value in values.items():
+            if name == "variable_ranges":
+                built[name] = dict(value)
+                continue
+            section = _SECTIONS[name]
+            known = {f.name for f in fields(section)}
+            if not isinstance(value, Mapping) or set(value) - known:
+                bad = sorted(set(value) - known) if isinstance(value, Mapping) else [repr(value)]
+                raise ValueError(f"unknown abstraction.{name} setting(s): {', '.join(bad)}; "
+                                 f"known: {', '.join(sorted(known))}")
+            built[name] = section(**value)
+        return cls(**built)
+
+
+_SECTIONS = {"stream": StreamSettings, "contingencies": ContingencySettings, "landmarks": LandmarkSettings,
+             "contexts": ContextSettings, "rules": RuleSettings}
 
 
 def default_ranges(geometry) -> dict[str, float]:
@@ -90,52 +145,60 @@ class Abstraction:
         self.names = [v.name for v in self.variables]
         self.kinds = [v.kind for v in self.variables]
         n = len(self.variables)
+        stream, landmarks = config.stream, config.landmarks
         ranges = torch.tensor([float(config.variable_ranges.get(name, 1.0)) for name in self.names], dtype=torch.float64)
-        tolerances = ranges * config.tolerance_fraction
+        tolerances = ranges * stream.tolerance_fraction
         for i, kind in enumerate(self.kinds):
             if kind == "direction":  # "0 with a small dead band" (DESIGN 5)
-                tolerances[i] = config.direction_dead_band
-        self.separation = ranges * config.landmark_separation_fraction
-        self.spaces = QuantitySpaces(n, tolerances, config.max_landmarks)
+                tolerances[i] = stream.direction_dead_band
+        self.separation = ranges * landmarks.separation_fraction
+        self.spaces = QuantitySpaces(n, tolerances, landmarks.max_per_variable)
         for i, kind in enumerate(self.kinds):  # initial landmarks (docs/interpretation.md)
             if kind in ("motor", "direction") or self.names[i] == "d":
                 self.spaces.insert(i, 0.0)
             elif kind == "boolean":
                 self.spaces.insert(i, 0.5)
-        self.table = ContingencyTable(EventIndex(self.spaces.n_values()), config.window)
-        self.rules = RuleSet(n, config.memory, config.max_context, config.tau)
+        self.table = ContingencyTable(EventIndex(self.spaces.n_values()), stream.window)
+        self.rules = RuleSet(n, config.rules.memory, config.contexts.max_variables, config.rules.tau)
         self.motor = torch.tensor([k == "motor" for k in self.kinds])
         # a direction of change is -, 0 or +: no speed thresholds unless configured
-        self.learns_landmarks = [config.direction_landmarks or kind != "direction" for kind in self.kinds]
+        self.learns_landmarks = [landmarks.direction_landmarks or kind != "direction" for kind in self.kinds]
         # magnitude variable -> its direction-of-change variable: how a position is moved
-        self.rates = perception.rates_of(self.variables) if config.move_by_direction else {}
+        self.rates = perception.rates_of(self.variables) if config.rules.move_by_direction else {}
+        self.motor_columns = self.motor.nonzero().reshape(-1).numpy()
         self.carry = torch.zeros(0, n, dtype=torch.float64)  # last window + 1 rows, unresolved
-        self.buffer: list[torch.Tensor] = []
+        self.buffer = np.zeros((stream.chunk, n), dtype=np.float64)  # rows not yet processed
         self.buffered = 0
         self.timestep = 0
         self.rejected: set[tuple] = set()
         self.history: list[dict] = []  # landmarks and rules as they appear, with their timestep
         self.on_landmark: list = []  # callbacks(insertion): tables outside the model (RL problems) remap too
+        self.on_learning_pass: list = []  # callbacks(): a learning pass ran (the agent re-reads its knowledge)
 
     # ------------------------------------------------------------------ the stream
-    def observe(self, rows: torch.Tensor) -> None:
-        """One [V] row or a [T, V] block of real values (motors = the command issued then)."""
-        rows = rows.reshape(-1, len(self.variables)).to(torch.float64)
-        chunk = self.config.chunk
-        while len(rows):
-            room = chunk - self.buffered
-            self.buffer.append(rows[:room])
-            self.buffered += len(rows[:room])
-            rows = rows[room:]
-            if self.buffered >= chunk:
+    def observe(self, variables, command) -> None:
+        """The stream, one timestep or a block of them, whoever chose the motors: [V] (or [T, V])
+        real values of every variable and [M] (or [T, M]) the motor command issued then (it
+        replaces the motor columns; its effect shows from the next timestep). Every `chunk`
+        timesteps the statistics are updated and a learning pass runs."""
+        variables = np.asarray(variables, dtype=np.float64).reshape(-1, len(self.variables))
+        command = np.asarray(command, dtype=np.float64).reshape(len(variables), len(self.motor_columns))
+        chunk = len(self.buffer)
+        for row, motors in zip(variables, command):
+            self.buffer[self.buffered] = row
+            self.buffer[self.buffered, self.motor_columns] = motors
+            self.buffered += 1
+            if self.buffered == chunk:
                 self.flush()
 
     def flush(self) -> None:
-        """Process buffered rows now, then learn."""
-        if self.buffer:
-            self._update(torch.cat(self.buffer))
-            self.buffer, self.buffered = [], 0
+        """Process the rows buffered so far now, then learn (and announce the learning pass)."""
+        if self.buffered:
+            self._update(torch.from_numpy(self.buffer[: self.buffered].copy()))
+            self.buffered = 0
             self.learn()
+            for callback in self.on_learning_pass:
+                callback()
 
     def restart_stream(self) -> None:
         """The world was placed afresh: learn from what is buffered, and let no event or
@@ -144,7 +207,7 @@ class Abstraction:
         self.carry = self.carry[:0]
 
     def _update(self, rows: torch.Tensor) -> None:
-        window = self.config.window
+        window = self.config.stream.window
         values = torch.cat([self.carry, rows])
         self.timestep += len(rows)
         if len(values) < 2:
@@ -168,10 +231,10 @@ class Abstraction:
     def learn(self) -> None:
         config = self.config
         sensors = [i for i in range(len(self.variables)) if not self.motor[i]]
-        due = ((self.rules.since_search >= config.search_every)
-               & (self.rules.stored >= config.context_min_activations)).nonzero().reshape(-1).tolist()
+        due = ((self.rules.since_search >= config.rules.search_every)
+               & (self.rules.stored >= config.contexts.min_activations)).nonzero().reshape(-1).tolist()
         if due:
-            searching = [r for r in due if int(self.rules.stored[r]) >= config.landmark_min_activations]
+            searching = [r for r in due if int(self.rules.stored[r]) >= config.landmarks.min_activations]
             # only variables that may take a landmark are searched (direction-of-change ones keep 0)
             proposals = self.rules.cutpoints(searching, [i for i, learns in enumerate(self.learns_landmarks) if learns])
             for rule in searching:  # one at a time: each landmark changes the codes of the next
@@ -183,7 +246,7 @@ class Abstraction:
             rows = torch.arange(len(due))
             allowed[rows, self.rules.e1[due, 0]] = False
             allowed[rows, self.rules.e2[due, 0]] = False
-            self.rules.learn_contexts(due, self.spaces, allowed, config.context_min_count, config.context_min_gain)
+            learn_contexts(self.rules, due, self.spaces, allowed, config.contexts)
             self.rules.since_search[due] = 0
         self._drop_rules()
         self._new_rules()
@@ -220,16 +283,11 @@ class Abstraction:
             # ... and it must make the rule more predictable on its own: the best reliability
             # of a CPT over this variable rises by landmark_min_gain with the new landmark
             after = column + (values[:, variable] > float(cut[0])).long() * 2
-            if self._single_reliability(after, success) >= self._single_reliability(column, success) + self.config.landmark_min_gain:
+            min_count = self.config.contexts.min_count
+            if (best_cell_reliability(after, success, min_count)
+                    >= best_cell_reliability(column, success, min_count) + self.config.landmarks.min_gain):
                 return variable, float(cut[0])
         return None
-
-    def _single_reliability(self, codes: torch.Tensor, success: torch.Tensor) -> float:
-        counts = torch.bincount(codes)
-        wins = torch.bincount(codes, weights=success.to(torch.float64), minlength=len(counts))
-        rate = torch.where(counts >= self.config.context_min_count,
-                           reliability_estimate(wins, counts.to(torch.float64)), torch.zeros_like(wins))
-        return float(rate.max())
 
     def insert_landmark(self, variable: int, value: float, rule: int | None = None) -> None:
         insertion = self.spaces.insert(variable, value)
@@ -251,7 +309,7 @@ class Abstraction:
         return (variable, *insertion.new_range(low, high))
 
     def _drop_rules(self) -> None:
-        rules, config = self.rules, self.config
+        rules, config = self.rules, self.config.rules
         drop = (rules.activations >= config.drop_after) & (rules.best_reliability < config.drop_reliability)
         if drop.any():
             for r in drop.nonzero().reshape(-1).tolist():
@@ -261,7 +319,7 @@ class Abstraction:
     def predicted(self) -> torch.Tensor:
         """[E] bool: events some rule reliably predicts (best reliability >= threshold)."""
         index, rules = self.table.index, self.rules
-        reliable = rules.best_reliability >= self.config.predicted_reliability  # [R]
+        reliable = rules.best_reliability >= self.config.rules.predicted_reliability  # [R]
         variable, low, high = rules.e2[:, 0:1], rules.e2[:, 1:2], rules.e2[:, 2:3]  # [R, 1]
         covers = (variable == index.variable_of[None, :]) & (low <= index.code_of[None, :]) & (index.code_of[None, :] <= high)
         return (covers & reliable[:, None]).any(dim=0)
@@ -281,7 +339,8 @@ class Abstraction:
         return reachable
 
     def _new_rules(self) -> None:
-        config, table, index = self.config, self.table, self.table.index
+        config, evidence = self.config.rules, self.config.contingencies
+        table, index = self.table, self.table.index
         room = min(config.max_new_rules, config.max_rules - len(self.rules))
         replacing = room <= 0 and config.replace_redundant
         if room <= 0 and not replacing:
@@ -292,9 +351,9 @@ class Abstraction:
         # "clearly above base rate": the margin, and a one-sided binomial z-score over the
         # E1 occurrences, so a handful of chance co-occurrences makes no rule
         spread = torch.sqrt(base * (1 - base) / table.event_counts[:, None].clamp(min=1)).clamp(min=1e-12)
-        significant = lift / spread >= config.min_z
+        significant = lift / spread >= evidence.min_z
         reachable = self.reachable() if config.antecedent_gate else True
-        antecedent_ok = reachable & (table.event_counts >= config.min_occurrences)
+        antecedent_ok = reachable & (table.event_counts >= evidence.min_occurrences)
         consequent_ok = ~self.motor[index.variable_of]
         if not config.interval_consequents:
             # E2 on a magnitude variable only at a landmark (d -> 0: contact), not "enters an interval"
@@ -302,8 +361,8 @@ class Abstraction:
             consequent_ok &= ~magnitude | (index.code_of % 2 == 1)
         different = index.variable_of[:, None] != index.variable_of[None, :]
         candidate = (antecedent_ok[:, None] & consequent_ok[None, :] & different
-                     & ~table.identities(config.identity_threshold)
-                     & (lift > config.margin) & significant & (table.pair_counts >= config.min_cooccurrences))
+                     & ~table.identities(evidence.identity_threshold)
+                     & (lift > evidence.margin) & significant & (table.pair_counts >= evidence.min_cooccurrences))
         if not candidate.any():
             return
         existing = {(tuple(a), tuple(b)) for a, b in zip(self.rules.e1.tolist(), self.rules.e2.tolist())}
@@ -352,13 +411,17 @@ class Abstraction:
         consequent at least one other rule also predicts; None if there is none."""
         rules = self.rules
         shared = torch.tensor([predictors[tuple(b)] >= 2 for b in rules.e2.tolist()], dtype=torch.bool)
-        eligible = shared & ~evicted & (rules.activations >= self.config.drop_after)
+        eligible = shared & ~evicted & (rules.activations >= self.config.rules.drop_after)
         if not eligible.any():
             return None
         reliability = torch.where(eligible, rules.best_reliability, torch.full_like(rules.best_reliability, float("inf")))
         return int(reliability.argmin())
 
     # ------------------------------------------------------------------ reading the knowledge
+    def context_tables(self, subset: list[int] | None = None) -> ContextTables:
+        """Every rule's CPT, P_r and Good set as they stand (what the acting agent reads)."""
+        return ContextTables(self.rules, self.spaces, self.config.contexts, subset)
+
     def describe_event(self, event) -> str:
         variable, low, high = (int(x) for x in event)
         return f"{self.variables[variable].symbol} -> {self.spaces.describe_range(variable, low, high)}"
@@ -384,10 +447,10 @@ class Abstraction:
     def knowledge(self) -> dict:
         """Everything learned, as plain data (devlearn.inspect prints it)."""
         rules = []
-        tables = self.rules.tables(self.spaces, self.config.context_min_count)
+        tables = self.context_tables()
         for r in range(len(self.rules)):
             context = self.rules.context_of(r)
-            good = tables.good(r, self.config.theta_sr)
+            good = tables.good(r)
             rules.append({
                 "rule": self.describe_rule(r),
                 "context": [self.names[v] for v in context],
@@ -422,7 +485,7 @@ class Abstraction:
         self.timestep = state["timestep"]
         self.rejected = {tuple(tuple(e) for e in pair) for pair in state["rejected"]}
         self.history = list(state["history"])
-        self.buffer, self.buffered = [], 0
+        self.buffered = 0
 
 
 def save_abstraction(path, abstraction: Abstraction) -> None:

@@ -10,15 +10,13 @@ import numpy as np
 import torch
 
 from devlearn.model.abstraction import Abstraction
-from devlearn.world import perception
 from devlearn.world.world import ArmBlockWorld, WorldConfig
-
-_MOTORS = perception.indices(perception.MOTORS)
 
 
 def babble(abstraction: Abstraction, steps: int, seed: int = 0, hold_min: int = 6, hold_max: int = 12,
-           world_config: WorldConfig | None = None, on_chunk=None) -> ArmBlockWorld:
-    """Feed `steps` timesteps of babbling in one world (block resets on) to the abstraction."""
+           world_config: WorldConfig | None = None) -> ArmBlockWorld:
+    """Feed `steps` timesteps of babbling in one world (block resets on) to the abstraction
+    (whose `on_learning_pass` callbacks hear of each chunk learned)."""
     config = world_config or WorldConfig(block_resets=True)
     world = ArmBlockWorld(1, config, seed=seed)
     generator = torch.Generator().manual_seed(seed + 1)
@@ -30,17 +28,13 @@ def babble(abstraction: Abstraction, steps: int, seed: int = 0, hold_min: int = 
     # and this loop runs once per timestep (the generator's draws are the same either way)
     motors = np.zeros((1, 2), dtype=np.float64)
     left = np.zeros((1, 2), dtype=np.int64)  # timesteps each motor still holds its command
-    for t in range(steps):
+    for _ in range(steps):
         drawn = torch.rand(1, 2, generator=generator, dtype=torch.float64).numpy()
         holds = torch.randint(hold_min, hold_max + 1, (1, 2), generator=generator).numpy()
         redraw = left <= 0
         motors = np.where(redraw, low + (high - low) * drawn, motors)
         left = np.where(redraw, holds, left) - 1
-        row = variables[0].numpy().copy()
-        row[_MOTORS] = motors[0]  # the command issued now; its effect shows next step
-        abstraction.observe(torch.from_numpy(row))
+        abstraction.observe(variables[0], motors[0])  # the command issued now; its effect shows next step
         variables = world.step(motors)
-        if on_chunk is not None and (t + 1) % abstraction.config.chunk == 0:
-            on_chunk(t + 1)
     abstraction.flush()
     return world

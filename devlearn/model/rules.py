@@ -4,9 +4,9 @@ A rule's events are inclusive ranges of qualitative codes on one variable, (var,
 high): an atomic event is a range of one code; when a landmark splits a value the range
 widens so the rule keeps its meaning. Each activation (E1 fires) is stored with the real
 values of every variable and whether E2 followed within the window (`succeeds(r)`); the
-last `memory` activations are kept (paper 2: 200). From them come the context C (greedy),
-the CPT Pr(succeeds | C), the best reliability, Good(CPT) = {q : Pr > theta_sr} (paper eq. 1)
-and new landmarks (Fayyad-Irani cutpoints).
+last `memory` activations are kept (paper 2: 200). From them come new landmarks (Fayyad-Irani
+cutpoints, here) and the context C, its CPT Pr(succeeds | C), the best reliability and
+Good(CPT) = {q : Pr > theta_sr} (paper eq. 1): devlearn/model/context.py.
 """
 
 from __future__ import annotations
@@ -15,99 +15,6 @@ import torch
 
 from devlearn.qualitative.cutpoint import best_cutpoints
 from devlearn.qualitative.quantity_space import Insertion, QuantitySpaces
-
-
-def reliability_estimate(successes: torch.Tensor, counts: torch.Tensor, z: float = 1.0) -> torch.Tensor:
-    """Pr(succeeds) as the lower end of the Wilson score interval (z = 1: about one standard
-    error). The best reliability is a maximum over cells; with plain rates a cell of five
-    lucky activations would look certain (5/5 -> 0.83 here, 50/50 -> 0.98)."""
-    n = counts.clamp(min=1)
-    p = successes / n
-    centre = p + z * z / (2 * n)
-    spread = z * torch.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
-    return torch.where(counts > 0, (centre - spread) / (1 + z * z / n), torch.zeros_like(p))
-
-
-class ContextTables:
-    """CPT(r) = Pr(succeeds(r) | C) of every rule at once, from its stored activations.
-
-    Cells are the joint qualitative values of the context (mixed radix, the first context
-    variable most significant); all rules' cells lie in one flat tensor at per-rule
-    offsets, so the predicted reliability P_r of every rule in the current state (paper
-    eq. 3) and membership of Good(CPT(r)) (eq. 1) are one gather. Built once per learning
-    pass; a cell with fewer than `min_count` activations is unknown (NaN), and P_r there
-    falls back to the rule's overall estimate."""
-
-    def __init__(self, rules: "RuleSet", spaces: QuantitySpaces, min_count: int, subset: list[int] | None = None):
-        # subset: the tables of those rules only (table i is rule subset[i])
-        pick = slice(None) if subset is None else torch.tensor(subset, dtype=torch.long)
-        context, stored = rules.context[pick], rules.stored[pick]
-        n_rules, memory = len(context), rules.memory
-        present = context >= 0  # [R, C]
-        self.context = context.clamp(min=0)
-        self.present = present
-        self.sizes = torch.where(present, spaces.n_values()[self.context], torch.ones_like(self.context))
-        strides = torch.ones_like(self.sizes)
-        for i in range(self.sizes.shape[1] - 2, -1, -1):
-            strides[:, i] = strides[:, i + 1] * self.sizes[:, i + 1]
-        self.strides = strides
-        self.cells = self.sizes.prod(dim=1)
-        self.offsets = self.cells.cumsum(0) - self.cells
-        total = int(self.cells.sum()) if n_rules else 0
-        values = rules.values[pick].gather(2, self.context[:, None, :].expand(n_rules, memory, -1))  # [R, M, C]
-        width = self.context.shape[1]
-        codes = spaces.code_rows(values.transpose(1, 2).reshape(n_rules * width, memory), self.context.reshape(-1))
-        codes = codes.reshape(n_rules, width, memory).transpose(1, 2) * present[:, None, :]
-        cell = (codes * strides[:, None, :]).sum(-1) + self.offsets[:, None]  # [R, M]
-        stored = torch.arange(memory)[None, :] < stored[:, None]
-        success = rules.success[pick][stored].to(torch.float64)
-        self.counts = torch.bincount(cell[stored], minlength=total).to(torch.float64)
-        self.wins = torch.bincount(cell[stored], weights=success, minlength=total)
-        estimate = reliability_estimate(self.wins, self.counts)
-        self.probability = torch.where(self.counts >= min_count, estimate, torch.full_like(estimate, float("nan")))
-        self.overall = reliability_estimate(rules.successes[pick].to(torch.float64), rules.activations[pick].to(torch.float64))
-
-    def __len__(self) -> int:
-        return len(self.cells)
-
-    def cell(self, codes: torch.Tensor) -> torch.Tensor:
-        """[..., V] codes of the current state -> [..., R] each rule's context cell."""
-        context_codes = codes[..., self.context] * self.present  # [..., R, C]
-        return (context_codes * self.strides).sum(-1)
-
-    def predicted(self, codes: torch.Tensor) -> torch.Tensor:
-        """[V] codes -> [R] P_r = Pr(succeeds(r) | C, s) (paper eq. 3)."""
-        p = self.probability[self.offsets + self.cell(codes)]
-        return torch.where(torch.isnan(p), self.overall, p)
-
-    def in_good(self, codes: torch.Tensor, theta: float) -> torch.Tensor:
-        """[V] codes -> [R] bool: the state lies in Good(CPT(r)) (an empty context: the rule's
-        one cell)."""
-        return self.probability[self.offsets + self.cell(codes)] > theta
-
-    def good_mask(self, rule: int, theta: float) -> torch.Tensor:
-        """[cells] bool: Good(CPT(r)) = {q : Pr(succeeds(r) | q) > theta_sr} (paper eq. 1)."""
-        start = int(self.offsets[rule])
-        return self.probability[start:start + int(self.cells[rule])] > theta
-
-    def cell_codes(self, rule: int, cell: int) -> list[int]:
-        """The context codes of one cell of a rule's table."""
-        n = int(self.present[rule].sum())
-        return [(cell // int(self.strides[rule, i])) % int(self.sizes[rule, i]) for i in range(n)]
-
-    def best(self) -> torch.Tensor:
-        """[R] best reliability of each rule's current context: its best known cell, or the
-        estimate over all its stored activations when no cell has enough."""
-        owner = torch.repeat_interleave(torch.arange(len(self.cells)), self.cells)
-        known = torch.nan_to_num(self.probability, nan=-1.0)
-        best = torch.full((len(self.cells),), -1.0, dtype=torch.float64).scatter_reduce(0, owner, known, "amax")
-        counts = torch.zeros(len(self.cells), dtype=torch.float64).index_add_(0, owner, self.counts)
-        wins = torch.zeros(len(self.cells), dtype=torch.float64).index_add_(0, owner, self.wins)
-        return torch.where(best < 0, reliability_estimate(wins, counts), best)
-
-    def good(self, rule: int, theta: float) -> list[list[int]]:
-        """Good(CPT(r)) as lists of context codes."""
-        return [self.cell_codes(rule, c) for c in self.good_mask(rule, theta).nonzero().reshape(-1).tolist()]
 
 
 class RuleSet:
@@ -194,84 +101,6 @@ class RuleSet:
 
     def context_of(self, rule: int) -> list[int]:
         return [int(v) for v in self.context[rule] if v >= 0]
-
-    def tables(self, spaces: QuantitySpaces, min_count: int, subset: list[int] | None = None) -> ContextTables:
-        return ContextTables(self, spaces, min_count, subset)
-
-    def learn_contexts(self, rules: list[int], spaces: QuantitySpaces, allowed: torch.Tensor, min_count: int,
-                       min_gain: float, batch: int = 32) -> torch.Tensor:
-        """Grow each rule's context greedily (from empty) with the variable that most raises
-        its best reliability, while the gain is at least `min_gain` (allowed [K, V]: the
-        candidate variables of each rule). Rules with the same number of stored activations
-        are scored together, `batch` at a time, one bincount per greedy step.
-
-        A rule keeps the context it has unless the new one is better by `min_gain` on the
-        same activations (our choice): contexts that flip on noise would re-pose the rule's
-        RL problem over another state space each time."""
-        result = torch.zeros(len(rules), dtype=torch.float64)
-        previous = self.context[rules].clone()
-        previous_best = self.tables(spaces, min_count, rules).best()
-        groups: dict[int, list[int]] = {}
-        for position, rule in enumerate(rules):
-            groups.setdefault(int(self.stored[rule]), []).append(position)
-        sizes = spaces.n_values()
-        for n, positions in groups.items():
-            for start in range(0, len(positions), batch):
-                chunk = positions[start:start + batch]
-                result[chunk] = self._learn_contexts([rules[p] for p in chunk], n, spaces, sizes,
-                                                     allowed[chunk], min_count, min_gain)
-        had = (previous >= 0).any(dim=1)
-        changed = (self.context[rules] != previous).any(dim=1)
-        keep = had & changed & (result < previous_best + min_gain)
-        if keep.any():
-            kept = torch.tensor(rules)[keep]
-            self.context[kept] = previous[keep]
-            self.best_reliability[kept] = previous_best[keep]
-            result[keep] = previous_best[keep]
-        return result
-
-    def _learn_contexts(self, rules, n, spaces, sizes, allowed, min_count, min_gain) -> torch.Tensor:
-        k, v = len(rules), self.n_variables
-        values = self.values[rules, :n].to(torch.float64)  # [K, n, V]
-        success = self.success[rules, :n].to(torch.float64)  # [K, n]
-        codes = spaces.code(values)  # [K, n, V]
-        allowed = allowed & (sizes > 1)[None, :]
-        best = reliability_estimate(success.sum(1), torch.full((k,), float(n), dtype=torch.float64))
-        base = torch.zeros(k, n, dtype=torch.long)  # each sample's context cell, ranked within its rule
-        contexts = [[] for _ in range(k)]
-        active = torch.ones(k, dtype=torch.bool)
-        rows = torch.arange(k)
-        for _ in range(self.max_context):
-            if n == 0 or not active.any():
-                break
-            width = (int(base.max()) + 1) * int(sizes.max())  # cells in use x values of a new variable
-            joint = base[:, :, None] * sizes[None, None, :] + codes  # [K, n, V] < width
-            flat = ((rows[:, None, None] * v + torch.arange(v)[None, None, :]) * width + joint).reshape(-1)
-            counts = torch.bincount(flat, minlength=k * v * width)
-            wins = torch.bincount(flat, weights=success[:, :, None].expand(k, n, v).reshape(-1), minlength=k * v * width)
-            # only cells with enough activations count (at most n / min_count per rule and variable)
-            known = (counts >= min_count).nonzero().reshape(-1)
-            rate = reliability_estimate(wins[known], counts[known].to(torch.float64))
-            score = torch.full((k * v,), -1.0, dtype=torch.float64).scatter_reduce(0, known // width, rate, "amax")
-            score = score.reshape(k, v).masked_fill(~allowed, -1.0)  # [K, V]
-            score, choice = score.max(dim=1)
-            take = active & (score >= best + min_gain)
-            if not take.any():
-                break
-            for r in take.nonzero().reshape(-1).tolist():
-                variable = int(choice[r])
-                contexts[r].append(variable)
-                allowed[r, variable] = False
-                cell = base[r] * sizes[variable] + codes[r, :, variable]
-                base[r] = torch.unique(cell, return_inverse=True)[1]  # re-rank: cells stay < n
-                best[r] = score[r]
-            active &= take
-        for r, rule in enumerate(rules):
-            self.context[rule] = -1
-            if contexts[r]:
-                self.context[rule, : len(contexts[r])] = torch.tensor(contexts[r])
-            self.best_reliability[rule] = best[r]
-        return best
 
     def cutpoints(self, rules: list[int], variables: list[int] | None = None) -> dict[int, list[tuple[float, int, float]]]:
         """Accepted Fayyad-Irani cuts of each rule's activations on `variables` (all by
