@@ -28,17 +28,20 @@ from torchrl.modules import MLP, ProbabilisticActor, TanhNormal, ValueOperator
 from torchrl.objectives import ClipPPOLoss
 from torchrl.objectives.value import GAE
 
-from devlearn.task.hit_block import observation_size, task_observation
 from devlearn.learner import HeldActions, Learner, LearnerContext, TrainingSession, TrainingSetup
+from devlearn.task.hit_block import observation_size, task_observation
 
 
 # ---------------------------------------------------------------------------- 1. networks
-def make_networks(observation_size: int, action_low: torch.Tensor, action_high: torch.Tensor,
-                  hidden: int, layers: int):
+def make_networks(observation_size: int, action_low: torch.Tensor, action_high: torch.Tensor, hidden: int, layers: int):
     action_size = action_low.numel()
     policy_net = nn.Sequential(
-        MLP(in_features=observation_size, out_features=2 * action_size, num_cells=[hidden] * layers,
-            activation_class=nn.Tanh),
+        MLP(
+            in_features=observation_size,
+            out_features=2 * action_size,
+            num_cells=[hidden] * layers,
+            activation_class=nn.Tanh,
+        ),
         NormalParamExtractor(),
     )
     actor = ProbabilisticActor(
@@ -58,12 +61,31 @@ def make_networks(observation_size: int, action_low: torch.Tensor, action_high: 
 
 # ---------------------------------------------------------------------------- 2. the update
 class PPOUpdate:
-    def __init__(self, actor, critic, gamma: float, lmbda: float, clip_epsilon: float, entropy_coeff: float,
-                 critic_coeff: float, lr: float, epochs: int, minibatch: int, max_grad_norm: float,
-                 generator: torch.Generator):
+    def __init__(
+        self,
+        actor,
+        critic,
+        gamma: float,
+        lmbda: float,
+        clip_epsilon: float,
+        entropy_coeff: float,
+        critic_coeff: float,
+        lr: float,
+        epochs: int,
+        minibatch: int,
+        max_grad_norm: float,
+        generator: torch.Generator,
+    ):
         self.advantage = GAE(gamma=gamma, lmbda=lmbda, value_network=critic, average_gae=True)
-        self.loss = ClipPPOLoss(actor, critic, clip_epsilon=clip_epsilon, entropy_bonus=entropy_coeff > 0,
-                                entropy_coeff=entropy_coeff, critic_coeff=critic_coeff, loss_critic_type="smooth_l1")
+        self.loss = ClipPPOLoss(
+            actor,
+            critic,
+            clip_epsilon=clip_epsilon,
+            entropy_bonus=entropy_coeff > 0,
+            entropy_coeff=entropy_coeff,
+            critic_coeff=critic_coeff,
+            loss_critic_type="smooth_l1",
+        )
         self.optimizer = torch.optim.Adam(self.loss.parameters(), lr=lr)
         self.epochs, self.minibatch, self.max_grad_norm = epochs, minibatch, max_grad_norm
         self.generator = generator
@@ -76,7 +98,7 @@ class PPOUpdate:
                 self.advantage(batch)  # recomputed each epoch with the current critic
             order = torch.randperm(len(batch), generator=self.generator)
             for start in range(0, len(batch), self.minibatch):
-                sample = batch[order[start:start + self.minibatch]]
+                sample = batch[order[start : start + self.minibatch]]
                 out = self.loss(sample)
                 total = out["loss_objective"] + out["loss_critic"] + out.get("loss_entropy", torch.tensor(0.0))
                 self.optimizer.zero_grad()
@@ -87,21 +109,48 @@ class PPOUpdate:
         return {"loss": sum(losses) / max(len(losses), 1)}
 
 
-def train_on(env, total_frames: int, frames_per_batch: int, seed: int = 0, hidden: int = 64, layers: int = 2,
-             gamma: float = 0.99, lmbda: float = 0.95, clip_epsilon: float = 0.2, entropy_coeff: float = 0.0,
-             critic_coeff: float = 0.5, lr: float = 3e-4, epochs: int = 10, minibatch: int = 64,
-             max_grad_norm: float = 0.5, on_batch=None):
+def train_on(
+    env,
+    total_frames: int,
+    frames_per_batch: int,
+    seed: int = 0,
+    hidden: int = 64,
+    layers: int = 2,
+    gamma: float = 0.99,
+    lmbda: float = 0.95,
+    clip_epsilon: float = 0.2,
+    entropy_coeff: float = 0.0,
+    critic_coeff: float = 0.5,
+    lr: float = 3e-4,
+    epochs: int = 10,
+    minibatch: int = 64,
+    max_grad_norm: float = 0.5,
+    on_batch=None,
+):
     """PPO on any torchrl env with an "observation" key and a bounded action (benchmarks, tests)."""
     torch.manual_seed(seed)
     action_spec = env.action_spec
-    low = torch.as_tensor(action_spec.space.low).reshape(-1)[-action_spec.shape[-1]:]
-    high = torch.as_tensor(action_spec.space.high).reshape(-1)[-action_spec.shape[-1]:]
+    low = torch.as_tensor(action_spec.space.low).reshape(-1)[-action_spec.shape[-1] :]
+    high = torch.as_tensor(action_spec.space.high).reshape(-1)[-action_spec.shape[-1] :]
     size = env.observation_spec["observation"].shape[-1]
     actor, critic = make_networks(size, low, high, hidden, layers)
-    update = PPOUpdate(actor, critic, gamma, lmbda, clip_epsilon, entropy_coeff, critic_coeff, lr, epochs, minibatch,
-                       max_grad_norm, torch.Generator().manual_seed(seed))
-    collector = Collector(env, actor, frames_per_batch=frames_per_batch, total_frames=total_frames,
-                          auto_register_policy_transforms=False)
+    update = PPOUpdate(
+        actor,
+        critic,
+        gamma,
+        lmbda,
+        clip_epsilon,
+        entropy_coeff,
+        critic_coeff,
+        lr,
+        epochs,
+        minibatch,
+        max_grad_norm,
+        torch.Generator().manual_seed(seed),
+    )
+    collector = Collector(
+        env, actor, frames_per_batch=frames_per_batch, total_frames=total_frames, auto_register_policy_transforms=False
+    )
     frames = 0
     for batch in collector:
         frames += batch.numel()
@@ -116,11 +165,25 @@ def train_on(env, total_frames: int, frames_per_batch: int, seed: int = 0, hidde
 class PPO(Learner):
     name = "ppo"
 
-    def __init__(self, context: LearnerContext, hidden: int = 64, layers: int = 2, gamma: float = 0.99,
-                 lmbda: float = 0.95, clip_epsilon: float = 0.2, entropy_coeff: float = 1e-3,
-                 critic_coeff: float = 0.5, lr: float = 3e-4, epochs: int = 10, minibatch: int = 256,
-                 max_grad_norm: float = 0.5, action_hold: int = 1, training_worlds: int = 20,
-                 timesteps_per_batch: int = 2000, normalisation_frames: int = 2000):
+    def __init__(
+        self,
+        context: LearnerContext,
+        hidden: int = 64,
+        layers: int = 2,
+        gamma: float = 0.99,
+        lmbda: float = 0.95,
+        clip_epsilon: float = 0.2,
+        entropy_coeff: float = 1e-3,
+        critic_coeff: float = 0.5,
+        lr: float = 3e-4,
+        epochs: int = 10,
+        minibatch: int = 256,
+        max_grad_norm: float = 0.5,
+        action_hold: int = 10,
+        training_worlds: int = 20,
+        timesteps_per_batch: int = 2000,
+        normalisation_frames: int = 2000,
+    ):
         super().__init__(context)
         geometry = context.geometry
         self.n_goals = len(context.goals)
@@ -129,9 +192,17 @@ class PPO(Learner):
         high = torch.full((2,), geometry.motor_high)
         torch.manual_seed(context.seed)
         self.actor, self.critic = make_networks(self.observation_size, low, high, hidden, layers)
-        self.hyper = dict(gamma=gamma, lmbda=lmbda, clip_epsilon=clip_epsilon, entropy_coeff=entropy_coeff,
-                          critic_coeff=critic_coeff, lr=lr, epochs=epochs, minibatch=minibatch,
-                          max_grad_norm=max_grad_norm)
+        self.hyper = dict(
+            gamma=gamma,
+            lmbda=lmbda,
+            clip_epsilon=clip_epsilon,
+            entropy_coeff=entropy_coeff,
+            critic_coeff=critic_coeff,
+            lr=lr,
+            epochs=epochs,
+            minibatch=minibatch,
+            max_grad_norm=max_grad_norm,
+        )
         self.action_hold, self.training_worlds = action_hold, training_worlds
         # one env step = action_hold timesteps: a batch holds timesteps_per_batch timesteps
         self.frames_per_batch = timesteps_per_batch // action_hold
@@ -168,16 +239,23 @@ class PPO(Learner):
         return self._held.action.clone()
 
     def state_dict(self) -> dict:
-        return {"actor": self.actor.state_dict(), "critic": self.critic.state_dict(),
-                "observation_loc": self.observation_loc.clone(), "observation_scale": self.observation_scale.clone(),
-                "optimizer": self.optimizer_state, "generator": self.generator.get_state()}
+        return {
+            "actor": self.actor.state_dict(),
+            "critic": self.critic.state_dict(),
+            "observation_loc": self.observation_loc.clone(),
+            "observation_scale": self.observation_scale.clone(),
+            "optimizer": self.optimizer_state,
+            "generator": self.generator.get_state(),
+        }
 
     def load_state_dict(self, state: dict) -> None:
         try:
             self.actor.load_state_dict(state["actor"])
             self.critic.load_state_dict(state["critic"])
         except (RuntimeError, KeyError) as error:
-            raise ValueError(f"ppo checkpoint does not match this network configuration ({type(error).__name__})") from None
+            raise ValueError(
+                f"ppo checkpoint does not match this network configuration ({type(error).__name__})"
+            ) from None
         self.observation_loc.copy_(state["observation_loc"])
         self.observation_scale.copy_(state["observation_scale"])
         self.optimizer_state = state["optimizer"]
@@ -196,15 +274,17 @@ class PPOTraining(TrainingSession):
         from devlearn.task.envs import HitBlockEnv
 
         self.learner, self.setup = learner, setup
-        base = HitBlockEnv(learner.training_worlds, setup.world_config, setup.task_config, learner.action_hold,
-                           seed=setup.seed)
+        base = HitBlockEnv(
+            learner.training_worlds, setup.world_config, setup.task_config, learner.action_hold, seed=setup.seed
+        )
         self.norm = ObservationNorm(in_keys=["observation"], standard_normal=True)
         self.env = TransformedEnv(base, self.norm)
         if bool((learner.observation_scale == 1).all() and (learner.observation_loc == 0).all()):
             # statistics from a random-motor rollout (cat over batch and time)
             torch.manual_seed(setup.seed)
-            self.norm.init_stats(num_iter=max(1, learner.normalisation_frames // learner.training_worlds),
-                                 reduce_dim=(0, 1), cat_dim=1)
+            self.norm.init_stats(
+                num_iter=max(1, learner.normalisation_frames // learner.training_worlds), reduce_dim=(0, 1), cat_dim=1
+            )
             learner.observation_loc.copy_(self.norm.loc.reshape(-1))
             learner.observation_scale.copy_(self.norm.scale.reshape(-1).clamp(min=1e-3))
         self.update = PPOUpdate(learner.actor, learner.critic, **learner.hyper, generator=learner.generator)
@@ -223,13 +303,20 @@ class PPOTraining(TrainingSession):
             if learner.optimizer_state is not None:
                 self.update.optimizer.load_state_dict(learner.optimizer_state)
             torch.manual_seed(self.setup.seed + self.timesteps)
-            self.collector = Collector(self.env, learner.actor, frames_per_batch=learner.frames_per_batch,
-                                       total_frames=-1, auto_register_policy_transforms=False)
+            self.collector = Collector(
+                self.env,
+                learner.actor,
+                frames_per_batch=learner.frames_per_batch,
+                total_frames=-1,
+                auto_register_policy_transforms=False,
+            )
             self.batches = iter(self.collector)
         per_batch = learner.frames_per_batch * learner.action_hold
         if steps % per_batch:
-            raise ValueError(f"ppo trains in batches of {per_batch} timesteps: train.checkpoint_every and "
-                             f"train.steps must be multiples of agent.timesteps_per_batch")
+            raise ValueError(
+                f"ppo trains in batches of {per_batch} timesteps: train.checkpoint_every and "
+                f"train.steps must be multiples of agent.timesteps_per_batch"
+            )
         for _ in range(steps // per_batch):
             start = time.perf_counter()
             batch = next(self.batches)
@@ -242,8 +329,13 @@ class PPOTraining(TrainingSession):
             self.successes += int((batch["next", "reward"] > 0).sum())
             self.timesteps += per_batch
         learner.optimizer_state = self.update.optimizer.state_dict()
-        return {"episodes": self.episodes, "training_successes": self.successes, "loss": stats["loss"],
-                "collect_seconds": round(self.collect_seconds, 2), "update_seconds": round(self.update_seconds, 2)}
+        return {
+            "episodes": self.episodes,
+            "training_successes": self.successes,
+            "loss": stats["loss"],
+            "collect_seconds": round(self.collect_seconds, 2),
+            "update_seconds": round(self.update_seconds, 2),
+        }
 
     def end_episodes(self) -> None:
         if self.collector is not None:
@@ -251,8 +343,12 @@ class PPOTraining(TrainingSession):
         self.collector = None  # the next chunk starts fresh episodes (a resumed run does the same)
 
     def state_dict(self) -> dict:
-        return {"timesteps": self.timesteps, "episodes": self.episodes, "successes": self.successes,
-                "task": self.env.base_env.task.state_dict()}
+        return {
+            "timesteps": self.timesteps,
+            "episodes": self.episodes,
+            "successes": self.successes,
+            "task": self.env.base_env.task.state_dict(),
+        }
 
     def load_state_dict(self, state: dict) -> None:
         self.timesteps, self.episodes, self.successes = state["timesteps"], state["episodes"], state["successes"]

@@ -27,8 +27,15 @@ def force_towards(error: torch.Tensor, dead_zone: float, gain: float, tolerance:
 class ScriptedController(Learner):
     name = "scripted"
 
-    def __init__(self, context: LearnerContext, stand_off: float = 0.5, line_up: float = 0.3,
-                 clearance: float = 0.7, gain: float = 700.0, tolerance: float = 0.05):
+    def __init__(
+        self,
+        context: LearnerContext,
+        stand_off: float = 0.5,
+        line_up: float = 0.3,
+        clearance: float = 0.7,
+        gain: float = 700.0,
+        tolerance: float = 0.05,
+    ):
         super().__init__(context)
         self.stand_off = stand_off  # how far behind the face the hand lines up
         self.line_up = line_up  # |across| below this counts as level with the block
@@ -62,8 +69,9 @@ class ScriptedController(Learner):
         clear_sideways = across.abs() >= touch + self.clearance
 
         target_behind = torch.where(in_position | clear_sideways, touch + self.stand_off, behind)
-        target_across = torch.where(in_position, torch.zeros_like(across),
-                                    torch.where(clear_sideways, across, side * passing))
+        target_across = torch.where(
+            in_position, torch.zeros_like(across), torch.where(clear_sideways, across, side * passing)
+        )
         # Going round: first sideways (keep `behind`), then back along -g (keep `across`).
         error_behind = target_behind - behind
         error_across = target_across - across
@@ -100,7 +108,8 @@ class RandomMotors(Learner):
             self.reset(torch.ones(n, dtype=torch.bool))
         # draw for every world each step (a fixed random stream), keep the draws of those due
         draw = geometry.motor_low + (geometry.motor_high - geometry.motor_low) * torch.rand(
-            n, 2, generator=self.generator, dtype=torch.float64)
+            n, 2, generator=self.generator, dtype=torch.float64
+        )
         due = self.held.due()
         self.held.set(due, draw[due])
         self.held.tick()

@@ -43,8 +43,9 @@ class TileCoder:
             raise ValueError(f"need n_tilings >= 1 and memory_size >= n_tilings, got {n_tilings}, {memory_size}")
         self.n_tilings, self.memory_size = n_tilings, memory_size
 
-    def tiles(self, floats: torch.Tensor, ints: torch.Tensor | None = None,
-              variants: torch.Tensor | None = None) -> torch.Tensor:
+    def tiles(
+        self, floats: torch.Tensor, ints: torch.Tensor | None = None, variants: torch.Tensor | None = None
+    ) -> torch.Tensor:
         """floats [B, F] in tile units, ints [B, I] -> [B, n_tilings] indices in [0, memory_size).
 
         With `variants` [V] (e.g. every action), each is appended as a last int:
@@ -89,9 +90,18 @@ class SarsaLambda:
     e(f) <= 1; accumulating traces sum every entry.
     """
 
-    def __init__(self, weights: torch.Tensor, n_worlds: int, n_active: int, alpha: float, gamma: float,
-                 lam: float, trace_cutoff: float = 1e-3, alpha_per_feature: bool = False,
-                 traces: str = "replacing"):
+    def __init__(
+        self,
+        weights: torch.Tensor,
+        n_worlds: int,
+        n_active: int,
+        alpha: float,
+        gamma: float,
+        lam: float,
+        trace_cutoff: float = 1e-3,
+        alpha_per_feature: bool = False,
+        traces: str = "replacing",
+    ):
         if traces not in ("replacing", "accumulating"):
             raise ValueError(f"traces must be 'replacing' or 'accumulating', got {traces!r}")
         self.weights = weights
@@ -134,6 +144,11 @@ class SarsaLambda:
 
 
 # ---------------------------------------------------------------------------- 3. the learner
+# tile widths of the continuous variables (paper silent): positions 4.0, the hand-block relation
+# 2.0, the squares' width (docs/interpretation.md)
+TILE_WIDTHS = {"hx": 4.0, "hy": 4.0, "bx": 4.0, "by": 4.0, "cx": 2.0, "cy": 2.0, "d": 2.0}
+
+
 class TileSarsa(Learner):
     name = "tile_sarsa"
 
@@ -149,9 +164,9 @@ class TileSarsa(Learner):
         action_hold: int = 10,
         motor_bins: int = 10,
         direction_threshold: float = 0.05,
-        state_variables: Sequence[str] = perception.NAMES,
+        state_variables: Sequence[str] = ("cx", "cy"),
         tile_groups: Sequence[Sequence[str]] | None = None,
-        tile_widths: dict | None = None,
+        tile_widths: dict = TILE_WIDTHS,
         alpha_per_feature: bool = False,
         traces: str = "replacing",
         training_worlds: int = 16,
@@ -210,13 +225,18 @@ class TileSarsa(Learner):
         tiles = []
         for number, group in enumerate(self.groups):
             floats = variables[:, group["float"]] / group["widths"]
-            ints = torch.cat([self.motor_bin(variables[:, group["motor"]]),
-                              self.direction_bin(variables[:, group["direction"]]),
-                              (variables[:, group["boolean"]] > 0.5).long(),
-                              goals[:, None].long(), torch.full_like(goals[:, None], number).long()], dim=1)
+            ints = torch.cat(
+                [
+                    self.motor_bin(variables[:, group["motor"]]),
+                    self.direction_bin(variables[:, group["direction"]]),
+                    (variables[:, group["boolean"]] > 0.5).long(),
+                    goals[:, None].long(),
+                    torch.full_like(goals[:, None], number).long(),
+                ],
+                dim=1,
+            )
             tiles.append(self.coder.tiles(floats, ints, variants=torch.arange(len(self.actions))))
         return torch.cat(tiles, dim=2)
-
 
     def q(self, features: torch.Tensor) -> torch.Tensor:
         return self.weights[features].sum(dim=-1)
@@ -249,12 +269,12 @@ class TileSarsa(Learner):
         return self.actions[self.held.action].clone()
 
     def state_dict(self) -> dict:
-        return {"weights": self.weights.clone(), "generator": self.generator.get_state(),
-                "groups": self._group_names()}
+        return {"weights": self.weights.clone(), "generator": self.generator.get_state(), "groups": self._group_names()}
 
     def _group_names(self) -> list[list[str]]:
-        return [[perception.NAMES[c] for c in g["motor"] + g["float"] + g["boolean"] + g["direction"]]
-                for g in self.groups]
+        return [
+            [perception.NAMES[c] for c in g["motor"] + g["float"] + g["boolean"] + g["direction"]] for g in self.groups
+        ]
 
     def load_state_dict(self, state: dict) -> None:
         if state["weights"].shape != self.weights.shape or state["groups"] != self._group_names():
@@ -282,8 +302,16 @@ class TileSarsaTraining(TrainingSession):
         self.learner = learner
         n = learner.training_worlds
         self.task = HitBlockTask(n, setup.world_config, setup.task_config, seed=setup.seed)
-        self.sarsa = SarsaLambda(learner.weights, n, learner.n_active, learner.alpha, learner.gamma,
-                                 learner.lam, alpha_per_feature=learner.alpha_per_feature, traces=learner.traces)
+        self.sarsa = SarsaLambda(
+            learner.weights,
+            n,
+            learner.n_active,
+            learner.alpha,
+            learner.gamma,
+            learner.lam,
+            alpha_per_feature=learner.alpha_per_feature,
+            traces=learner.traces,
+        )
         self.held = HeldActions(n, learner.action_hold)
         self.pending = torch.zeros(n, dtype=torch.bool)  # a (s, a) awaits its TD update
         self.reward = torch.zeros(n, dtype=torch.float64)  # gathered while the action is held
@@ -314,7 +342,8 @@ class TileSarsaTraining(TrainingSession):
         if (~terminal).any():
             _, q_values = self._values(rows[~terminal])
             target[~terminal] += self.learner.gamma * q_values.gather(
-                1, self.learner.choose(q_values, explore=True)[:, None]).squeeze(1)
+                1, self.learner.choose(q_values, explore=True)[:, None]
+            ).squeeze(1)
         waiting = self.pending[rows]
         delta = target - self.sarsa.newest_q(rows)
         self.sarsa.update(rows[waiting], delta[waiting])
@@ -325,8 +354,10 @@ class TileSarsaTraining(TrainingSession):
     def advance(self, steps: int) -> dict:
         """`steps` timesteps summed over the worlds: steps / training_worlds batched steps."""
         if steps % self.task.n_worlds:
-            raise ValueError(f"tile_sarsa steps its {self.task.n_worlds} worlds together: train.checkpoint_every "
-                             f"and train.steps must be multiples of agent.training_worlds")
+            raise ValueError(
+                f"tile_sarsa steps its {self.task.n_worlds} worlds together: train.checkpoint_every "
+                f"and train.steps must be multiples of agent.training_worlds"
+            )
         for _ in range(steps // self.task.n_worlds):
             if self.needs_reset.any():
                 self.task.reset(self.needs_reset)

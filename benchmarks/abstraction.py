@@ -33,7 +33,9 @@ def make_abstraction(overrides: list[str] = ()) -> tuple[Abstraction, dict]:
             known = ", ".join(f"{s}.{k}" for s in settings for k in settings[s])
             raise SystemExit(f"unknown abstraction setting {key!r}; known: {known}")
         settings[section][name] = yaml.safe_load(value)  # 0.1 -> float, true -> bool, as Hydra reads them
-    config = AbstractionConfig.from_dict({**settings, "variable_ranges": default_ranges(Geometry.from_model(load_model()))})
+    config = AbstractionConfig.from_dict(
+        {**settings, "variable_ranges": default_ranges(Geometry.from_model(load_model()))}
+    )
     return Abstraction(config), {"hold_min": conf.explore.babble_hold_min, "hold_max": conf.explore.babble_hold_max}
 
 
@@ -55,8 +57,11 @@ def main() -> None:
             pairs = int((abstraction.table.pair_counts > 0).sum())
             landmarks = int(abstraction.spaces.counts.sum())
             rate = t / (time.perf_counter() - start)
-            print(f"{t:9d} {abstraction.table.index.n_events:7d} {pairs:7d} {len(abstraction.rules):6d} "
-                  f"{landmarks:10d} {rate:8.0f}", flush=True)
+            print(
+                f"{t:9d} {abstraction.table.index.n_events:7d} {pairs:7d} {len(abstraction.rules):6d} "
+                f"{landmarks:10d} {rate:8.0f}",
+                flush=True,
+            )
 
     abstraction.on_learning_pass.append(report)
     babble(abstraction, args.steps, seed=args.seed, **babbling)

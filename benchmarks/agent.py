@@ -25,6 +25,7 @@ def timed(seconds: dict, name: str, function):
             return function(*args, **kwargs)
         finally:
             seconds[name] += time.perf_counter() - start
+
     return wrapper
 
 
@@ -38,14 +39,18 @@ def main() -> None:
     with initialize_config_dir(config_dir=str(project_config.CONF_DIR), version_base="1.3"):
         cfg = compose(config_name="config", overrides=["agent=autonomous", f"seed={args.seed}", *args.overrides])
     learner = make_learner(cfg.agent, project_config.learner_context(cfg))
-    session = learner.training_session(TrainingSetup(project_config.world_config(cfg), project_config.task(cfg), args.seed))
+    session = learner.training_session(
+        TrainingSetup(project_config.world_config(cfg), project_config.task(cfg), args.seed)
+    )
     seconds: dict[str, float] = defaultdict(float)
     model = learner.abstraction
     session.world.step = timed(seconds, "world (physics + perception)", session.world.step)
     session.controller.act = timed(seconds, "activation loop (backchaining, RL problems)", session.controller.act)
     model._update = timed(seconds, "abstraction: events, contingency counts, activations", model._update)
     model.learn = timed(seconds, "abstraction: learning pass (landmarks, contexts, rules)", model.learn)
-    model.on_learning_pass[:] = [timed(seconds, "CPT tables + RL problem sync", refresh) for refresh in model.on_learning_pass]
+    model.on_learning_pass[:] = [
+        timed(seconds, "CPT tables + RL problem sync", refresh) for refresh in model.on_learning_pass
+    ]
     model.spaces.code = timed(seconds, "qualitative coding", model.spaces.code)
     print(f"{'timestep':>9s} {'rules':>6s} {'landmarks':>10s} {'RL problems':>12s} {'steps/s':>8s}")
     start, done = time.perf_counter(), 0
@@ -54,8 +59,11 @@ def main() -> None:
         session.advance(chunk)
         done += chunk
         stats = learner.statistics()
-        print(f"{done:9d} {stats['rules']:6d} {stats['landmarks']:10d} {stats['rl_problems']:12d} "
-              f"{done / (time.perf_counter() - start):8.0f}", flush=True)
+        print(
+            f"{done:9d} {stats['rules']:6d} {stats['landmarks']:10d} {stats['rl_problems']:12d} "
+            f"{done / (time.perf_counter() - start):8.0f}",
+            flush=True,
+        )
     total = time.perf_counter() - start
     print(f"\n{args.steps / total:.0f} timesteps/s over {args.steps} steps ({total:.1f} s); where the time goes:")
     for name, value in sorted(seconds.items(), key=lambda item: -item[1]):

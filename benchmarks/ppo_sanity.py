@@ -30,8 +30,18 @@ def main() -> None:
         mean = float(returns.mean()) if len(returns) else float("nan")
         print(f"{frames:10d} {mean:12.1f} {len(returns):9d} {time.perf_counter() - start:8.1f}", flush=True)
 
-    train_on(env, total_frames=args.frames, frames_per_batch=2048, seed=args.seed, minibatch=64, epochs=10,
-             gamma=0.99, lmbda=0.95, lr=3e-4, on_batch=report)
+    train_on(
+        env,
+        total_frames=args.frames,
+        frames_per_batch=2048,
+        seed=args.seed,
+        minibatch=64,
+        epochs=10,
+        gamma=0.99,
+        lmbda=0.95,
+        lr=3e-4,
+        on_batch=report,
+    )
 
 
 if __name__ == "__main__":

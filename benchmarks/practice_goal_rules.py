@@ -33,8 +33,8 @@ from devlearn import config as project_config
 from devlearn.checkpoints import load_learner_state, read_checkpoint
 from devlearn.config import CONF_DIR
 from devlearn.control.explore import Controller
-from devlearn.task.evaluator import evaluate
 from devlearn.registry import make_learner
+from devlearn.task.evaluator import evaluate
 from devlearn.world.world import ArmBlockWorld, WorldConfig
 
 
@@ -64,18 +64,31 @@ def main() -> None:
     goals = [learner.goal_event(g) for g in range(len(learner.context.goals))]
     # the knowledge is frozen, so each goal's candidate rules (those whose consequent is its
     # event; the controller picks among them as it goes) stay the same rule numbers throughout
-    goal_rules = {learner.context.goals[g].name: knowledge.backchainer.predictors(model.rules, event).tolist()
-                  for g, event in enumerate(goals)}
+    goal_rules = {
+        learner.context.goals[g].name: knowledge.backchainer.predictors(model.rules, event).tolist()
+        for g, event in enumerate(goals)
+    }
     predictors = {name: [model.describe_rule(r) for r in rules] for name, rules in goal_rules.items()}
 
     def practised() -> dict:
         """Each goal's rules with their RL problem's size, episodes and episodes that reached Good."""
+
         def problem_of(rule):
             problem = knowledge.problems.get(int(model.rules.uid[rule]))
-            return None if problem is None else (f"{problem.n_states} states x {problem.n_actions} actions, "
-                                                 f"{problem.episodes} episodes, {problem.reached} reached Good")
-        return {name: [{"rule": model.describe_rule(r), "rl_problem": problem_of(r)} for r in rules]
-                for name, rules in goal_rules.items() if rules}
+            return (
+                None
+                if problem is None
+                else (
+                    f"{problem.n_states} states x {problem.n_actions} actions, "
+                    f"{problem.episodes} episodes, {problem.reached} reached Good"
+                )
+            )
+
+        return {
+            name: [{"rule": model.describe_rule(r), "rl_problem": problem_of(r)} for r in rules]
+            for name, rules in goal_rules.items()
+            if rules
+        }
 
     def report(at: int) -> None:
         rates = {}

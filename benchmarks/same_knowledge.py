@@ -2,9 +2,9 @@
 for tensor? The check a refactor owes (a change that keeps behaviour keeps every number).
 
 A and B are run directories (`runs/.../seed_K`: curve.csv, knowledge.jsonl and every
-checkpoint are compared) or two checkpoint files. Settings (`config` entries), the checkpoint format's version and wall-clock
-timings are not compared: a refactor may reorganise or bump them; the knowledge they
-produced must not move.
+checkpoint are compared) or two checkpoint files. Settings (`config` entries), the
+checkpoint format's version and wall-clock timings are not compared: a refactor may
+reorganise or bump them; the knowledge they produced must not move.
 Prints `IDENTICAL` or the first differences, and exits 1 when they differ.
 """
 
@@ -15,7 +15,6 @@ import sys
 from pathlib import Path
 
 import torch
-
 
 IGNORED = {"config", "version", "train_seconds", "collect_seconds", "update_seconds"}
 
@@ -39,8 +38,13 @@ def flatten(value, path: str = "") -> dict[str, object]:
 
 def same(a, b) -> bool:
     if isinstance(a, torch.Tensor) or isinstance(b, torch.Tensor):
-        return (isinstance(a, torch.Tensor) and isinstance(b, torch.Tensor) and a.dtype == b.dtype
-                and a.shape == b.shape and bool(torch.equal(a, b)))
+        return (
+            isinstance(a, torch.Tensor)
+            and isinstance(b, torch.Tensor)
+            and a.dtype == b.dtype
+            and a.shape == b.shape
+            and bool(torch.equal(a, b))
+        )
     return type(a) is type(b) and a == b
 
 

@@ -18,9 +18,9 @@ from hydra import compose, initialize_config_dir
 
 from devlearn import config as project_config
 from devlearn.config import CONF_DIR
-from devlearn.task.evaluator import evaluate
 from devlearn.learner import TrainingSetup
 from devlearn.registry import make_learner
+from devlearn.task.evaluator import evaluate
 
 
 def main() -> None:
@@ -51,8 +51,10 @@ def main() -> None:
     print(f"{args.agent} training: {train_rate:,.0f} timesteps/s ({cfg.agent.training_worlds} worlds)")
     if "collect_seconds" in stats:
         print(f"  since the start: collection {stats['collect_seconds']} s, optimisation {stats['update_seconds']} s")
-    print(f"one evaluation, 100 trials x up to 300 steps: {seconds:.2f} s "
-          f"({int(result.steps.max()) * len(trials) / seconds:,.0f} timesteps/s)")
+    print(
+        f"one evaluation, 100 trials x up to 300 steps: {seconds:.2f} s "
+        f"({int(result.steps.max()) * len(trials) / seconds:,.0f} timesteps/s)"
+    )
     print(f"a 340,000-step run with 18 x 2 evaluations: about {340_000 / train_rate + 36 * seconds:.0f} s")
     if profiler:
         pstats.Stats(profiler).sort_stats("cumulative").print_stats(15)

@@ -81,7 +81,6 @@ def batched_evaluator(n_trials: int) -> tuple[float, float]:
     geometry, config = Geometry.from_model(load_model()), WorldConfig()
     trials = make_trials(0, "uniform", n_trials, task, geometry, config)
 
-
     start = time.perf_counter()
     result = evaluate(ScriptedController(LearnerContext(geometry, goals)), trials, config)
     seconds = time.perf_counter() - start
@@ -104,7 +103,9 @@ def main() -> None:
     for name, rate in figures.items():
         print(f"{name:45s} {rate:10.0f} {rate / raw:13.2f}")
     print(f"one evaluation of 100 trials with the scripted controller: {evaluator_seconds:.2f} s")
-    print(json.dumps({k: round(v, 1) for k, v in figures.items()} | {"evaluation_seconds": round(evaluator_seconds, 3)}))
+    print(
+        json.dumps({k: round(v, 1) for k, v in figures.items()} | {"evaluation_seconds": round(evaluator_seconds, 3)})
+    )
 
 
 if __name__ == "__main__":

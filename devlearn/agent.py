@@ -23,6 +23,7 @@ from devlearn.model.abstraction import Abstraction, AbstractionConfig, default_r
 from devlearn.world import perception
 from devlearn.world.world import ArmBlockWorld, WorldConfig
 
+
 def _settings(cls, values: dict | None, section: str):
     try:
         return cls(**(values or {}))
@@ -34,17 +35,29 @@ class AutonomousLearner(Learner):
     name = "autonomous"
     config_sections = {"abstraction": AbstractionConfig, "rl": SarsaSettings, "explore": ExploreSettings}
 
-    def __init__(self, context: LearnerContext, abstraction: dict | None = None, rl: dict | None = None,
-                 explore: dict | None = None):
+    def __init__(
+        self,
+        context: LearnerContext,
+        abstraction: dict | None = None,
+        rl: dict | None = None,
+        explore: dict | None = None,
+    ):
         super().__init__(context)
         try:
-            config = AbstractionConfig.from_dict({**(abstraction or {}), "variable_ranges": default_ranges(context.geometry)})
+            config = AbstractionConfig.from_dict(
+                {**(abstraction or {}), "variable_ranges": default_ranges(context.geometry)}
+            )
         except (TypeError, ValueError) as error:
             raise ValueError(f"agent.abstraction: {error}") from None
         self.abstraction = Abstraction(config)
         geometry = context.geometry
-        self.knowledge = Knowledge(self.abstraction, perception.indices(perception.MOTORS), (geometry.motor_low, geometry.motor_high),
-                                   _settings(SarsaSettings, rl, "rl"), _settings(ExploreSettings, explore, "explore"))
+        self.knowledge = Knowledge(
+            self.abstraction,
+            perception.indices(perception.MOTORS),
+            (geometry.motor_low, geometry.motor_high),
+            _settings(SarsaSettings, rl, "rl"),
+            _settings(ExploreSettings, explore, "explore"),
+        )
         self.controllers: list[Controller] = []  # one per evaluation world, drawing from evaluation_generator
 
     # ------------------------------------------------------------------ acting on a goal
@@ -57,7 +70,7 @@ class AutonomousLearner(Learner):
     def reset(self, worlds: torch.Tensor) -> None:
         while len(self.controllers) < len(worlds):
             self.controllers.append(Controller(self.knowledge, self.evaluation_generator))
-        del self.controllers[len(worlds):]
+        del self.controllers[len(worlds) :]
         for w in worlds.nonzero().reshape(-1).tolist():
             self.controllers[w].idle()
 
@@ -66,21 +79,33 @@ class AutonomousLearner(Learner):
             self.reset(torch.ones(len(variables), dtype=torch.bool))
         codes = self.abstraction.spaces.code(variables)
         events = {g: self.goal_event(g) for g in goals.unique().tolist()}
-        return torch.stack([controller.act(codes[w], variables[w], events[int(goals[w])], explore)
-                            for w, controller in enumerate(self.controllers)])
+        return torch.stack(
+            [
+                controller.act(codes[w], variables[w], events[int(goals[w])], explore)
+                for w, controller in enumerate(self.controllers)
+            ]
+        )
 
     # ------------------------------------------------------------------ knowledge
     def statistics(self) -> dict[str, Any]:
         model = self.abstraction
-        return {"rules": len(model.rules), "landmarks": int(model.spaces.counts.sum()),
-                "events": model.table.index.n_events, "rl_problems": len(self.knowledge.problems),
-                "rl_problems_generated": self.knowledge.problems.generated,
-                **{f"landmarks/{name}": int(model.spaces.counts[i]) for i, name in enumerate(model.names)}}
+        return {
+            "rules": len(model.rules),
+            "landmarks": int(model.spaces.counts.sum()),
+            "events": model.table.index.n_events,
+            "rl_problems": len(self.knowledge.problems),
+            "rl_problems_generated": self.knowledge.problems.generated,
+            **{f"landmarks/{name}": int(model.spaces.counts[i]) for i, name in enumerate(model.names)},
+        }
 
     def knowledge_summary(self) -> dict[str, Any]:
         rules = self.abstraction.rules
-        return {**self.statistics(),
-                "activations_per_rule": {self.abstraction.describe_rule(r): int(rules.activations[r]) for r in range(len(rules))}}
+        return {
+            **self.statistics(),
+            "activations_per_rule": {
+                self.abstraction.describe_rule(r): int(rules.activations[r]) for r in range(len(rules))
+            },
+        }
 
     def state_dict(self) -> dict[str, Any]:
         return {"abstraction": self.abstraction.state_dict(), "problems": self.knowledge.problems.state_dict()}
@@ -119,8 +144,12 @@ class AutonomousTraining(TrainingSession):
             model.observe(variables, command)
             variables = self.world.step(command[None])[0]
             self.block_resets += int(self.world.resets[0])
-        return {"activations": self.controller.activations, "babbles": self.controller.babbles,
-                "block_resets": self.block_resets, **self.learner.statistics()}
+        return {
+            "activations": self.controller.activations,
+            "babbles": self.controller.babbles,
+            "block_resets": self.block_resets,
+            **self.learner.statistics(),
+        }
 
     def end_episodes(self) -> None:
         """At a checkpoint: the model learns from the stream so far and the world starts afresh,
@@ -130,9 +159,13 @@ class AutonomousTraining(TrainingSession):
         self.controller.idle()
 
     def state_dict(self) -> dict:
-        return {"world_generator": self.world.generator.get_state(), "generator": self.generator.get_state(),
-                "activations": self.controller.activations, "babbles": self.controller.babbles,
-                "block_resets": self.block_resets}
+        return {
+            "world_generator": self.world.generator.get_state(),
+            "generator": self.generator.get_state(),
+            "activations": self.controller.activations,
+            "babbles": self.controller.babbles,
+            "block_resets": self.block_resets,
+        }
 
     def load_state_dict(self, state: dict) -> None:
         self.world.generator.set_state(state["world_generator"])

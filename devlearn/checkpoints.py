@@ -36,8 +36,13 @@ def atomic_write_text(path: str | Path, text: str) -> None:
 
 
 def save_checkpoint(path: str | Path, learner: Learner, extra: dict[str, Any] | None = None) -> None:
-    payload = {"format": FORMAT, "version": VERSION, "agent": learner.name,
-               "learner": learner.state_dict(), "extra": extra or {}}
+    payload = {
+        "format": FORMAT,
+        "version": VERSION,
+        "agent": learner.name,
+        "learner": learner.state_dict(),
+        "extra": extra or {},
+    }
     atomic_write(path, lambda tmp: torch.save(payload, tmp))
 
 
@@ -49,10 +54,13 @@ def read_checkpoint(path: str | Path) -> dict[str, Any]:
         # weights_only: tensors and plain data only, so a crafted file cannot run code here
         payload = torch.load(path, map_location="cpu", weights_only=True)
     except pickle.UnpicklingError:
-        raise ValueError(f"checkpoint {path} refused: it holds objects other than tensors and plain data "
-                         "(nothing in it was run)") from None
+        raise ValueError(
+            f"checkpoint {path} refused: it holds objects other than tensors and plain data (nothing in it was run)"
+        ) from None
     except Exception as error:  # torch raises many kinds for a damaged file
-        raise ValueError(f"checkpoint {path} is corrupt or not a devlearn checkpoint ({type(error).__name__})") from None
+        raise ValueError(
+            f"checkpoint {path} is corrupt or not a devlearn checkpoint ({type(error).__name__})"
+        ) from None
     if not isinstance(payload, dict) or payload.get("format") != FORMAT:
         raise ValueError(f"{path} is not a devlearn checkpoint")
     if payload.get("version") != VERSION:

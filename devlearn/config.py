@@ -6,6 +6,7 @@ import sys
 from contextlib import contextmanager
 from pathlib import Path
 
+import torch
 from omegaconf import DictConfig, OmegaConf
 
 from devlearn import schema
@@ -36,9 +37,16 @@ def learner_context(cfg: DictConfig) -> LearnerContext:
     return LearnerContext(geometry(), goals(cfg), int(cfg.seed))
 
 
+def apply_threads(cfg: DictConfig) -> None:
+    """torch's intra-op threads for this process (train.threads; null leaves torch's default)."""
+    if cfg.train.get("threads"):
+        torch.set_num_threads(int(cfg.train.threads))
+
+
 def trials(cfg: DictConfig, regime: str | None = None) -> Trials:
-    return make_trials(int(cfg.seed), regime or cfg.eval.regime, int(cfg.eval.trials), task(cfg), geometry(),
-                       world_config(cfg))
+    return make_trials(
+        int(cfg.seed), regime or cfg.eval.regime, int(cfg.eval.trials), task(cfg), geometry(), world_config(cfg)
+    )
 
 
 @contextmanager

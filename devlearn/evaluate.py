@@ -17,6 +17,7 @@ from devlearn.task.evaluator import evaluate
 
 
 def run(cfg: DictConfig) -> dict:
+    project_config.apply_threads(cfg)
     context = project_config.learner_context(cfg)
     learner = make_learner(cfg.agent, context)
     if cfg.checkpoint is not None:

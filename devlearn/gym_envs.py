@@ -11,8 +11,9 @@ plugin entry points, so an installed package cannot register ids without being i
 import gymnasium
 
 if "devlearn/ArmBlock-v0" not in gymnasium.registry:
-    gymnasium.register(id="devlearn/ArmBlock-v0", entry_point="devlearn.world.gym_env:ArmBlockGymEnv",
-                       max_episode_steps=1000)
+    gymnasium.register(
+        id="devlearn/ArmBlock-v0", entry_point="devlearn.world.gym_env:ArmBlockGymEnv", max_episode_steps=1000
+    )
 
 if "devlearn/HitBlock-v0" not in gymnasium.registry:
     gymnasium.register(id="devlearn/HitBlock-v0", entry_point="devlearn.task.envs:HitBlockGymEnv")

@@ -44,20 +44,36 @@ def describe_problems(abstraction: Abstraction, problems: list[RLProblem]) -> li
         policy = []
         for state, action in problem.greedy_policy().items():
             codes = cells.cell_codes(state, problem.state_sizes)
-            policy.append({
-                "state": {names[v]: spaces.describe(v, c, "") for v, c in zip(problem.context, codes)},
-                "action": {names[m]: spaces.describe(m, c, "") for m, c in zip(problem.motors, problem.action_codes(action))},
-                "value": round(float(problem.values(state)[action]), 4)})
-        described.append({"rule": None if rule is None else abstraction.describe_rule(rule),
-                          "context": [names[v] for v in problem.context], "states": problem.n_states,
-                          "actions": problem.n_actions, "episodes": problem.episodes, "reached_good": problem.reached,
-                          "greedy_policy": policy})
+            policy.append(
+                {
+                    "state": {names[v]: spaces.describe(v, c) for v, c in zip(problem.context, codes)},
+                    "action": {
+                        names[m]: spaces.describe(m, c) for m, c in zip(problem.motors, problem.action_codes(action))
+                    },
+                    "value": round(float(problem.values(state)[action]), 4),
+                }
+            )
+        described.append(
+            {
+                "rule": None if rule is None else abstraction.describe_rule(rule),
+                "context": [names[v] for v in problem.context],
+                "states": problem.n_states,
+                "actions": problem.n_actions,
+                "episodes": problem.episodes,
+                "reached_good": problem.reached,
+                "greedy_policy": policy,
+            }
+        )
     return described
 
 
 def render(knowledge: dict, limit: int | None, problem_limit: int | None = 10) -> str:
-    lines = [f"timestep {knowledge['timestep']}: {len(knowledge['rules'])} rules, {knowledge['events']} events, "
-             f"{knowledge['contingency_pairs']} contingency pairs with counts", "", "landmarks:"]
+    lines = [
+        f"timestep {knowledge['timestep']}: {len(knowledge['rules'])} rules, {knowledge['events']} events, "
+        f"{knowledge['contingency_pairs']} contingency pairs with counts",
+        "",
+        "landmarks:",
+    ]
     for name, values in knowledge["landmarks"].items():
         lines.append(f"  {name:7s} " + (", ".join(f"{v:.4g}" for v in values) if values else "-"))
     lines += ["", "rules (best reliability, activations, Good set):"]
@@ -69,11 +85,16 @@ def render(knowledge: dict, limit: int | None, problem_limit: int | None = 10) -
         lines.append(f"  ... {len(rules) - limit} more (--rules 0 for all)")
     problems = sorted(knowledge.get("rl_problems", []), key=lambda p: -p["episodes"])
     if problems:
-        lines += ["", f"RL problems ({len(problems)}; episodes, episodes that reached Good, greedy policy "
-                      "over the visited context states):"]
+        lines += [
+            "",
+            f"RL problems ({len(problems)}; episodes, episodes that reached Good, greedy policy "
+            "over the visited context states):",
+        ]
     for problem in problems[:problem_limit]:
-        lines.append(f"  {problem['rule']}  states={problem['states']} actions={problem['actions']} "
-                     f"episodes={problem['episodes']} reached={problem['reached_good']}")
+        lines.append(
+            f"  {problem['rule']}  states={problem['states']} actions={problem['actions']} "
+            f"episodes={problem['episodes']} reached={problem['reached_good']}"
+        )
         for entry in problem["greedy_policy"]:
             state = ", ".join(f"{k}={v}" for k, v in entry["state"].items())
             action = ", ".join(f"{k}={v}" for k, v in entry["action"].items())

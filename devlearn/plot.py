@@ -61,8 +61,9 @@ def aggregate(curves: dict[int, list[dict]], regime: str):
                 by_step.setdefault(row["timestep"], []).append(row["success_rate"])
     steps = sorted(by_step)
     means = np.array([np.mean(by_step[s]) for s in steps])
-    errors = np.array([np.std(by_step[s], ddof=1) / np.sqrt(len(by_step[s])) if len(by_step[s]) > 1 else 0.0
-                       for s in steps])
+    errors = np.array(
+        [np.std(by_step[s], ddof=1) / np.sqrt(len(by_step[s])) if len(by_step[s]) > 1 else 0.0 for s in steps]
+    )
     return steps, means, errors
 
 
@@ -82,8 +83,9 @@ def plot_sweep(sweep_dir: str | Path, out_dir: str | Path | None = None) -> list
         for agent, curves in sorted(runs.items()):
             steps, means, errors = aggregate(curves, regime)
             if steps:
-                axes.errorbar(steps, means, yerr=errors, marker="o", markersize=3, capsize=3,
-                              label=f"{agent} (n={len(curves)})")
+                axes.errorbar(
+                    steps, means, yerr=errors, marker="o", markersize=3, capsize=3, label=f"{agent} (n={len(curves)})"
+                )
         axes.set_xlabel("timesteps")
         axes.set_ylabel("success rate")
         axes.set_ylim(0, 1)
@@ -113,14 +115,20 @@ def plot_sweep(sweep_dir: str | Path, out_dir: str | Path | None = None) -> list
     tests = []
     for regime in FIGURES:
         for i, a in enumerate(agents):
-            for b in agents[i + 1:]:
+            for b in agents[i + 1 :]:
                 x, y = finals.get((a, regime), []), finals.get((b, regime), [])
                 if len(x) > 1 and len(y) > 1:
                     result = stats.ttest_ind(x, y, equal_var=False)
                     tests.append(f"| {a} vs {b} | {regime} | {result.statistic:.2f} | {result.pvalue:.3g} |")
     if tests:
-        lines += ["", "Welch's two-sample t-test on final success rates:", "",
-                  "| pair | regime | t | p |", "|---|---|---|---|", *tests]
+        lines += [
+            "",
+            "Welch's two-sample t-test on final success rates:",
+            "",
+            "| pair | regime | t | p |",
+            "|---|---|---|---|",
+            *tests,
+        ]
     table = out_dir / "final_success_rates.md"
     from devlearn.checkpoints import atomic_write_text
 
@@ -140,7 +148,7 @@ def main() -> None:
         for path in plot_sweep(args.sweep_dir, args.out):
             print(path)
     except ValueError as error:
-        raise SystemExit(f"error: {error}")
+        raise SystemExit(f"error: {error}") from None
 
 
 if __name__ == "__main__":

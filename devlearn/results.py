@@ -22,8 +22,13 @@ def write_curve(path: str | Path, rows: list[dict]) -> None:
 def read_curve(path: str | Path) -> list[dict]:
     with open(path, newline="") as handle:
         return [
-            {"timestep": int(r["timestep"]), "regime": r["regime"], "successes": int(r["successes"]),
-             "trials": int(r["trials"]), "success_rate": float(r["success_rate"])}
+            {
+                "timestep": int(r["timestep"]),
+                "regime": r["regime"],
+                "successes": int(r["successes"]),
+                "trials": int(r["trials"]),
+                "success_rate": float(r["success_rate"]),
+            }
             for r in csv.DictReader(handle)
         ]
 
@@ -49,19 +54,20 @@ def read_wandb_history(run_file: str | Path) -> list[dict]:
         if room < 7:  # a piece header never straddles blocks: the rest is padding
             offset += room
             continue
-        length = int.from_bytes(data[offset + 4:offset + 6], "little")
+        length = int.from_bytes(data[offset + 4 : offset + 6], "little")
         kind = data[offset + 6]
         if kind == 0:  # zero padding to the end of the block
             offset += room
             pieces = []
             continue
-        pieces.append(data[offset + 7:offset + 7 + length])
+        pieces.append(data[offset + 7 : offset + 7 + length])
         offset += 7 + length
         if kind in (1, 4):  # a record is complete
             record = wandb_internal_pb2.Record()
             record.ParseFromString(b"".join(pieces))
             pieces = []
             if record.WhichOneof("record_type") == "history":
-                rows.append({item.key or "/".join(item.nested_key): json.loads(item.value_json)
-                             for item in record.history.item})
+                rows.append(
+                    {item.key or "/".join(item.nested_key): json.loads(item.value_json) for item in record.history.item}
+                )
     return rows

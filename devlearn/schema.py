@@ -38,8 +38,8 @@ class TrainConf:
     evaluate_at_start: bool = True
     resume: bool = True
     progress: bool = True
-    threads: Optional[int] = None
-    run_dir: str = "runs/default"
+    threads: Optional[int] = 1
+    run_dir: str = "runs/${experiment_name}/${agent.name}/seed_${seed}"
 
 
 @dataclass
@@ -127,4 +127,6 @@ def register() -> None:
     store.store(group="task", name="task_schema", node=_section_schema(TaskConfig))
     for name, target in REGISTRY.items():
         module, cls = target.split(":")
-        store.store(group="agent", name=f"{name}_schema", node=agent_schema(name, getattr(importlib.import_module(module), cls)))
+        store.store(
+            group="agent", name=f"{name}_schema", node=agent_schema(name, getattr(importlib.import_module(module), cls))
+        )

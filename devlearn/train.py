@@ -34,8 +34,12 @@ from devlearn.task.evaluator import evaluate
 def provenance() -> dict:
     """Git commit and package versions, recorded in every run directory."""
     try:
-        commit = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
-                                cwd=Path(__file__).parent, timeout=10).stdout.strip() or None
+        commit = (
+            subprocess.run(
+                ["git", "rev-parse", "HEAD"], capture_output=True, text=True, cwd=Path(__file__).parent, timeout=10
+            ).stdout.strip()
+            or None
+        )
     except (OSError, subprocess.SubprocessError):
         commit = None
     versions = {}
@@ -56,9 +60,17 @@ def start_wandb(cfg: DictConfig, run_dir: Path, agent: str):
         return None
     import wandb
 
-    return wandb.init(mode=mode, project=cfg.wandb.project, entity=cfg.wandb.entity, dir=str(run_dir),
-                      group=str(cfg.experiment_name), tags=[agent, f"seed_{cfg.seed}"], name=f"{agent}-seed{cfg.seed}",
-                      config=OmegaConf.to_container(cfg, resolve=True), settings=wandb.Settings(console="off"))
+    return wandb.init(
+        mode=mode,
+        project=cfg.wandb.project,
+        entity=cfg.wandb.entity,
+        dir=str(run_dir),
+        group=str(cfg.experiment_name),
+        tags=[agent, f"seed_{cfg.seed}"],
+        name=f"{agent}-seed{cfg.seed}",
+        config=OmegaConf.to_container(cfg, resolve=True),
+        settings=wandb.Settings(console="off"),
+    )
 
 
 def check(cfg: DictConfig) -> None:
@@ -85,8 +97,7 @@ def finished_run(run_dir: Path, cfg: DictConfig) -> dict | None:
 
 def run(cfg: DictConfig) -> dict:
     check(cfg)
-    if cfg.train.get("threads"):
-        torch.set_num_threads(int(cfg.train.threads))
+    project_config.apply_threads(cfg)
     torch.manual_seed(int(cfg.seed))
     run_dir = Path(cfg.train.run_dir)
     finished = finished_run(run_dir, cfg)
@@ -114,14 +125,27 @@ def run(cfg: DictConfig) -> dict:
     def checkpoint_and_evaluate(at: int) -> None:
         for regime, trials in trial_sets.items():
             result = evaluate(learner, trials, world_config, task)
-            curve.append({"timestep": at, "regime": regime, "successes": result.successes,
-                          "trials": len(trials), "success_rate": result.success_rate})
+            curve.append(
+                {
+                    "timestep": at,
+                    "regime": regime,
+                    "successes": result.successes,
+                    "trials": len(trials),
+                    "success_rate": result.success_rate,
+                }
+            )
         # what the learner knows at this checkpoint (rules, landmarks, RL problems, activations
         # per rule for the autonomous agent), one JSON line per checkpoint
         knowledge.append({"timestep": at, **learner.knowledge_summary()})
         atomic_write_text(run_dir / "knowledge.jsonl", "".join(json.dumps(row) + "\n" for row in knowledge))
-        extra = {"step": at, "curve": curve, "stats": stats, "train_seconds": train_seconds,
-                 "session": session.state_dict(), "knowledge": knowledge}
+        extra = {
+            "step": at,
+            "curve": curve,
+            "stats": stats,
+            "train_seconds": train_seconds,
+            "session": session.state_dict(),
+            "knowledge": knowledge,
+        }
         name = f"step_{at:07d}.pt"
         save_checkpoint(checkpoints / name, learner, extra)
         atomic_write_text(latest, json.dumps({"file": name, "step": at}))
@@ -135,8 +159,9 @@ def run(cfg: DictConfig) -> dict:
         record = {f"{row['regime']}/success_rate": row["success_rate"] for row in curve if row["timestep"] == at}
         record.update({f"{row['regime']}/successes": row["successes"] for row in curve if row["timestep"] == at})
         record.update({f"train/{k}": v for k, v in stats.items() if isinstance(v, (int, float))})
-        record.update({f"knowledge/{k}": v for k, v in knowledge[-1].items()
-                       if isinstance(v, (int, float)) and k != "timestep"})
+        record.update(
+            {f"knowledge/{k}": v for k, v in knowledge[-1].items() if isinstance(v, (int, float)) and k != "timestep"}
+        )
         logger.log(record, step=at)
 
     if step == 0 and not curve and cfg.train.evaluate_at_start:
@@ -147,8 +172,14 @@ def run(cfg: DictConfig) -> dict:
         last = [row for row in curve if row["timestep"] == curve[-1]["timestep"]] if curve else []
         return " ".join(f"{row['regime']}={row['success_rate']:.2f}" for row in last)
 
-    bar = tqdm(total=total, initial=step, disable=not cfg.train.progress, unit="step", dynamic_ncols=True,
-               desc=f"{learner.name} seed {cfg.seed}")
+    bar = tqdm(
+        total=total,
+        initial=step,
+        disable=not cfg.train.progress,
+        unit="step",
+        dynamic_ncols=True,
+        desc=f"{learner.name} seed {cfg.seed}",
+    )
     while step < total:
         chunk = min(every - step % every, total - step)
         start = time.perf_counter()
@@ -163,19 +194,30 @@ def run(cfg: DictConfig) -> dict:
     bar.close()
     session.close()
     if logger is not None:
-        logger.summary.update({f"final/{row['regime']}": row["success_rate"] for row in curve if row["timestep"] == step})
+        logger.summary.update(
+            {f"final/{row['regime']}": row["success_rate"] for row in curve if row["timestep"] == step}
+        )
         logger.finish()
 
     final = {row["regime"]: row["success_rate"] for row in curve if row["timestep"] == step}
-    summary = {"agent": learner.name, "seed": int(cfg.seed), "steps": step, "final_success_rate": final,
-               "train_seconds": round(train_seconds, 2),
-               "train_steps_per_second": round(step / train_seconds, 1) if train_seconds else None,
-               "stats": stats, "run_dir": str(run_dir), "curve": str(run_dir / "curve.csv"),
-               "checkpoints": str(checkpoints)}
+    summary = {
+        "agent": learner.name,
+        "seed": int(cfg.seed),
+        "steps": step,
+        "final_success_rate": final,
+        "train_seconds": round(train_seconds, 2),
+        "train_steps_per_second": round(step / train_seconds, 1) if train_seconds else None,
+        "stats": stats,
+        "run_dir": str(run_dir),
+        "curve": str(run_dir / "curve.csv"),
+        "checkpoints": str(checkpoints),
+    }
     try:
         from devlearn.plot import plot_run
 
-        summary["figure"] = str(plot_run(run_dir / "curve.csv", run_dir / "curve.png", title=f"{learner.name}, seed {cfg.seed}"))
+        summary["figure"] = str(
+            plot_run(run_dir / "curve.csv", run_dir / "curve.png", title=f"{learner.name}, seed {cfg.seed}")
+        )
     except ImportError:
         summary["figure"] = None
     atomic_write_text(run_dir / "summary.json", json.dumps(summary, indent=2))
@@ -189,7 +231,9 @@ def main(cfg: DictConfig) -> None:
     print(f"curve:       {summary['curve']}")
     print(f"checkpoints: {summary['checkpoints']}")
     print(f"figure:      {summary['figure']}")
-    print(json.dumps({k: summary[k] for k in ("agent", "seed", "steps", "final_success_rate", "train_steps_per_second")}))
+    print(
+        json.dumps({k: summary[k] for k in ("agent", "seed", "steps", "final_success_rate", "train_steps_per_second")})
+    )
 
 
 if __name__ == "__main__":

@@ -6,6 +6,8 @@ from devlearn.task import PAPER_GOALS, TaskConfig, goals_from_config
 from devlearn.world.physics import Geometry, load_model
 from devlearn.world.world import WorldConfig
 
+torch.set_num_threads(1)  # as every entry point does (train.threads): the tests see the runs' numbers
+
 GOALS = PAPER_GOALS
 
 

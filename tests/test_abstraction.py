@@ -114,10 +114,10 @@ def test_context_sign_learns_landmark_and_good_side():
     assert rules, [model.describe_rule(r) for r in range(len(model.rules))]
     rule = rules[0]
     landmarks = model.spaces.values(2)
-    assert any(abs(l) < 0.3 for l in landmarks), landmarks
+    assert any(abs(mark) < 0.3 for mark in landmarks), landmarks
     assert model.rules.context_of(rule) == [2]
     good = model.context_tables().good(rule)
-    zero = next(i for i, l in enumerate(landmarks) if abs(l) < 0.3)
+    zero = next(i for i, mark in enumerate(landmarks) if abs(mark) < 0.3)
     right_side = {2 * i for i in range(zero + 1, len(landmarks) + 1)}  # intervals above the landmark
     assert good and {cell[0] for cell in good} <= right_side | {2 * zero + 2}
     assert all(cell[0] > 2 * zero + 1 for cell in good)
@@ -160,20 +160,25 @@ def test_babbling_in_the_real_world_finds_the_dead_zone_and_motor_rules(tmp_path
 
     path = tmp_path / "knowledge.pt"
     save_abstraction(path, model)
-    shown = subprocess.run([sys.executable, "-m", "devlearn.inspect", str(path), "--rules", "5"],
-                           capture_output=True, text=True)
+    shown = subprocess.run(
+        [sys.executable, "-m", "devlearn.inspect", str(path), "--rules", "5"], capture_output=True, text=True
+    )
     assert shown.returncode == 0 and "landmarks:" in shown.stdout and "ux" in shown.stdout
-    bad = subprocess.run([sys.executable, "-m", "devlearn.inspect", str(tmp_path / "none.pt")],
-                         capture_output=True, text=True)
+    bad = subprocess.run(
+        [sys.executable, "-m", "devlearn.inspect", str(tmp_path / "none.pt")], capture_output=True, text=True
+    )
     assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1
 
 
 def _full_rule_set(replace_redundant):
     """Two judged rules fill the set (max_rules = 2), both predicting y' -> (0, inf) from an
     event that never happens (c has no landmark yet, so c never changes value)."""
-    model = Abstraction(settings({"m": 2000.0, "x_dot": 2.0, "y_dot": 2.0, "c": 10.0},
-                                 max_rules=2, replace_redundant=replace_redundant),
-                        [MOTOR, RESPONSE, NOISE, CONTEXT])
+    model = Abstraction(
+        settings(
+            {"m": 2000.0, "x_dot": 2.0, "y_dot": 2.0, "c": 10.0}, max_rules=2, replace_redundant=replace_redundant
+        ),
+        [MOTOR, RESPONSE, NOISE, CONTEXT],
+    )
     y_up = model.spaces.codes_with_sign(2, +1)
     model.rules.add(torch.tensor([[3, 0, 0], [3, 0, 0]]), torch.tensor([[2, *y_up], [2, *y_up]]), 0)
     model.rules.activations[:] = 250
@@ -204,8 +209,7 @@ def test_a_position_is_reachable_once_its_direction_is_predicted_both_ways():
     predict c' -> (-inf, 0) and c' -> (0, inf); one sign alone is not enough."""
     position = Variable("c", "c", "continuous", "a position")
     rate = Variable("c_dot", "c'", "direction", "its change")
-    model = Abstraction(settings({"m": 2000.0, "c": 10.0, "c_dot": 2.0}),
-                        [MOTOR, position, rate])
+    model = Abstraction(settings({"m": 2000.0, "c": 10.0, "c_dot": 2.0}), [MOTOR, position, rate])
     model.insert_landmark(1, 2.0)
     on_c = model.table.index.variable_of == 1
     down, up = (model.spaces.codes_with_sign(2, sign) for sign in (-1, +1))
@@ -218,8 +222,9 @@ def test_a_position_is_reachable_once_its_direction_is_predicted_both_ways():
     assert model.reachable()[on_c].all()
     model.rules.best_reliability[1] = 0.5  # no longer reliable
     assert not model.reachable()[on_c].any()
-    off = Abstraction(settings({"m": 2000.0, "c": 10.0, "c_dot": 2.0}, move_by_direction=False),
-                      [MOTOR, position, rate])
+    off = Abstraction(
+        settings({"m": 2000.0, "c": 10.0, "c_dot": 2.0}, move_by_direction=False), [MOTOR, position, rate]
+    )
     assert off.rates == {}
 
 
@@ -238,8 +243,9 @@ def test_babbling_in_the_real_world_finds_contact_rules_with_the_hand_block_cont
     contact = [r for name in ("bx_dot", "by_dot") for r in model.find_rules(e1=("d", touching), e2=(name, None))]
     described = [model.describe_rule(r) for r in contact]
     hand_block = {model.names.index("cx"), model.names.index("cy")}
-    assert any(hand_block & set(model.rules.context_of(r)) and float(model.rules.best_reliability[r]) >= 0.6
-               for r in contact), described
+    assert any(
+        hand_block & set(model.rules.context_of(r)) and float(model.rules.best_reliability[r]) >= 0.6 for r in contact
+    ), described
     assert any(abs(mark + 2.0) < 0.1 for mark in model.spaces.values(model.names.index("cx")))
 
 

@@ -41,13 +41,18 @@ def test_backchaining_brings_about_hand_motion_from_a_standing_start():
     spaces = model.spaces
     positive_ux = 2 * spaces.values(UX).index(300.0) + 2
     positive = {v: spaces.codes_with_sign(v, +1) for v in (HX_DOT, CX_DOT)}
-    model.rules.add(torch.tensor([[UX, positive_ux, positive_ux], [HX_DOT, *positive[HX_DOT]]]),
-                    torch.tensor([[HX_DOT, *positive[HX_DOT]], [CX_DOT, *positive[CX_DOT]]]), 0)
+    model.rules.add(
+        torch.tensor([[UX, positive_ux, positive_ux], [HX_DOT, *positive[HX_DOT]]]),
+        torch.tensor([[HX_DOT, *positive[HX_DOT]], [CX_DOT, *positive[CX_DOT]]]),
+        0,
+    )
     tables = ContextTables(model.rules, spaces, ContextSettings(min_count=5))
     chain = Backchainer([UX, UY], (world.geometry.motor_low, world.geometry.motor_high))
     codes = spaces.code(variables[0])
     assert codes[CX_DOT] == spaces.values(CX_DOT).index(0.0) * 2 + 1  # at rest: cx' = 0
-    command = chain.command((CX_DOT, *positive[CX_DOT]), model.rules, tables, spaces, codes, torch.Generator().manual_seed(0))
+    command = chain.command(
+        (CX_DOT, *positive[CX_DOT]), model.rules, tables, spaces, codes, torch.Generator().manual_seed(0)
+    )
     assert command is not None and 300 < command[0] <= 1000 and command[1] == 0.0
     happened = False
     for _ in range(10):
@@ -57,8 +62,12 @@ def test_backchaining_brings_about_hand_motion_from_a_standing_start():
     assert happened
     # nothing predicts the block's motion: no chain, no command
     bx_dot = perception.index("bx_dot")
-    assert chain.command((bx_dot, *spaces.codes_with_sign(bx_dot, -1)), model.rules, tables, spaces, codes,
-                         torch.Generator()) is None
+    assert (
+        chain.command(
+            (bx_dot, *spaces.codes_with_sign(bx_dot, -1)), model.rules, tables, spaces, codes, torch.Generator()
+        )
+        is None
+    )
 
 
 def test_backchaining_moves_a_position_no_rule_predicts():
@@ -72,15 +81,18 @@ def test_backchaining_moves_a_position_no_rule_predicts():
     cx = perception.index("cx")
     model.insert_landmark(cx, -8.0)
     positive_ux = 2 * spaces.values(UX).index(300.0) + 2
-    model.rules.add(torch.tensor([[UX, positive_ux, positive_ux]]), torch.tensor([[CX_DOT, *spaces.codes_with_sign(CX_DOT, +1)]]), 0)
+    model.rules.add(
+        torch.tensor([[UX, positive_ux, positive_ux]]), torch.tensor([[CX_DOT, *spaces.codes_with_sign(CX_DOT, +1)]]), 0
+    )
     tables = ContextTables(model.rules, spaces, ContextSettings(min_count=5))
     above = 2 * spaces.values(cx).index(-8.0) + 2
     target = (cx, above, above)
     codes = spaces.code(variables[0])
     assert int(codes[cx]) < above
     bounds = (world.geometry.motor_low, world.geometry.motor_high)
-    command = Backchainer([UX, UY], bounds, rates=model.rates).command(target, model.rules, tables, spaces, codes,
-                                                                       torch.Generator().manual_seed(0))
+    command = Backchainer([UX, UY], bounds, rates=model.rates).command(
+        target, model.rules, tables, spaces, codes, torch.Generator().manual_seed(0)
+    )
     assert command is not None and command[0] > 300 and command[1] == 0.0
     reached = False
     for _ in range(40):
@@ -138,6 +150,7 @@ def test_a_landmark_mid_learning_keeps_the_unaffected_cells_exactly():
     problem, generator = _grid_problem(), torch.Generator().manual_seed(1)
     for _ in range(50):
         _run_episode(problem, generator, (0, 0), (4, 4), explore=True)
+
     def dense(problem):
         q = torch.stack([problem.values(state) for state in range(problem.n_states)])
         visits = torch.zeros_like(q, dtype=torch.long)
@@ -185,7 +198,7 @@ def test_exploration_weights_follow_the_formula_on_hand_built_rules():
     success[:60, 2] = True
     for t in range(80):
         rules.best_reliability = torch.tensor([0.1 + 0.01 * t, 0.5, 0.3], dtype=torch.float64)
-        rules.record(torch.ones(1, 3, dtype=torch.bool), success[t:t + 1], values[t:t + 1])
+        rules.record(torch.ones(1, 3, dtype=torch.bool), success[t : t + 1], values[t : t + 1])
     tables = ContextTables(rules, spaces, ContextSettings(min_count=5))
     state = spaces.code(torch.tensor([0.0, 0.0, 2.0]))  # v2 > 0
     improvement = rules.improvement()
@@ -195,8 +208,9 @@ def test_exploration_weights_follow_the_formula_on_hand_built_rules():
     assert torch.allclose(rules.improvement(), expected_i)
     assert torch.allclose(improvement[1:], torch.zeros(2, dtype=torch.float64))
     predicted = tables.predicted(state)
-    wilson = reliability_estimate(torch.tensor([40.0, 20.0, 60.0], dtype=torch.float64),
-                                  torch.tensor([40.0, 40.0, 80.0], dtype=torch.float64))
+    wilson = reliability_estimate(
+        torch.tensor([40.0, 20.0, 60.0], dtype=torch.float64), torch.tensor([40.0, 40.0, 80.0], dtype=torch.float64)
+    )
     assert torch.allclose(predicted, wilson)
     weights = exploration_weights(rules.improvement(), predicted, 0.001)
     assert torch.allclose(weights, torch.tensor([0.03 * float(wilson[0]), 0.001, 0.001], dtype=torch.float64))
@@ -204,8 +218,13 @@ def test_exploration_weights_follow_the_formula_on_hand_built_rules():
     assert tables.in_good(spaces.code(torch.tensor([0.0, 0.0, -2.0]))).tolist() == [False, False, True]
 
 
-TINY = ["agent=autonomous", "eval.trials=10", "train.checkpoint_every=1000", "train.progress=false",
-        "wandb.mode=disabled"]
+TINY = [
+    "agent=autonomous",
+    "eval.trials=10",
+    "train.checkpoint_every=1000",
+    "train.progress=false",
+    "wandb.mode=disabled",
+]
 
 
 def _config(run_dir, *overrides):
@@ -236,15 +255,30 @@ def test_autonomous_training_resumes_to_the_same_knowledge(tmp_path):
 def test_the_practice_diagnostic_runs_from_a_checkpoint(tmp_path):
     """benchmarks/practice_goal_rules (the issue-5 diagnostic) runs end to end from an agent's
     checkpoint and from an abstraction alone: one JSON line per evaluation, the goals' rules
-    unchanged (the knowledge is frozen), and a bad argument is refused. (Its findings need a full run: README, "Practice alone".)"""
+    unchanged (the knowledge is frozen), and a bad argument is refused. (Its findings need a
+    full run: README, "Practice alone".)"""
     import json
     import subprocess
     import sys
 
     run(_config(tmp_path, "train.steps=6000", "train.checkpoint_every=6000", "train.evaluate_at_start=false"))
     checkpoint = tmp_path / "checkpoints" / "step_0006000.pt"
-    done = subprocess.run([sys.executable, "-m", "benchmarks.practice_goal_rules", str(checkpoint), "--steps", "400",
-                           "--every", "200", "eval.trials=6", "task.steps=60"], capture_output=True, text=True)
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "benchmarks.practice_goal_rules",
+            str(checkpoint),
+            "--steps",
+            "400",
+            "--every",
+            "200",
+            "eval.trials=6",
+            "task.steps=60",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert done.returncode == 0, done.stderr[-2000:]
     lines = [json.loads(line) for line in done.stdout.splitlines()]
     assert "rules_for_each_goal" in lines[0]
@@ -252,8 +286,11 @@ def test_the_practice_diagnostic_runs_from_a_checkpoint(tmp_path):
     assert [r["practice_steps"] for r in reports] == [0, 200, 400]
     assert all(set(r) >= {"hard", "uniform", "goal_rules"} for r in reports)
     assert reports[0]["goal_rules"].keys() == reports[-1]["goal_rules"].keys()  # frozen knowledge
-    bad = subprocess.run([sys.executable, "-m", "benchmarks.practice_goal_rules", str(checkpoint), "--every", "0"],
-                         capture_output=True, text=True)
+    bad = subprocess.run(
+        [sys.executable, "-m", "benchmarks.practice_goal_rules", str(checkpoint), "--every", "0"],
+        capture_output=True,
+        text=True,
+    )
     assert bad.returncode != 0 and "--every" in bad.stderr
     # an abstraction alone (benchmarks.abstraction --out) is read too: its RL problems are posed afresh
     from benchmarks.abstraction import make_abstraction
@@ -263,19 +300,32 @@ def test_the_practice_diagnostic_runs_from_a_checkpoint(tmp_path):
     model, babbling = make_abstraction()
     babble(model, 3000, seed=0, **babbling)
     save_abstraction(tmp_path / "abstraction.pt", model)
-    alone = subprocess.run([sys.executable, "-m", "benchmarks.practice_goal_rules", str(tmp_path / "abstraction.pt"),
-                            "--steps", "100", "--every", "100", "eval.trials=6", "task.steps=60"],
-                           capture_output=True, text=True)
+    alone = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "benchmarks.practice_goal_rules",
+            str(tmp_path / "abstraction.pt"),
+            "--steps",
+            "100",
+            "--every",
+            "100",
+            "eval.trials=6",
+            "task.steps=60",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert alone.returncode == 0, alone.stderr[-2000:]
     assert [json.loads(line).get("practice_steps") for line in alone.stdout.splitlines()] == [None, 0, 100]
 
 
-def test_a_goal_added_in_the_config_reaches_the_agent_as_an_event(tmp_path):
+def test_a_goal_added_in_the_config_reaches_the_agent_as_an_event():
     """A fifth goal ("back": the block moves toward the agent) is config data only: the agent
     turns it into by' -> (-inf, 0) and the evaluator runs it, with no agent code touched."""
     from devlearn import config as project_config
-    from devlearn.task.evaluator import evaluate
     from devlearn.registry import make_learner
+    from devlearn.task.evaluator import evaluate
 
     back = "+task.goals.back={target: [by_dot, -1], wrong: [[by_dot, 1], [bx_dot, 1], [bx_dot, -1]]}"
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
@@ -289,5 +339,7 @@ def test_a_goal_added_in_the_config_reaches_the_agent_as_an_event(tmp_path):
     assert learner.goal_event(names.index("forward")) == (by_dot, zero + 1, 2 * len(spaces.values(by_dot)))
     trials = project_config.trials(cfg, "uniform")
     assert (trials.goal == names.index("back")).any()
-    result = evaluate(learner, trials, project_config.world_config(cfg), dataclasses.replace(project_config.task(cfg), steps=50))
+    result = evaluate(
+        learner, trials, project_config.world_config(cfg), dataclasses.replace(project_config.task(cfg), steps=50)
+    )
     assert len(result.outcome) == 12

@@ -128,12 +128,15 @@ def test_cli_prints_one_json_line():
     assert record["success_rate"] == record["successes"] / 10
 
 
-@pytest.mark.parametrize("arguments,message", [
-    (["agent=nobody"], "unknown agent 'nobody'"),
-    (["eval.trials=0"], "positive"),
-    (["task.goal_names=[up]"], "unknown goal 'up'"),
-    (["eval.regime=easy"], "unknown regime"),
-])
+@pytest.mark.parametrize(
+    "arguments,message",
+    [
+        (["agent=nobody"], "unknown agent 'nobody'"),
+        (["eval.trials=0"], "positive"),
+        (["task.goal_names=[up]"], "unknown goal 'up'"),
+        (["eval.regime=easy"], "unknown regime"),
+    ],
+)
 def test_cli_bad_input_gives_one_clear_line(arguments, message):
     done = run_cli(*arguments)
     assert done.returncode == 2

@@ -22,20 +22,33 @@ class Reach1D(EnvBase):
         self.generator = torch.Generator().manual_seed(0)
 
     def _reset(self, td, **kwargs):
-        mask = torch.ones(self.n, dtype=torch.bool) if td is None or "_reset" not in td.keys() else td["_reset"].reshape(-1)
+        mask = (
+            torch.ones(self.n, dtype=torch.bool)
+            if td is None or "_reset" not in td.keys()
+            else td["_reset"].reshape(-1)
+        )
         if not hasattr(self, "x"):
             self.x, self.t = torch.zeros(self.n, 1), torch.zeros(self.n, 1)
         self.x[mask] = torch.rand(int(mask.sum()), 1, generator=self.generator) * 2 - 1
         self.t[mask] = 0
         false = torch.zeros(self.n, 1, dtype=torch.bool)
-        return TensorDict({"observation": self.x.clone(), "done": false, "terminated": false.clone()}, batch_size=[self.n])
+        return TensorDict(
+            {"observation": self.x.clone(), "done": false, "terminated": false.clone()}, batch_size=[self.n]
+        )
 
     def _step(self, td):
         self.x = (self.x + 0.1 * td["action"]).clamp(-2, 2)
         self.t += 1
         done = self.t >= 20
-        return TensorDict({"observation": self.x.clone(), "reward": -self.x.abs(), "done": done,
-                           "terminated": torch.zeros_like(done)}, batch_size=[self.n])
+        return TensorDict(
+            {
+                "observation": self.x.clone(),
+                "reward": -self.x.abs(),
+                "done": done,
+                "terminated": torch.zeros_like(done),
+            },
+            batch_size=[self.n],
+        )
 
     def _set_seed(self, seed):
         self.generator.manual_seed(seed or 0)
@@ -49,8 +62,16 @@ def test_ppo_improves_its_return_on_a_tiny_task():
     def record(frames, batch, stats):
         returns.append(float(batch["next", "reward"].mean()))
 
-    train_on(env, total_frames=16 * 64 * 25, frames_per_batch=16 * 64, seed=0, hidden=32, minibatch=256,
-             lr=3e-3, on_batch=record)
+    train_on(
+        env,
+        total_frames=16 * 64 * 25,
+        frames_per_batch=16 * 64,
+        seed=0,
+        hidden=32,
+        minibatch=256,
+        lr=3e-3,
+        on_batch=record,
+    )
     first, last = sum(returns[:3]) / 3, sum(returns[-3:]) / 3
     assert last > first + 0.15, returns  # mean |x| shrinks markedly (random policy: ~0.5)
 
@@ -92,8 +113,15 @@ def test_ppo_trains_through_the_shared_loop_and_resumes(tmp_path):
     from devlearn.train import run
 
     def cfg(run_dir, steps):
-        overrides = ["agent=ppo", f"train.steps={steps}", "train.checkpoint_every=2000", "eval.trials=10",
-                     "train.progress=false", f"train.run_dir={run_dir}", "agent.normalisation_frames=200"]
+        overrides = [
+            "agent=ppo",
+            f"train.steps={steps}",
+            "train.checkpoint_every=2000",
+            "eval.trials=10",
+            "train.progress=false",
+            f"train.run_dir={run_dir}",
+            "agent.normalisation_frames=200",
+        ]
         with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
             return compose(config_name="config", overrides=overrides)
 

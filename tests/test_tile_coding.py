@@ -60,7 +60,7 @@ def test_bins_fall_where_design_puts_them(context):
 
 
 def test_every_variable_and_the_goal_reach_the_features(context):
-    learner = TileSarsa(context, tile_widths=WIDTHS)
+    learner = TileSarsa(context, state_variables=perception.NAMES, tile_widths=WIDTHS)
     variables = torch.zeros(1, perception.N_VARIABLES, dtype=torch.float64)
     base = learner.features(variables, torch.tensor([0]))
     assert base.shape == (1, 100, 16)
@@ -98,7 +98,7 @@ def test_sarsa_lambda_learns_mountain_car():
         action = greedy(sarsa.q(tiles))
         sarsa.clear(world)
         sarsa.visit(world, tiles[action][None])
-        for t in range(1, 20_000):
+        for t in range(1, 20_000):  # noqa: B007 (t, the episode length, is read after the loop)
             observation, reward, terminated, _, _ = env.step(action)
             if terminated:
                 sarsa.update(world, torch.tensor([reward]) - sarsa.newest_q(world))
@@ -123,12 +123,18 @@ def test_tile_sarsa_learns_the_task_beyond_random(tmp_path):
     from devlearn import config as project_config
     from devlearn.checkpoints import load_learner_state
     from devlearn.config import CONF_DIR
-    from devlearn.task.evaluator import evaluate
     from devlearn.registry import make_learner
+    from devlearn.task.evaluator import evaluate
     from devlearn.train import run
 
-    overrides = ["agent=tile_sarsa", "train.steps=100000", "train.checkpoint_every=100000",
-                 "train.evaluate_at_start=false", "train.progress=false", f"train.run_dir={tmp_path}"]
+    overrides = [
+        "agent=tile_sarsa",
+        "train.steps=100000",
+        "train.checkpoint_every=100000",
+        "train.evaluate_at_start=false",
+        "train.progress=false",
+        f"train.run_dir={tmp_path}",
+    ]
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
         cfg = compose(config_name="config", overrides=overrides)
     run(cfg)

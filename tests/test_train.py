@@ -13,8 +13,14 @@ from devlearn.config import CONF_DIR
 from devlearn.results import read_curve, read_wandb_history
 from devlearn.train import run
 
-TINY = ["agent=tile_sarsa", "agent.training_worlds=4", "eval.trials=10", "train.checkpoint_every=400", "train.progress=false",
-        "wandb.mode=disabled"]
+TINY = [
+    "agent=tile_sarsa",
+    "agent.training_worlds=4",
+    "eval.trials=10",
+    "train.checkpoint_every=400",
+    "train.progress=false",
+    "wandb.mode=disabled",
+]
 
 
 def config(run_dir, *overrides):
@@ -26,7 +32,8 @@ def test_training_writes_checkpoints_curve_and_summary(tmp_path):
     summary = run(config(tmp_path, "train.steps=800"))
     curve = read_curve(tmp_path / "curve.csv")
     assert [(r["timestep"], r["regime"]) for r in curve] == [
-        (t, regime) for t in (0, 400, 800) for regime in ("hard", "uniform")]
+        (t, regime) for t in (0, 400, 800) for regime in ("hard", "uniform")
+    ]
     assert all(r["trials"] == 10 for r in curve)
     assert (tmp_path / "checkpoints" / "step_0000800.pt").exists()
     assert json.loads((tmp_path / "summary.json").read_text())["steps"] == 800
@@ -66,7 +73,10 @@ def test_bad_input_gives_one_clear_line(tmp_path, context):
         (cli("devlearn.train", "train.steps=-5", f"train.run_dir={tmp_path}/neg"), "train.steps must be positive"),
         (cli("devlearn.train", "agent=scripted", f"train.run_dir={tmp_path}/s"), "does not learn"),
         (cli("devlearn.train", "train.stepz=5"), "Could not override 'train.stepz'"),
-        (cli("devlearn.train", "agent=autonomous", "agent.rl.epsilon_typo=0.1", f"train.run_dir={tmp_path}/a"), "epsilon_typo"),
+        (
+            cli("devlearn.train", "agent=autonomous", "agent.rl.epsilon_typo=0.1", f"train.run_dir={tmp_path}/a"),
+            "epsilon_typo",
+        ),
     ]
     other = tmp_path / "scripted.pt"
     save_checkpoint(other, ScriptedController(context))
@@ -96,8 +106,16 @@ class _ShellCommand:
 def test_a_crafted_checkpoint_is_refused_without_running_its_payload(tmp_path):
     marker = tmp_path / "payload_ran"
     crafted = tmp_path / "crafted.pt"
-    torch.save({"format": "devlearn-checkpoint", "version": 2, "agent": "tile_sarsa",
-                "learner": {"weights": _ShellCommand(marker)}, "extra": {}}, crafted)
+    torch.save(
+        {
+            "format": "devlearn-checkpoint",
+            "version": 2,
+            "agent": "tile_sarsa",
+            "learner": {"weights": _ShellCommand(marker)},
+            "extra": {},
+        },
+        crafted,
+    )
     done = cli("devlearn.evaluate", "agent=tile_sarsa", f"checkpoint={crafted}")
     assert not marker.exists(), "loading the checkpoint ran its payload"
     assert done.returncode == 2
@@ -110,27 +128,43 @@ def test_a_crafted_checkpoint_is_refused_without_running_its_payload(tmp_path):
 
 def test_evaluate_reads_a_trained_checkpoint(tmp_path):
     run(config(tmp_path, "train.steps=400"))
-    done = cli("devlearn.evaluate", "agent=tile_sarsa", f"checkpoint={tmp_path}/checkpoints/step_0000400.pt",
-               "eval.regime=hard", "eval.trials=10")
+    done = cli(
+        "devlearn.evaluate",
+        "agent=tile_sarsa",
+        f"checkpoint={tmp_path}/checkpoints/step_0000400.pt",
+        "eval.regime=hard",
+        "eval.trials=10",
+    )
     assert done.returncode == 0, done.stderr
     record = json.loads(done.stdout)
     assert record["agent"] == "tile_sarsa" and record["trials"] == 10 and record["regime"] == "hard"
 
 
-@pytest.mark.parametrize("agent,steps", [(["agent=tile_sarsa", "agent.training_worlds=4"], 400), (["agent=autonomous"], 2000)],
-                         ids=["tile_sarsa", "autonomous"])
+@pytest.mark.parametrize(
+    "agent,steps",
+    [(["agent=tile_sarsa", "agent.training_worlds=4"], 400), (["agent=autonomous"], 2000)],
+    ids=["tile_sarsa", "autonomous"],
+)
 def test_a_checkpoint_evaluated_later_repeats_its_curve(tmp_path, agent, steps):
     """An evaluation's randomness (ties, motor values inside a qualitative action) restarts
     with every set of trials: evaluating a saved checkpoint again gives every trial the same
     motor commands as the evaluation the training loop ran, and training never sees it."""
     from devlearn import config as project_config
     from devlearn.checkpoints import load_learner_state
-    from devlearn.task.evaluator import evaluate
     from devlearn.registry import make_learner
+    from devlearn.task.evaluator import evaluate
 
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="config", overrides=[*agent, *TINY[2:], f"train.run_dir={tmp_path}",
-                                                       f"train.steps={steps}", f"train.checkpoint_every={steps}"])
+        cfg = compose(
+            config_name="config",
+            overrides=[
+                *agent,
+                *TINY[2:],
+                f"train.run_dir={tmp_path}",
+                f"train.steps={steps}",
+                f"train.checkpoint_every={steps}",
+            ],
+        )
     run(cfg)
     trials, world_config = project_config.trials(cfg, "uniform"), project_config.world_config(cfg)
     learner = make_learner(cfg.agent, project_config.learner_context(cfg))
@@ -152,7 +186,9 @@ def test_wandb_logs_offline_by_default_and_the_curve_reads_back(tmp_path):
     assert len(runs) == 1
     history = read_wandb_history(runs[0] / f"run-{runs[0].name.split('-')[-1]}.wandb")
     curve = read_curve(tmp_path / "curve.csv")
-    logged = {(row["_step"], regime): row[f"{regime}/success_rate"] for row in history for regime in ("hard", "uniform")}
+    logged = {
+        (row["_step"], regime): row[f"{regime}/success_rate"] for row in history for regime in ("hard", "uniform")
+    }
     assert logged == {(r["timestep"], r["regime"]): r["success_rate"] for r in curve}
     assert len(history) == 3 and all("train/episodes" in row for row in history[1:])
 
@@ -168,10 +204,21 @@ def test_smoke_experiment_runs_end_to_end_from_the_command_line(tmp_path):
 
 def test_joblib_multirun_of_two_learners_and_two_seeds_gives_the_figures(tmp_path):
     sweep = tmp_path / "sweep"
-    done = cli("devlearn.train", "-m", "agent=tile_sarsa,tile_sarsa_paper", "seed=0,1", "hydra/launcher=local",
-               "hydra.launcher.n_jobs=2", "train.steps=800", "train.checkpoint_every=400", "eval.trials=10",
-               "train.progress=false", "wandb.mode=disabled",
-               f"train.run_dir={sweep}/${{agent.name}}/seed_${{seed}}", f"hydra.sweep.dir={tmp_path}/hydra")
+    done = cli(
+        "devlearn.train",
+        "-m",
+        "agent=tile_sarsa,tile_sarsa_paper",
+        "seed=0,1",
+        "hydra/launcher=local",
+        "hydra.launcher.n_jobs=2",
+        "train.steps=800",
+        "train.checkpoint_every=400",
+        "eval.trials=10",
+        "train.progress=false",
+        "wandb.mode=disabled",
+        f"train.run_dir={sweep}/${{agent.name}}/seed_${{seed}}",
+        f"hydra.sweep.dir={tmp_path}/hydra",
+    )
     assert done.returncode == 0, done.stderr[-2000:]
     summaries = sorted(p.parent.relative_to(sweep).as_posix() for p in sweep.rglob("summary.json"))
     assert summaries == ["tile_sarsa/seed_0", "tile_sarsa/seed_1", "tile_sarsa_paper/seed_0", "tile_sarsa_paper/seed_1"]
@@ -189,13 +236,24 @@ def test_a_killed_run_resumes_from_its_last_checkpoint_and_ends_the_same(tmp_pat
     import signal
     import time
 
-    arguments = ["agent=tile_sarsa", "agent.training_worlds=4", "eval.trials=10", "train.checkpoint_every=400", "train.steps=4000",
-                 "train.progress=false", "wandb.mode=disabled"]
+    arguments = [
+        "agent=tile_sarsa",
+        "agent.training_worlds=4",
+        "eval.trials=10",
+        "train.checkpoint_every=400",
+        "train.steps=4000",
+        "train.progress=false",
+        "wandb.mode=disabled",
+    ]
     reference = cli("devlearn.train", *arguments, f"train.run_dir={tmp_path}/whole")
     assert reference.returncode == 0, reference.stderr
     killed_dir = tmp_path / "killed"
-    process = subprocess.Popen([sys.executable, "-m", "devlearn.train", *arguments, f"train.run_dir={killed_dir}"],
-                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    process = subprocess.Popen(
+        [sys.executable, "-m", "devlearn.train", *arguments, f"train.run_dir={killed_dir}"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
     deadline = time.time() + 120
     while not (killed_dir / "checkpoints" / "step_0000800.pt").exists() and time.time() < deadline:
         time.sleep(0.05)
@@ -212,22 +270,37 @@ def test_a_killed_run_resumes_from_its_last_checkpoint_and_ends_the_same(tmp_pat
 
 
 # (no agent.* knobs: a multirun composes the default agent's schema before the sweep's choice)
-SWEEP = ["agent=tile_sarsa", "eval.trials=10", "train.checkpoint_every=400",
-         "train.progress=false", "wandb.mode=disabled"]
+SWEEP = [
+    "agent=tile_sarsa",
+    "eval.trials=10",
+    "train.checkpoint_every=400",
+    "train.progress=false",
+    "wandb.mode=disabled",
+]
 
 
 def test_submitit_local_multirun_of_two_seeds_gives_the_figure(tmp_path):
     """The cluster path (Hydra's submitit launcher) with submitit's local executor."""
     sweep = tmp_path / "sweep"
-    done = cli("devlearn.train", "-m", "seed=0,1", "hydra/launcher=submitit_local", "hydra.launcher.timeout_min=10",
-               *SWEEP, "train.steps=800", f"train.run_dir={sweep}/${{agent.name}}/seed_${{seed}}",
-               f"hydra.sweep.dir={tmp_path}/hydra")
+    done = cli(
+        "devlearn.train",
+        "-m",
+        "seed=0,1",
+        "hydra/launcher=submitit_local",
+        "hydra.launcher.timeout_min=10",
+        *SWEEP,
+        "train.steps=800",
+        f"train.run_dir={sweep}/${{agent.name}}/seed_${{seed}}",
+        f"hydra.sweep.dir={tmp_path}/hydra",
+    )
     assert done.returncode == 0, done.stderr[-2000:]
     assert sorted(p.parent.name for p in sweep.rglob("summary.json")) == ["seed_0", "seed_1"]
     assert list((tmp_path / "hydra" / ".submitit").glob("*/*_result.pkl"))  # ran as submitit jobs
     plotted = cli("devlearn.plot", str(sweep))
     assert plotted.returncode == 0, plotted.stderr
-    assert (sweep / "figure5_hard.png").exists() and "| tile_sarsa | hard | 2 |" in (sweep / "final_success_rates.md").read_text()
+    assert (sweep / "figure5_hard.png").exists() and "| tile_sarsa | hard | 2 |" in (
+        sweep / "final_success_rates.md"
+    ).read_text()
 
 
 def test_a_killed_sweep_restarts_without_redoing_finished_runs(tmp_path):
@@ -239,9 +312,19 @@ def test_a_killed_sweep_restarts_without_redoing_finished_runs(tmp_path):
     import time
 
     sweep = tmp_path / "sweep"
-    command = [sys.executable, "-m", "devlearn.train", "-m", "seed=0,1", "hydra/launcher=local", "hydra.launcher.n_jobs=1",
-               *SWEEP, "train.steps=4000", f"train.run_dir={sweep}/${{agent.name}}/seed_${{seed}}",
-               f"hydra.sweep.dir={tmp_path}/hydra"]
+    command = [
+        sys.executable,
+        "-m",
+        "devlearn.train",
+        "-m",
+        "seed=0,1",
+        "hydra/launcher=local",
+        "hydra.launcher.n_jobs=1",
+        *SWEEP,
+        "train.steps=4000",
+        f"train.run_dir={sweep}/${{agent.name}}/seed_${{seed}}",
+        f"hydra.sweep.dir={tmp_path}/hydra",
+    ]
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     part_way = sweep / "tile_sarsa" / "seed_1" / "checkpoints" / "step_0000800.pt"
     deadline = time.time() + 300

@@ -31,7 +31,9 @@ def test_seventeen_variables_one_table():
 def test_dead_zone_below_300_moves_nothing_above_moves_faster_with_force():
     commands = [(299, 0), (-299, 0), (0, 299), (0, -250), (299, -299), (150, 0), (400, 0), (700, 0), (0, -400)]
     world = ArmBlockWorld(len(commands))
-    start = world.reset(hand_xy=xy(*[(0, -5)] * len(commands)), block_xy=xy(*[(0, 5)] * len(commands)))[:, [HX, HY]].clone()
+    start = world.reset(hand_xy=xy(*[(0, -5)] * len(commands)), block_xy=xy(*[(0, 5)] * len(commands)))[
+        :, [HX, HY]
+    ].clone()
     moved = (hold(world, commands, ONE_SECOND)[:, [HX, HY]] - start).norm(dim=1)
     assert (moved[:6] < 1e-3).all(), moved
     assert moved[6] > 0.5 and moved[8] > 0.5
@@ -82,7 +84,7 @@ def test_distance_is_zero_exactly_while_touching():
     assert v[0, BX] > 5.5  # the push moved the block
 
 
-def test_direction_of_change_is_the_per_step_change(geometry):
+def test_direction_of_change_is_the_per_step_change():
     world = ArmBlockWorld(2)
     before = world.reset().clone()
     after = world.step(xy((800, -800), (0, 500)))

@@ -5,5 +5,5 @@ regimes: [hard, uniform]  # paper 5: each checkpoint evaluated under both goal-s
 evaluate_at_start: true   # our choice: also evaluate the untrained learner (timestep 0)
 resume: true              # restart from the run directory's last checkpoint when one exists
 progress: true            # tqdm progress bar
-threads: null             # our choice: torch threads per run (null = torch's default); experiment=paper sets 1 and runs in parallel (docs/interpretation.md)
+threads: 1                # our choice: one torch thread per run (null = torch's default): every tensor is small, and a sweep runs several runs side by side (docs/interpretation.md)
 run_dir: runs/${experiment_name}/${agent.name}/seed_${seed}

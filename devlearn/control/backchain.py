@@ -25,8 +25,14 @@ from devlearn.model.rules import RuleSet
 from devlearn.qualitative.quantity_space import QuantitySpaces
 
 
-def sample_motor(spaces: QuantitySpaces, motor: int, low_code: int, high_code: int, bounds: tuple[float, float],
-                 generator: torch.Generator) -> float:
+def sample_motor(
+    spaces: QuantitySpaces,
+    motor: int,
+    low_code: int,
+    high_code: int,
+    bounds: tuple[float, float],
+    generator: torch.Generator,
+) -> float:
     """A random real value of `motor` inside the qualitative values low_code..high_code,
     within the motor's physical range (an open end of the quantity space stops there)."""
     code = int(torch.randint(low_code, high_code + 1, (), generator=generator))
@@ -38,8 +44,14 @@ def sample_motor(spaces: QuantitySpaces, motor: int, low_code: int, high_code: i
 
 
 class Backchainer:
-    def __init__(self, motors: list[int], bounds: tuple[float, float], rest: float = 0.0, depth: int = 3,
-                 rates: dict[int, int] | None = None):
+    def __init__(
+        self,
+        motors: list[int],
+        bounds: tuple[float, float],
+        rest: float = 0.0,
+        depth: int = 3,
+        rates: dict[int, int] | None = None,
+    ):
         self.motors = motors
         self.bounds = bounds
         self.rest = rest  # the command of a motor the chain does not set (inside the dead zone)
@@ -52,12 +64,21 @@ class Backchainer:
         e2 = rules.e2
         return ((e2[:, 0] == variable) & (e2[:, 1] >= low) & (e2[:, 2] <= high)).nonzero().reshape(-1)
 
-    def command(self, event: tuple[int, int, int], rules: RuleSet, tables: ContextTables, spaces: QuantitySpaces,
-                codes: torch.Tensor, generator: torch.Generator) -> torch.Tensor | None:
+    def command(
+        self,
+        event: tuple[int, int, int],
+        rules: RuleSet,
+        tables: ContextTables,
+        spaces: QuantitySpaces,
+        codes: torch.Tensor,
+        generator: torch.Generator,
+    ) -> torch.Tensor | None:
         """[len(motors)] motor command that brings about `event`, or None if no chain reaches
         a motor. codes: [V] the current qualitative state (for P_r)."""
         predicted = tables.predicted(codes) if len(rules) else None
-        return self._command(tuple(int(x) for x in event), rules, predicted, spaces, codes, generator, self.depth, set())
+        return self._command(
+            tuple(int(x) for x in event), rules, predicted, spaces, codes, generator, self.depth, set()
+        )
 
     def _command(self, event, rules, predicted, spaces, codes, generator, depth, visited):
         variable, low, high = event
@@ -71,8 +92,9 @@ class Backchainer:
         candidates = self.predictors(rules, event)
         order = candidates[predicted[candidates].argsort(descending=True, stable=True)]
         for rule in order.tolist():
-            command = self._command(tuple(rules.e1[rule].tolist()), rules, predicted, spaces, codes, generator,
-                                    depth - 1, visited)
+            command = self._command(
+                tuple(rules.e1[rule].tolist()), rules, predicted, spaces, codes, generator, depth - 1, visited
+            )
             if command is not None:
                 return command
         rate = self.rates.get(variable)

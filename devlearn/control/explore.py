@@ -58,8 +58,14 @@ class Knowledge:
     Refreshed after each learning pass (the abstraction announces it); a landmark remaps the
     RL problems at once."""
 
-    def __init__(self, abstraction: Abstraction, motors: list[int], bounds: tuple[float, float],
-                 rl: SarsaSettings, explore: ExploreSettings):
+    def __init__(
+        self,
+        abstraction: Abstraction,
+        motors: list[int],
+        bounds: tuple[float, float],
+        rl: SarsaSettings,
+        explore: ExploreSettings,
+    ):
         self.abstraction = abstraction
         self.motors = motors
         self.bounds = bounds
@@ -124,8 +130,9 @@ class Controller:
         self.rl: RLStep | None = None
 
     # ------------------------------------------------------------------ one timestep
-    def act(self, codes: torch.Tensor, values: torch.Tensor, goal: tuple[int, int, int] | None = None,
-            explore: bool = True) -> torch.Tensor:
+    def act(
+        self, codes: torch.Tensor, values: torch.Tensor, goal: tuple[int, int, int] | None = None, explore: bool = True
+    ) -> torch.Tensor:
         """[V] codes and real values of this world now -> [motors] command to apply."""
         knowledge = self.knowledge
         rule = None if self.rule_uid is None else knowledge.index_of.get(self.rule_uid)
@@ -166,8 +173,9 @@ class Controller:
     def _babble(self) -> None:
         settings, low, high = self.knowledge.explore, *self.knowledge.bounds
         self.mode, self.age = Mode.BABBLE, 0
-        self.limit = int(torch.randint(settings.babble_hold_min, settings.babble_hold_max + 1, (),
-                                       generator=self.generator))
+        self.limit = int(
+            torch.randint(settings.babble_hold_min, settings.babble_hold_max + 1, (), generator=self.generator)
+        )
         self.command = low + (high - low) * torch.rand(len(self.command), generator=self.generator, dtype=torch.float64)
         self.babbles += 1
 
@@ -184,8 +192,14 @@ class Controller:
             if not good:
                 return self._fire(rule, codes)  # nowhere better known: activate here
             target = good[int(torch.randint(len(good), (), generator=self.generator))][0]
-            command = knowledge.backchainer.command((context[0], target, target), rules, knowledge.tables,
-                                                    knowledge.abstraction.spaces, codes, self.generator)
+            command = knowledge.backchainer.command(
+                (context[0], target, target),
+                rules,
+                knowledge.tables,
+                knowledge.abstraction.spaces,
+                codes,
+                self.generator,
+            )
             if command is None:
                 return self._fire(rule, codes)
             self.mode, self.age, self.limit, self.command = Mode.REACH, 0, knowledge.explore.reach_limit, command
@@ -204,8 +218,13 @@ class Controller:
     def _take(self, problem, state: int, action: int, taken: int) -> None:
         knowledge = self.knowledge
         spaces = knowledge.abstraction.spaces
-        self.command = torch.tensor([sample_motor(spaces, m, c, c, knowledge.bounds, self.generator)
-                                     for m, c in zip(problem.motors, problem.action_codes(action))], dtype=torch.float64)
+        self.command = torch.tensor(
+            [
+                sample_motor(spaces, m, c, c, knowledge.bounds, self.generator)
+                for m, c in zip(problem.motors, problem.action_codes(action))
+            ],
+            dtype=torch.float64,
+        )
         self.age = 0
         self.rl = RLStep(problem, state, action, taken, knowledge.landmarks_seen)
 
@@ -240,7 +259,9 @@ class Controller:
         knowledge = self.knowledge
         model = knowledge.abstraction
         event = tuple(int(x) for x in model.rules.e1[rule])
-        command = knowledge.backchainer.command(event, model.rules, knowledge.tables, model.spaces, codes, self.generator)
+        command = knowledge.backchainer.command(
+            event, model.rules, knowledge.tables, model.spaces, codes, self.generator
+        )
         if command is None:  # no chain reaches a motor from here: babble rather than stand still
             return self._babble()
         self.mode, self.age, self.command, self.fired_at = Mode.FIRE, 0, command, None

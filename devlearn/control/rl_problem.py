@@ -51,8 +51,15 @@ class RLProblem:
     far (a state never visited has Q = 0 and no count): a context of three variables with
     many landmarks has tens of thousands of states, of which a run visits a few hundred."""
 
-    def __init__(self, rule_uid: int, context: list[int], state_sizes: list[int], motors: list[int],
-                 action_sizes: list[int], settings: SarsaSettings):
+    def __init__(
+        self,
+        rule_uid: int,
+        context: list[int],
+        state_sizes: list[int],
+        motors: list[int],
+        action_sizes: list[int],
+        settings: SarsaSettings,
+    ):
         self.rule_uid = rule_uid
         self.context = list(context)  # variable ids, most significant first (as CPT(r))
         self.state_sizes = list(state_sizes)
@@ -176,15 +183,25 @@ class RLProblem:
         self.traced = self.trace.view(-1).nonzero().reshape(-1).tolist()
 
     def state_dict(self) -> dict:
-        return {"rule_uid": self.rule_uid, "context": self.context, "state_sizes": self.state_sizes,
-                "motors": self.motors, "action_sizes": self.action_sizes, "row_of": dict(self.row_of),
-                "q": self.q.clone(), "visits": self.visits.clone(), "trace": self.trace.clone(),
-                "episodes": self.episodes, "reached": self.reached}
+        return {
+            "rule_uid": self.rule_uid,
+            "context": self.context,
+            "state_sizes": self.state_sizes,
+            "motors": self.motors,
+            "action_sizes": self.action_sizes,
+            "row_of": dict(self.row_of),
+            "q": self.q.clone(),
+            "visits": self.visits.clone(),
+            "trace": self.trace.clone(),
+            "episodes": self.episodes,
+            "reached": self.reached,
+        }
 
     @classmethod
     def from_state(cls, state: dict, settings: SarsaSettings) -> "RLProblem":
-        problem = cls(state["rule_uid"], state["context"], state["state_sizes"], state["motors"],
-                      state["action_sizes"], settings)
+        problem = cls(
+            state["rule_uid"], state["context"], state["state_sizes"], state["motors"], state["action_sizes"], settings
+        )
         problem.row_of = dict(state["row_of"])
         problem.q, problem.visits, problem.trace = state["q"].clone(), state["visits"].clone(), state["trace"].clone()
         problem.episodes, problem.reached = state["episodes"], state["reached"]
@@ -221,8 +238,14 @@ class RLProblems:
             if existing is not None and existing.context == context:
                 alive[uid] = existing
             elif len(context) > 1 and bool(tables.good_mask(r).any()):
-                alive[uid] = RLProblem(uid, context, [int(sizes[v]) for v in context], self.motors,
-                                       [int(sizes[m]) for m in self.motors], self.settings)
+                alive[uid] = RLProblem(
+                    uid,
+                    context,
+                    [int(sizes[v]) for v in context],
+                    self.motors,
+                    [int(sizes[m]) for m in self.motors],
+                    self.settings,
+                )
                 self.generated += 1
         self.problems = alive
 

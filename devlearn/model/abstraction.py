@@ -20,15 +20,14 @@ the next one), so "ux -> (0, inf) => hx' -> (0, inf)" has the motor event first.
 from __future__ import annotations
 
 from collections import Counter
-
 from dataclasses import asdict, dataclass, field, fields
 from typing import ClassVar, Mapping, Sequence
 
 import numpy as np
 import torch
 
-from devlearn.model.contingency import ContingencyTable, EventIndex
 from devlearn.model.context import ContextSettings, ContextTables, best_cell_reliability, learn_contexts
+from devlearn.model.contingency import ContingencyTable, EventIndex
 from devlearn.model.rules import RuleSet
 from devlearn.qualitative.cutpoint import best_cutpoints
 from devlearn.qualitative.quantity_space import QuantitySpaces
@@ -105,8 +104,9 @@ class AbstractionConfig:
         sections = {f.name: f.type for f in fields(cls)}
         unknown = sorted(set(values) - set(sections))
         if unknown:
-            raise ValueError(f"unknown abstraction setting(s): {', '.join(unknown)}; "
-                             f"the sections are {', '.join(sections)}")
+            raise ValueError(
+                f"unknown abstraction setting(s): {', '.join(unknown)}; the sections are {', '.join(sections)}"
+            )
         built = {}
         for name, value in values.items():
             if name == "variable_ranges":
@@ -116,23 +116,38 @@ class AbstractionConfig:
             known = {f.name for f in fields(section)}
             if not isinstance(value, Mapping) or set(value) - known:
                 bad = sorted(set(value) - known) if isinstance(value, Mapping) else [repr(value)]
-                raise ValueError(f"unknown abstraction.{name} setting(s): {', '.join(bad)}; "
-                                 f"known: {', '.join(sorted(known))}")
+                raise ValueError(
+                    f"unknown abstraction.{name} setting(s): {', '.join(bad)}; known: {', '.join(sorted(known))}"
+                )
             built[name] = section(**value)
         return cls(**built)
 
 
-_SECTIONS = {"stream": StreamSettings, "contingencies": ContingencySettings, "landmarks": LandmarkSettings,
-             "contexts": ContextSettings, "rules": RuleSettings}
+_SECTIONS = {
+    "stream": StreamSettings,
+    "contingencies": ContingencySettings,
+    "landmarks": LandmarkSettings,
+    "contexts": ContextSettings,
+    "rules": RuleSettings,
+}
 
 
 def default_ranges(geometry) -> dict[str, float]:
     """Span of each variable in the arm/block world, for tolerances and landmark spacing."""
-    reach = max(h - l for l, h in zip(geometry.reach_low, geometry.reach_high))
+    reach = max(high - low for low, high in zip(geometry.reach_low, geometry.reach_high))
     tray = 2 * max(geometry.tray_half)
-    ranges = {"ux": geometry.motor_high - geometry.motor_low, "uy": geometry.motor_high - geometry.motor_low,
-              "hx": reach, "hy": reach, "bx": tray, "by": tray, "ba": 1.0, "cx": reach + tray, "cy": reach + tray,
-              "d": (2 ** 0.5) * (reach + tray)}
+    ranges = {
+        "ux": geometry.motor_high - geometry.motor_low,
+        "uy": geometry.motor_high - geometry.motor_low,
+        "hx": reach,
+        "hy": reach,
+        "bx": tray,
+        "by": tray,
+        "ba": 1.0,
+        "cx": reach + tray,
+        "cy": reach + tray,
+        "d": (2**0.5) * (reach + tray),
+    }
     for name, source in perception.DIRECTION_OF.items():
         ranges[name] = ranges[source]
     return ranges
@@ -146,7 +161,9 @@ class Abstraction:
         self.kinds = [v.kind for v in self.variables]
         n = len(self.variables)
         stream, landmarks = config.stream, config.landmarks
-        ranges = torch.tensor([float(config.variable_ranges.get(name, 1.0)) for name in self.names], dtype=torch.float64)
+        ranges = torch.tensor(
+            [float(config.variable_ranges.get(name, 1.0)) for name in self.names], dtype=torch.float64
+        )
         tolerances = ranges * stream.tolerance_fraction
         for i, kind in enumerate(self.kinds):
             if kind == "direction":  # "0 with a small dead band" (DESIGN 5)
@@ -231,8 +248,15 @@ class Abstraction:
     def learn(self) -> None:
         config = self.config
         sensors = [i for i in range(len(self.variables)) if not self.motor[i]]
-        due = ((self.rules.since_search >= config.rules.search_every)
-               & (self.rules.stored >= config.contexts.min_activations)).nonzero().reshape(-1).tolist()
+        due = (
+            (
+                (self.rules.since_search >= config.rules.search_every)
+                & (self.rules.stored >= config.contexts.min_activations)
+            )
+            .nonzero()
+            .reshape(-1)
+            .tolist()
+        )
         if due:
             searching = [r for r in due if int(self.rules.stored[r]) >= config.landmarks.min_activations]
             # only variables that may take a landmark are searched (direction-of-change ones keep 0)
@@ -284,8 +308,10 @@ class Abstraction:
             # of a CPT over this variable rises by landmark_min_gain with the new landmark
             after = column + (values[:, variable] > float(cut[0])).long() * 2
             min_count = self.config.contexts.min_count
-            if (best_cell_reliability(after, success, min_count)
-                    >= best_cell_reliability(column, success, min_count) + self.config.landmarks.min_gain):
+            if (
+                best_cell_reliability(after, success, min_count)
+                >= best_cell_reliability(column, success, min_count) + self.config.landmarks.min_gain
+            ):
                 return variable, float(cut[0])
         return None
 
@@ -296,10 +322,19 @@ class Abstraction:
         self.rules.remap(insertion)
         for remap in self.on_landmark:
             remap(insertion)
-        self.rejected = {(tuple(self._remap_event(e1, insertion)), tuple(self._remap_event(e2, insertion)))
-                         for e1, e2 in self.rejected}
-        self.history.append({"timestep": self.timestep, "kind": "landmark", "variable": self.names[variable],
-                             "value": value, "from_rule": None if rule is None else self.describe_rule(rule)})
+        self.rejected = {
+            (tuple(self._remap_event(e1, insertion)), tuple(self._remap_event(e2, insertion)))
+            for e1, e2 in self.rejected
+        }
+        self.history.append(
+            {
+                "timestep": self.timestep,
+                "kind": "landmark",
+                "variable": self.names[variable],
+                "value": value,
+                "from_rule": None if rule is None else self.describe_rule(rule),
+            }
+        )
 
     @staticmethod
     def _remap_event(event, insertion):
@@ -321,7 +356,11 @@ class Abstraction:
         index, rules = self.table.index, self.rules
         reliable = rules.best_reliability >= self.config.rules.predicted_reliability  # [R]
         variable, low, high = rules.e2[:, 0:1], rules.e2[:, 1:2], rules.e2[:, 2:3]  # [R, 1]
-        covers = (variable == index.variable_of[None, :]) & (low <= index.code_of[None, :]) & (index.code_of[None, :] <= high)
+        covers = (
+            (variable == index.variable_of[None, :])
+            & (low <= index.code_of[None, :])
+            & (index.code_of[None, :] <= high)
+        )
         return (covers & reliable[:, None]).any(dim=0)
 
     def reachable(self) -> torch.Tensor:
@@ -333,8 +372,10 @@ class Abstraction:
         reachable = self.motor[index.variable_of] | predicted
         for magnitude, direction in self.rates.items():
             signs = [self.spaces.codes_with_sign(direction, sign) for sign in (-1, 1)]
-            if all(bool(predicted[index.offsets[direction] + low: index.offsets[direction] + high + 1].any())
-                   for low, high in signs):
+            if all(
+                bool(predicted[index.offsets[direction] + low : index.offsets[direction] + high + 1].any())
+                for low, high in signs
+            ):
                 reachable |= index.variable_of == magnitude
         return reachable
 
@@ -360,17 +401,27 @@ class Abstraction:
             magnitude = torch.tensor([k == "continuous" for k in self.kinds])[index.variable_of]
             consequent_ok &= ~magnitude | (index.code_of % 2 == 1)
         different = index.variable_of[:, None] != index.variable_of[None, :]
-        candidate = (antecedent_ok[:, None] & consequent_ok[None, :] & different
-                     & ~table.identities(evidence.identity_threshold)
-                     & (lift > evidence.margin) & significant & (table.pair_counts >= evidence.min_cooccurrences))
+        candidate = (
+            antecedent_ok[:, None]
+            & consequent_ok[None, :]
+            & different
+            & ~table.identities(evidence.identity_threshold)
+            & (lift > evidence.margin)
+            & significant
+            & (table.pair_counts >= evidence.min_cooccurrences)
+        )
         if not candidate.any():
             return
         existing = {(tuple(a), tuple(b)) for a, b in zip(self.rules.e1.tolist(), self.rules.e2.tolist())}
         predictors = Counter(tuple(b) for b in self.rules.e2.tolist())  # consequent -> rules predicting it
         # consequents some rule predicts reliably, or may still (not judged yet): no room is made for them
-        served = {tuple(b) for b, reliability, count in zip(self.rules.e2.tolist(), self.rules.best_reliability.tolist(),
-                                                            self.rules.activations.tolist())
-                  if reliability >= config.predicted_reliability or count < config.drop_after}
+        served = {
+            tuple(b)
+            for b, reliability, count in zip(
+                self.rules.e2.tolist(), self.rules.best_reliability.tolist(), self.rules.activations.tolist()
+            )
+            if reliability >= config.predicted_reliability or count < config.drop_after
+        }
         evicted = torch.zeros(len(self.rules), dtype=torch.bool)
         pairs = candidate.nonzero()
         order = lift[pairs[:, 0], pairs[:, 1]].argsort(descending=True)
@@ -414,7 +465,9 @@ class Abstraction:
         eligible = shared & ~evicted & (rules.activations >= self.config.rules.drop_after)
         if not eligible.any():
             return None
-        reliability = torch.where(eligible, rules.best_reliability, torch.full_like(rules.best_reliability, float("inf")))
+        reliability = torch.where(
+            eligible, rules.best_reliability, torch.full_like(rules.best_reliability, float("inf"))
+        )
         return int(reliability.argmin())
 
     # ------------------------------------------------------------------ reading the knowledge
@@ -428,7 +481,8 @@ class Abstraction:
 
     def describe_rule(self, rule: int) -> str:
         context = ", ".join(self.variables[v].symbol for v in self.rules.context_of(rule))
-        return f"<{{{context}}} : {self.describe_event(self.rules.e1[rule])} => {self.describe_event(self.rules.e2[rule])}>"
+        e1, e2 = self.describe_event(self.rules.e1[rule]), self.describe_event(self.rules.e2[rule])
+        return f"<{{{context}}} : {e1} => {e2}>"
 
     def find_rules(self, e1: tuple[str, int] | None = None, e2: tuple[str, int] | None = None) -> list[int]:
         """Rules whose events lie on the named variables (optionally containing a code)."""
@@ -451,15 +505,17 @@ class Abstraction:
         for r in range(len(self.rules)):
             context = self.rules.context_of(r)
             good = tables.good(r)
-            rules.append({
-                "rule": self.describe_rule(r),
-                "context": [self.names[v] for v in context],
-                "best_reliability": round(float(self.rules.best_reliability[r]), 4),
-                "activations": int(self.rules.activations[r]),
-                "successes": int(self.rules.successes[r]),
-                "born": int(self.rules.born[r]),
-                "good": [[self.spaces.describe(v, c, "") for v, c in zip(context, cell)] for cell in good],
-            })
+            rules.append(
+                {
+                    "rule": self.describe_rule(r),
+                    "context": [self.names[v] for v in context],
+                    "best_reliability": round(float(self.rules.best_reliability[r]), 4),
+                    "activations": int(self.rules.activations[r]),
+                    "successes": int(self.rules.successes[r]),
+                    "born": int(self.rules.born[r]),
+                    "good": [[self.spaces.describe(v, c) for v, c in zip(context, cell)] for cell in good],
+                }
+            )
         return {
             "timestep": self.timestep,
             "landmarks": {name: self.spaces.values(i) for i, name in enumerate(self.names)},
@@ -471,9 +527,17 @@ class Abstraction:
 
     def state_dict(self) -> dict:
         self.flush()
-        return {"config": asdict(self.config), "names": self.names, "spaces": self.spaces.state_dict(),
-                "table": self.table.state_dict(), "rules": self.rules.state_dict(), "carry": self.carry.clone(),
-                "timestep": self.timestep, "rejected": sorted(self.rejected), "history": list(self.history)}
+        return {
+            "config": asdict(self.config),
+            "names": self.names,
+            "spaces": self.spaces.state_dict(),
+            "table": self.table.state_dict(),
+            "rules": self.rules.state_dict(),
+            "carry": self.carry.clone(),
+            "timestep": self.timestep,
+            "rejected": sorted(self.rejected),
+            "history": list(self.history),
+        }
 
     def load_state_dict(self, state: dict) -> None:
         if state["names"] != self.names:
@@ -492,6 +556,11 @@ def save_abstraction(path, abstraction: Abstraction) -> None:
     """Write the abstraction alone as a checkpoint `devlearn.inspect` reads."""
     from devlearn.checkpoints import FORMAT, VERSION, atomic_write
 
-    payload = {"format": FORMAT, "version": VERSION, "agent": "abstraction",
-               "learner": {"abstraction": abstraction.state_dict()}, "extra": {}}
+    payload = {
+        "format": FORMAT,
+        "version": VERSION,
+        "agent": "abstraction",
+        "learner": {"abstraction": abstraction.state_dict()},
+        "extra": {},
+    }
     atomic_write(path, lambda tmp: torch.save(payload, tmp))

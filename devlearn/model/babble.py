@@ -13,8 +13,14 @@ from devlearn.model.abstraction import Abstraction
 from devlearn.world.world import ArmBlockWorld, WorldConfig
 
 
-def babble(abstraction: Abstraction, steps: int, seed: int = 0, hold_min: int = 6, hold_max: int = 12,
-           world_config: WorldConfig | None = None) -> ArmBlockWorld:
+def babble(
+    abstraction: Abstraction,
+    steps: int,
+    seed: int = 0,
+    hold_min: int = 6,
+    hold_max: int = 12,
+    world_config: WorldConfig | None = None,
+) -> ArmBlockWorld:
     """Feed `steps` timesteps of babbling in one world (block resets on) to the abstraction
     (whose `on_learning_pass` callbacks hear of each chunk learned)."""
     config = world_config or WorldConfig(block_resets=True)

@@ -51,7 +51,9 @@ def best_cell_reliability(codes: torch.Tensor, success: torch.Tensor, min_count:
     succeeded -> the highest estimate among cells with >= min_count activations (0 if none)."""
     counts = torch.bincount(codes)
     wins = torch.bincount(codes, weights=success.to(torch.float64), minlength=len(counts))
-    rate = torch.where(counts >= min_count, reliability_estimate(wins, counts.to(torch.float64)), torch.zeros_like(wins))
+    rate = torch.where(
+        counts >= min_count, reliability_estimate(wins, counts.to(torch.float64)), torch.zeros_like(wins)
+    )
     return float(rate.max())
 
 
@@ -65,8 +67,9 @@ class ContextTables:
     `settings.min_count` activations is unknown (NaN), and P_r there falls back to the rule's
     overall estimate."""
 
-    def __init__(self, rules: "RuleSet", spaces: QuantitySpaces, settings: ContextSettings,
-                 subset: list[int] | None = None):
+    def __init__(
+        self, rules: "RuleSet", spaces: QuantitySpaces, settings: ContextSettings, subset: list[int] | None = None
+    ):
         # subset: the tables of those rules only (table i is rule subset[i])
         self.theta = settings.theta_sr
         pick = slice(None) if subset is None else torch.tensor(subset, dtype=torch.long)
@@ -90,8 +93,12 @@ class ContextTables:
         self.counts = torch.bincount(cell[stored], minlength=total).to(torch.float64)
         self.wins = torch.bincount(cell[stored], weights=success, minlength=total)
         estimate = reliability_estimate(self.wins, self.counts)
-        self.probability = torch.where(self.counts >= settings.min_count, estimate, torch.full_like(estimate, float("nan")))
-        self.overall = reliability_estimate(rules.successes[pick].to(torch.float64), rules.activations[pick].to(torch.float64))
+        self.probability = torch.where(
+            self.counts >= settings.min_count, estimate, torch.full_like(estimate, float("nan"))
+        )
+        self.overall = reliability_estimate(
+            rules.successes[pick].to(torch.float64), rules.activations[pick].to(torch.float64)
+        )
 
     def __len__(self) -> int:
         return len(self.cells)
@@ -114,7 +121,7 @@ class ContextTables:
     def good_mask(self, rule: int) -> torch.Tensor:
         """[cells] bool: Good(CPT(r)) = {q : Pr(succeeds(r) | q) > theta_sr} (paper eq. 1)."""
         start = int(self.offsets[rule])
-        return self.probability[start:start + int(self.cells[rule])] > self.theta
+        return self.probability[start : start + int(self.cells[rule])] > self.theta
 
     def cell_codes(self, rule: int, cell: int) -> list[int]:
         """The context codes of one cell of a rule's table."""
@@ -136,8 +143,14 @@ class ContextTables:
         return [self.cell_codes(rule, c) for c in self.good_mask(rule).nonzero().reshape(-1).tolist()]
 
 
-def learn_contexts(rules: "RuleSet", due: list[int], spaces: QuantitySpaces, allowed: torch.Tensor,
-                   settings: ContextSettings, batch: int = 32) -> torch.Tensor:
+def learn_contexts(
+    rules: "RuleSet",
+    due: list[int],
+    spaces: QuantitySpaces,
+    allowed: torch.Tensor,
+    settings: ContextSettings,
+    batch: int = 32,
+) -> torch.Tensor:
     """Grow each due rule's context greedily (from empty) with the variable that most raises
     its best reliability, while the gain is at least `settings.min_gain` (allowed [K, V]: the
     candidate variables of each rule), up to `settings.max_variables`. Rules with the same
@@ -157,7 +170,7 @@ def learn_contexts(rules: "RuleSet", due: list[int], spaces: QuantitySpaces, all
     sizes = spaces.n_values()
     for n, positions in groups.items():
         for start in range(0, len(positions), batch):
-            chunk = positions[start:start + batch]
+            chunk = positions[start : start + batch]
             result[chunk] = _greedy_contexts(rules, [due[p] for p in chunk], n, spaces, sizes, allowed[chunk], settings)
     had = (previous >= 0).any(dim=1)
     changed = (rules.context[due] != previous).any(dim=1)
@@ -170,8 +183,15 @@ def learn_contexts(rules: "RuleSet", due: list[int], spaces: QuantitySpaces, all
     return result
 
 
-def _greedy_contexts(rules: "RuleSet", members: list[int], n: int, spaces: QuantitySpaces, sizes: torch.Tensor,
-                     allowed: torch.Tensor, settings: ContextSettings) -> torch.Tensor:
+def _greedy_contexts(
+    rules: "RuleSet",
+    members: list[int],
+    n: int,
+    spaces: QuantitySpaces,
+    sizes: torch.Tensor,
+    allowed: torch.Tensor,
+    settings: ContextSettings,
+) -> torch.Tensor:
     """The greedy search for rules that all have n stored activations."""
     min_count, min_gain = settings.min_count, settings.min_gain
     k, v = len(members), rules.n_variables

@@ -72,8 +72,9 @@ class ContingencyTable:
         """occurrences [T', E] (the first `resolvable` rows have complete windows)."""
         if resolvable <= 0:
             return
-        cumulative = torch.cat([torch.zeros(1, occurrences.shape[1], dtype=torch.float64),
-                                occurrences.to(torch.float64).cumsum(0)])
+        cumulative = torch.cat(
+            [torch.zeros(1, occurrences.shape[1], dtype=torch.float64), occurrences.to(torch.float64).cumsum(0)]
+        )
         rows = torch.arange(resolvable)
         soon = (cumulative[rows + self.window + 1] - cumulative[rows]) > 0  # [R, E]
         starts = occurrences[:resolvable].to(torch.float64)
@@ -105,9 +106,14 @@ class ContingencyTable:
         self.index = new_index
 
     def state_dict(self) -> dict:
-        return {"pair_counts": self.pair_counts.clone(), "same_counts": self.same_counts.clone(), "event_counts": self.event_counts.clone(),
-                "soon_counts": self.soon_counts.clone(), "timesteps": self.timesteps,
-                "n_values": self.index.n_values.clone()}
+        return {
+            "pair_counts": self.pair_counts.clone(),
+            "same_counts": self.same_counts.clone(),
+            "event_counts": self.event_counts.clone(),
+            "soon_counts": self.soon_counts.clone(),
+            "timesteps": self.timesteps,
+            "n_values": self.index.n_values.clone(),
+        }
 
     def load_state_dict(self, state: dict) -> None:
         self.index = EventIndex(state["n_values"])

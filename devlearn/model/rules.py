@@ -14,7 +14,7 @@ from __future__ import annotations
 import torch
 
 from devlearn.qualitative.cutpoint import best_cutpoints
-from devlearn.qualitative.quantity_space import Insertion, QuantitySpaces
+from devlearn.qualitative.quantity_space import Insertion
 
 
 class RuleSet:
@@ -40,8 +40,22 @@ class RuleSet:
     def __len__(self) -> int:
         return len(self.e1)
 
-    _PER_RULE = ("uid", "e1", "e2", "context", "values", "success", "stored", "pointer", "activations",
-                 "successes", "since_search", "best_reliability", "born", "reliability_log")
+    _PER_RULE = (
+        "uid",
+        "e1",
+        "e2",
+        "context",
+        "values",
+        "success",
+        "stored",
+        "pointer",
+        "activations",
+        "successes",
+        "since_search",
+        "best_reliability",
+        "born",
+        "reliability_log",
+    )
 
     def add(self, e1: torch.Tensor, e2: torch.Tensor, timestep: int) -> None:
         n = len(e1)
@@ -102,7 +116,9 @@ class RuleSet:
     def context_of(self, rule: int) -> list[int]:
         return [int(v) for v in self.context[rule] if v >= 0]
 
-    def cutpoints(self, rules: list[int], variables: list[int] | None = None) -> dict[int, list[tuple[float, int, float]]]:
+    def cutpoints(
+        self, rules: list[int], variables: list[int] | None = None
+    ) -> dict[int, list[tuple[float, int, float]]]:
         """Accepted Fayyad-Irani cuts of each rule's activations on `variables` (all by
         default), best first: {rule: [(gain, variable, value), ...]}. Rules with the same
         number of activations go in one batch."""
@@ -118,8 +134,10 @@ class RuleSet:
             mixed = success.any(dim=1) & ~success.all(dim=1)
             for i, rule in enumerate(members):
                 ok = accepted[i] & mixed[i]
-                found[rule] = sorted(((float(gain[i, j]), variables[j], float(cut[i, j]))
-                                      for j in ok.nonzero().reshape(-1).tolist()), reverse=True)
+                found[rule] = sorted(
+                    ((float(gain[i, j]), variables[j], float(cut[i, j])) for j in ok.nonzero().reshape(-1).tolist()),
+                    reverse=True,
+                )
         return found
 
     def remap(self, insertion: Insertion) -> None:

@@ -31,7 +31,7 @@ def _entropies(*pairs) -> list[np.ndarray]:
     entropy = -(plogp + qlogq) / math.log(2)
     out, start = [], 0
     for x in ps:
-        out.append(entropy[start:start + x.size].reshape(x.shape))
+        out.append(entropy[start : start + x.size].reshape(x.shape))
         start += x.size
     return out
 
@@ -54,7 +54,11 @@ def best_cutpoints(values: torch.Tensor, labels: torch.Tensor):
     n = values.shape[-2]
     if n < 2:  # no boundary to cut at
         shape = values.shape[:-2] + values.shape[-1:]
-        return torch.zeros(shape, dtype=torch.float64), torch.zeros(shape, dtype=torch.float64), torch.zeros(shape, dtype=torch.bool)
+        return (
+            torch.zeros(shape, dtype=torch.float64),
+            torch.zeros(shape, dtype=torch.float64),
+            torch.zeros(shape, dtype=torch.bool),
+        )
     order = values.argsort(axis=-2)
     sorted_values = np.take_along_axis(values, order, axis=-2)
     sorted_labels = np.take_along_axis(labels.astype(np.float64)[..., None], order, axis=-2)
@@ -64,14 +68,23 @@ def best_cutpoints(values: torch.Tensor, labels: torch.Tensor):
     right_positive = total_positive[..., None, :] - left_positive
     right_total = n - left_total
     entropy_all, entropy_left, entropy_right = _entropies(
-        (total_positive, float(n)), (left_positive, left_total), (right_positive, right_total))
+        (total_positive, float(n)), (left_positive, left_total), (right_positive, right_total)
+    )
     split_entropy = (left_total * entropy_left + right_total * entropy_right) / n
     distinct = sorted_values[..., 1:, :] > sorted_values[..., :-1, :]  # boundaries between different values
     split_entropy = np.where(distinct, split_entropy, np.inf)
     best = split_entropy.argmin(axis=-2)  # [..., V]: the cut lies after sorted row `best`
     # every statistic at the best cut, in one gather
-    stacked = np.stack([split_entropy, left_positive, entropy_left, entropy_right,
-                        sorted_values[..., :-1, :], sorted_values[..., 1:, :]])
+    stacked = np.stack(
+        [
+            split_entropy,
+            left_positive,
+            entropy_left,
+            entropy_right,
+            sorted_values[..., :-1, :],
+            sorted_values[..., 1:, :],
+        ]
+    )
     at = np.take_along_axis(stacked, best[None, ..., None, :], axis=-2)[..., 0, :]
     best_split, best_left_positive, best_entropy_left, best_entropy_right, below, above = at
     best_left_total = best + 1.0
@@ -87,5 +100,5 @@ def best_cutpoints(values: torch.Tensor, labels: torch.Tensor):
 
 def mdl_accepts(gain, n, k, k1, k2, entropy_all, entropy_left, entropy_right):
     """numpy arrays of the cut's statistics -> bool: the cut pays for itself."""
-    delta = np.log2(3.0 ** k - 2) - (k * entropy_all - k1 * entropy_left - k2 * entropy_right)
+    delta = np.log2(3.0**k - 2) - (k * entropy_all - k1 * entropy_left - k2 * entropy_right)
     return gain > (math.log2(n - 1) + delta) / n

@@ -105,7 +105,7 @@ class QuantitySpaces:
         zero = 2 * marks.index(0.0) + 1
         return (0, zero - 1) if sign < 0 else (zero + 1, 2 * len(marks))
 
-    def describe(self, variable: int, code: int, name: str) -> str:
+    def describe(self, variable: int, code: int) -> str:
         """Human-readable qualitative value, e.g. '(300, inf)' or '2.0'."""
         marks = self.values(variable)
         if code % 2 == 1:
@@ -117,10 +117,14 @@ class QuantitySpaces:
 
     def describe_range(self, variable: int, low: int, high: int) -> str:
         if low == high:
-            return self.describe(variable, low, "")
+            return self.describe(variable, low)
         marks = self.values(variable)
         lo = "-inf" if low == 0 else (f"{marks[low // 2 - 1]:.4g}" if low % 2 == 0 else f"[{marks[low // 2]:.4g}")
-        hi = "inf" if high == 2 * len(marks) else (f"{marks[high // 2]:.4g}" if high % 2 == 0 else f"{marks[high // 2]:.4g}]")
+        hi = (
+            "inf"
+            if high == 2 * len(marks)
+            else (f"{marks[high // 2]:.4g}" if high % 2 == 0 else f"{marks[high // 2]:.4g}]")
+        )
         left = "(" if not lo.startswith("[") else ""
         right = ")" if not hi.endswith("]") else ""
         return f"{left}{lo}, {hi}{right}"
@@ -141,7 +145,11 @@ class QuantitySpaces:
         return Insertion(variable, float(value), 2 * j)
 
     def state_dict(self) -> dict:
-        return {"landmarks": self.landmarks.clone(), "counts": self.counts.clone(), "tolerances": self.tolerances.clone()}
+        return {
+            "landmarks": self.landmarks.clone(),
+            "counts": self.counts.clone(),
+            "tolerances": self.tolerances.clone(),
+        }
 
     def load_state_dict(self, state: dict) -> None:
         if state["landmarks"].shape != self.landmarks.shape:

@@ -22,8 +22,9 @@ from devlearn.world.world import WorldConfig
 
 
 class HitBlockEnv(EnvBase):
-    def __init__(self, n_worlds: int, world_config: WorldConfig, task_config: TaskConfig, action_hold: int = 1,
-                 seed: int = 0):
+    def __init__(
+        self, n_worlds: int, world_config: WorldConfig, task_config: TaskConfig, action_hold: int = 1, seed: int = 0
+    ):
         super().__init__(device="cpu", batch_size=torch.Size([n_worlds]))
         if action_hold < 1:
             raise ValueError(f"action_hold must be >= 1, got {action_hold}")
@@ -31,13 +32,17 @@ class HitBlockEnv(EnvBase):
         self.n_worlds, self.action_hold, self.n_goals = n_worlds, action_hold, len(self.task.goals)
         geometry = self.task.geometry
         size = observation_size(self.n_goals)
-        self.observation_spec = Composite(observation=Unbounded((n_worlds, size), dtype=torch.float32), shape=(n_worlds,))
+        self.observation_spec = Composite(
+            observation=Unbounded((n_worlds, size), dtype=torch.float32), shape=(n_worlds,)
+        )
         self.action_spec = Bounded(geometry.motor_low, geometry.motor_high, (n_worlds, 2), dtype=torch.float32)
         self.reward_spec = Unbounded((n_worlds, 1), dtype=torch.float32)
         self.done_spec = Composite(
             done=Bounded(0, 1, (n_worlds, 1), dtype=torch.bool),
             terminated=Bounded(0, 1, (n_worlds, 1), dtype=torch.bool),
-            truncated=Bounded(0, 1, (n_worlds, 1), dtype=torch.bool), shape=(n_worlds,))
+            truncated=Bounded(0, 1, (n_worlds, 1), dtype=torch.bool),
+            shape=(n_worlds,),
+        )
 
     def _observation(self) -> torch.Tensor:
         return task_observation(self.task.variables, self.task.goal, self.n_goals).to(torch.float32)
@@ -48,8 +53,15 @@ class HitBlockEnv(EnvBase):
             worlds = tensordict.get("_reset").reshape(-1)
         self.task.reset(worlds)
         false = torch.zeros(self.n_worlds, 1, dtype=torch.bool)
-        return TensorDict({"observation": self._observation(), "done": false, "terminated": false.clone(),
-                           "truncated": false.clone()}, batch_size=self.batch_size)
+        return TensorDict(
+            {
+                "observation": self._observation(),
+                "done": false,
+                "terminated": false.clone(),
+                "truncated": false.clone(),
+            },
+            batch_size=self.batch_size,
+        )
 
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
         motors = tensordict.get("action").detach().to(torch.float64)
@@ -65,9 +77,16 @@ class HitBlockEnv(EnvBase):
             if (terminated | truncated).all():
                 break
         done = terminated | truncated
-        return TensorDict({"observation": self._observation(), "reward": reward[:, None].to(torch.float32),
-                           "done": done[:, None], "terminated": terminated[:, None], "truncated": truncated[:, None]},
-                          batch_size=self.batch_size)
+        return TensorDict(
+            {
+                "observation": self._observation(),
+                "reward": reward[:, None].to(torch.float32),
+                "done": done[:, None],
+                "terminated": terminated[:, None],
+                "truncated": truncated[:, None],
+            },
+            batch_size=self.batch_size,
+        )
 
     def _set_seed(self, seed: int | None) -> None:
         self.task.generator.manual_seed(0 if seed is None else int(seed))
@@ -79,8 +98,9 @@ class HitBlockGymEnv(gym.Env):
 
     metadata = {"render_modes": []}
 
-    def __init__(self, action_hold: int = 1, world_config: WorldConfig | None = None,
-                 task_config: TaskConfig | None = None):
+    def __init__(
+        self, action_hold: int = 1, world_config: WorldConfig | None = None, task_config: TaskConfig | None = None
+    ):
         self.env = HitBlockEnv(1, world_config or WorldConfig(), task_config or TaskConfig(), action_hold)
         self.goals = self.env.task.goals
         geometry = self.env.task.geometry
@@ -97,9 +117,11 @@ class HitBlockGymEnv(gym.Env):
             names = [g.name for g in self.goals]
             if options.get("goal") not in names:
                 raise ValueError(f"options need hand, block and one of the goals {names}")
-            trial = {"hand": torch.tensor([options["hand"]], dtype=torch.float64),
-                     "block": torch.tensor([options["block"]], dtype=torch.float64),
-                     "goal": torch.tensor([names.index(options["goal"])])}
+            trial = {
+                "hand": torch.tensor([options["hand"]], dtype=torch.float64),
+                "block": torch.tensor([options["block"]], dtype=torch.float64),
+                "goal": torch.tensor([names.index(options["goal"])]),
+            }
             self.env.task.reset(trial=trial)
         else:
             self.env.task.reset()
@@ -107,7 +129,14 @@ class HitBlockGymEnv(gym.Env):
         return observation, {"goal": self.goals[int(self.env.task.goal[0])].name}
 
     def step(self, action):
-        td = TensorDict({"action": torch.as_tensor(np.asarray(action), dtype=torch.float32).reshape(1, 2)}, batch_size=[1])
+        td = TensorDict(
+            {"action": torch.as_tensor(np.asarray(action), dtype=torch.float32).reshape(1, 2)}, batch_size=[1]
+        )
         out = self.env._step(td)
-        return (out["observation"][0].numpy(), float(out["reward"][0, 0]), bool(out["terminated"][0, 0]),
-                bool(out["truncated"][0, 0]), {})
+        return (
+            out["observation"][0].numpy(),
+            float(out["reward"][0, 0]),
+            bool(out["terminated"][0, 0]),
+            bool(out["truncated"][0, 0]),
+            {},
+        )

@@ -54,8 +54,13 @@ class EvaluationResult:
         }
 
 
-def evaluate(learner: Learner, trials: Trials, world_config: WorldConfig, task: TaskConfig | None = None,
-             world: ArmBlockWorld | None = None) -> EvaluationResult:
+def evaluate(
+    learner: Learner,
+    trials: Trials,
+    world_config: WorldConfig,
+    task: TaskConfig | None = None,
+    world: ArmBlockWorld | None = None,
+) -> EvaluationResult:
     """Run every trial side by side in one batched world; the learner acts greedily."""
     task = task or TaskConfig()
     steps, motion_threshold = task.steps, task.motion_threshold

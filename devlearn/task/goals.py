@@ -37,18 +37,20 @@ class Goal:
         return (sign * axes[variable][0], sign * axes[variable][1])
 
 
+def _goal_event(goal: str, pair, what: str) -> tuple[str, int]:
+    variable, sign = pair
+    perception.index(variable)  # unknown variable: clear error
+    if sign not in (-1, 1):
+        raise ValueError(f"goal {goal!r}: {what} sign must be -1 or 1, got {sign!r}")
+    return (str(variable), int(sign))
+
+
 def goals_from_config(goals: Mapping[str, Mapping]) -> list[Goal]:
     """Goals from config entries {name: {target: [var, sign], wrong: [[var, sign], ...]}}."""
     parsed = []
     for name, entry in goals.items():
-        def event(pair, what):
-            variable, sign = pair
-            perception.index(variable)  # unknown variable: clear error
-            if sign not in (-1, 1):
-                raise ValueError(f"goal {name!r}: {what} sign must be -1 or 1, got {sign!r}")
-            return (str(variable), int(sign))
-
-        parsed.append(Goal(name, event(entry["target"], "target"), tuple(event(w, "wrong") for w in entry["wrong"])))
+        target = _goal_event(name, entry["target"], "target")
+        parsed.append(Goal(name, target, tuple(_goal_event(name, w, "wrong") for w in entry["wrong"])))
     if not parsed:
         raise ValueError("no goals configured")
     return parsed
@@ -76,7 +78,9 @@ def _event_columns(goals: Sequence[Goal]) -> tuple[torch.Tensor, torch.Tensor]:
     return columns, signs
 
 
-def block_outcomes(variables: torch.Tensor, goal: torch.Tensor, goals: Sequence[Goal], threshold: float) -> torch.Tensor:
+def block_outcomes(
+    variables: torch.Tensor, goal: torch.Tensor, goals: Sequence[Goal], threshold: float
+) -> torch.Tensor:
     """[N] +1 the target event fired, -1 a wrong one did, 0 neither, at this step.
 
     Events fire when sign * value > threshold; if several fire at once, the largest wins.

@@ -12,6 +12,7 @@ the environments of devlearn/task/envs.py all use this one class.
 from __future__ import annotations
 
 from dataclasses import dataclass
+
 import torch
 
 from devlearn.task.config import TaskConfig
@@ -21,7 +22,6 @@ from devlearn.world import perception
 from devlearn.world.physics import Geometry
 from devlearn.world.placement import Placement
 from devlearn.world.world import ArmBlockWorld, WorldConfig
-
 
 _SENSORS = [i for i, v in enumerate(perception.VARIABLES) if v.kind != "motor"]
 
@@ -79,8 +79,14 @@ class HitBlockTask:
                 mine = regime == r
                 if mine.any():
                     hand[mine], block[mine], goal[mine] = draw_trials(
-                        self.generator, name, int(mine.sum()), self.goals, self.geometry,
-                        self.placement, self.config.approach_margin)
+                        self.generator,
+                        name,
+                        int(mine.sum()),
+                        self.goals,
+                        self.geometry,
+                        self.placement,
+                        self.config.approach_margin,
+                    )
             self.regime[rows] = regime
         self.goal[rows] = goal.long()
         self.elapsed[rows] = 0

@@ -35,7 +35,9 @@ def _directions(goals: Sequence[Goal]) -> torch.Tensor:
     return torch.tensor([g.direction for g in goals], dtype=torch.float64)  # [G, 2]
 
 
-def possible(goals: Sequence[Goal], hand: torch.Tensor, block: torch.Tensor, geometry: Geometry, approach_margin: float) -> torch.Tensor:
+def possible(
+    goals: Sequence[Goal], hand: torch.Tensor, block: torch.Tensor, geometry: Geometry, approach_margin: float
+) -> torch.Tensor:
     """[n, G] bool: the hand can get behind the block for each goal."""
     del hand  # possibility depends on the block alone: the hand can always go round it
     stand = block[:, None, :] - (geometry.contact_distance + approach_margin) * _directions(goals)[None]
@@ -93,7 +95,9 @@ def draw_trials(
     return torch.cat(hands)[:n], torch.cat(blocks)[:n], torch.cat(chosen)[:n]
 
 
-def make_trials(seed: int, regime: str, n: int, task: TaskConfig, geometry: Geometry, world_config: WorldConfig) -> Trials:
+def make_trials(
+    seed: int, regime: str, n: int, task: TaskConfig, geometry: Geometry, world_config: WorldConfig
+) -> Trials:
     """The trial set for (seed, regime, n) of `task`: identical for every learner and every call."""
     goals = task.goal_list()
     generator = torch.Generator().manual_seed(int(seed) * 1_000_003 + zlib.crc32(regime.encode()))

@@ -17,8 +17,12 @@ from devlearn.world.world import ArmBlockWorld, WorldConfig
 
 
 def observation_space(geometry) -> gym.spaces.Dict:
-    return gym.spaces.Dict({variable.name: gym.spaces.Box(*perception.bounds(variable, geometry), (1,), np.float64)
-                            for variable in perception.VARIABLES})
+    return gym.spaces.Dict(
+        {
+            variable.name: gym.spaces.Box(*perception.bounds(variable, geometry), (1,), np.float64)
+            for variable in perception.VARIABLES
+        }
+    )
 
 
 def observation_dict(variables: torch.Tensor) -> dict[str, np.ndarray]:

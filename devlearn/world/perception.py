@@ -57,8 +57,11 @@ def rates_of(variables) -> dict[int, int]:
     """Positions of (magnitude variable -> its direction-of-change variable) in a variable list,
     by the naming rule above (`x_dot` is the direction of change of `x`)."""
     names = [v.name for v in variables]
-    return {names.index(v.name[: -len("_dot")]): i for i, v in enumerate(variables)
-            if v.kind == "direction" and v.name.endswith("_dot") and v.name[: -len("_dot")] in names}
+    return {
+        names.index(v.name[: -len("_dot")]): i
+        for i, v in enumerate(variables)
+        if v.kind == "direction" and v.name.endswith("_dot") and v.name[: -len("_dot")] in names
+    }
 
 
 def index(name: str) -> int:
@@ -113,5 +116,5 @@ def perceive(
 
 
 _CONTINUOUS_COLUMNS = indices(CONTINUOUS)
-assert NAMES[: 2] == MOTORS and [f"{c}_dot" for c in CONTINUOUS] == list(NAMES[10:])
+assert NAMES[:2] == MOTORS and [f"{c}_dot" for c in CONTINUOUS] == list(NAMES[10:])
 assert NAMES[2:10] == ("hx", "hy", "bx", "by", "ba", "cx", "cy", "d") and _CONTINUOUS_COLUMNS == [2, 3, 4, 5, 7, 8, 9]

@@ -9,9 +9,13 @@ dm_control environment and `ArmBlockWorld` produce the same numbers for the same
 from __future__ import annotations
 
 import collections
+import os
 
-import numpy as np
-import torch
+# Nothing here renders; without this dm_control probes GLFW and warns on headless machines.
+os.environ.setdefault("MUJOCO_GL", "disable")
+
+import numpy as np  # noqa: E402
+import torch  # noqa: E402
 from dm_control import mujoco as dm_mujoco
 from dm_control.rl import control
 from dm_control.suite import base
@@ -79,6 +83,4 @@ def make_environment(config: WorldConfig | None = None, seed: int | None = 0, ti
     config = config or WorldConfig()
     physics = Physics.from_xml_path(str(ASSET_PATH))
     task = ArmBlockTask(config, random=seed)
-    return control.Environment(
-        physics, task, time_limit=time_limit, control_timestep=config.control_timestep
-    )
+    return control.Environment(physics, task, time_limit=time_limit, control_timestep=config.control_timestep)

@@ -30,10 +30,15 @@ class ArmBlockEnv(EnvBase):
         specs = {}
         for variable in perception.VARIABLES:
             low, high = perception.bounds(variable, geometry)
-            specs[variable.name] = (Bounded(low, high, shape, dtype=OBSERVATION_DTYPE, device=device)
-                                    if high < float("inf") else Unbounded(shape, dtype=OBSERVATION_DTYPE, device=device))
+            specs[variable.name] = (
+                Bounded(low, high, shape, dtype=OBSERVATION_DTYPE, device=device)
+                if high < float("inf")
+                else Unbounded(shape, dtype=OBSERVATION_DTYPE, device=device)
+            )
         self.observation_spec = Composite(specs, shape=(n_worlds,), device=device)
-        self.action_spec = Bounded(geometry.motor_low, geometry.motor_high, (n_worlds, 2), dtype=OBSERVATION_DTYPE, device=device)
+        self.action_spec = Bounded(
+            geometry.motor_low, geometry.motor_high, (n_worlds, 2), dtype=OBSERVATION_DTYPE, device=device
+        )
         self.reward_spec = Unbounded((n_worlds, 1), dtype=torch.float32, device=device)
 
     def _observation(self, variables: torch.Tensor) -> dict[str, torch.Tensor]:
@@ -49,13 +54,18 @@ class ArmBlockEnv(EnvBase):
         if tensordict is not None and "_reset" in tensordict.keys():
             worlds = tensordict.get("_reset").reshape(-1).cpu()
         variables = self.world.reset(worlds)
-        return TensorDict({**self._observation(variables), **self._done()}, batch_size=self.batch_size, device=self.device)
+        return TensorDict(
+            {**self._observation(variables), **self._done()}, batch_size=self.batch_size, device=self.device
+        )
 
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
         variables = self.world.step(tensordict.get("action").detach().cpu())
         reward = torch.zeros(self.n_worlds, 1, dtype=torch.float32, device=self.device)
-        return TensorDict({**self._observation(variables), "reward": reward, **self._done()},
-                          batch_size=self.batch_size, device=self.device)
+        return TensorDict(
+            {**self._observation(variables), "reward": reward, **self._done()},
+            batch_size=self.batch_size,
+            device=self.device,
+        )
 
     def _set_seed(self, seed: int | None) -> None:
         self.world.generator.manual_seed(0 if seed is None else int(seed))

@@ -1,0 +1,148 @@
+"""The controller's transitions (devlearn/control/explore.py), one world, hand-built knowledge.
+
+Modes: IDLE -> BABBLE | FIRE (empty context, or already in Good) | REACH (one-variable
+context) | RL (several context variables); REACH and RL -> FIRE on entering Good; FIRE ->
+IDLE once E1 happened and the follow-through passed, or its time ran out; any mode -> IDLE
+when its rule is dropped. Each test drives `Controller.act` itself, as the agent's loop does.
+"""
+
+import torch
+
+from devlearn.control.explore import Controller, ExploreSettings, Knowledge, Mode
+from devlearn.control.rl_problem import SarsaSettings
+from devlearn.model.abstraction import Abstraction, AbstractionConfig, default_ranges
+from devlearn.world import perception
+from devlearn.world.physics import Geometry, load_model
+
+UX, UY, CX, CY, HX_DOT = perception.indices(["ux", "uy", "cx", "cy", "hx_dot"])
+GEOMETRY = Geometry.from_model(load_model())
+
+
+def knowledge_with(context: list[int], explore: ExploreSettings | None = None, movable: bool = False):
+    """One rule <C : ux -> (300, inf) => hx' -> (0, inf)> that succeeds exactly when every
+    context variable is > 0 (landmarks at 0 on cx, cy and +-300 on the motors), 100
+    activations planted over the four quadrants of (cx, cy). movable: a second rule, for
+    cx' -> (0, inf), lets backchaining move cx (into a one-variable Good set)."""
+    model = Abstraction(AbstractionConfig(variable_ranges=default_ranges(GEOMETRY)))
+    for motor in (UX, UY):
+        for value in (-300.0, 300.0):
+            model.insert_landmark(motor, value)
+    model.insert_landmark(CX, 0.0)
+    model.insert_landmark(CY, 0.0)
+    spaces = model.spaces
+    push = 2 * spaces.values(UX).index(300.0) + 2  # (300, inf)
+    model.rules.add(torch.tensor([[UX, push, push]]), torch.tensor([[HX_DOT, *spaces.codes_with_sign(HX_DOT, 1)]]), 0)
+    values = torch.zeros(100, perception.N_VARIABLES, dtype=torch.float64)
+    values[:, CX] = torch.tensor([1.0, -1.0]).repeat(50)
+    values[:, CY] = torch.tensor([1.0, 1.0, -1.0, -1.0]).repeat(25)
+    success = (values[:, context] > 0).all(dim=1)[:, None]
+    model.rules.record(torch.ones(100, 1, dtype=torch.bool), success, values)
+    model.rules.context[0, : len(context)] = torch.tensor(context)
+    if movable:
+        cx_dot = perception.index("cx_dot")
+        model.rules.add(torch.tensor([[UX, push, push]]), torch.tensor([[cx_dot, *spaces.codes_with_sign(cx_dot, 1)]]), 0)
+    knowledge = Knowledge(model, [UX, UY], (GEOMETRY.motor_low, GEOMETRY.motor_high), SarsaSettings(),
+                          explore or ExploreSettings(babble_probability=0.0))
+    return model, knowledge
+
+
+def state(model, cx: float, cy: float, ux: float = 0.0):
+    values = torch.zeros(perception.N_VARIABLES, dtype=torch.float64)
+    values[CX], values[CY], values[UX] = cx, cy, ux
+    return model.spaces.code(values), values
+
+
+def goal(model):
+    return (HX_DOT, *model.spaces.codes_with_sign(HX_DOT, 1))
+
+
+def test_an_empty_context_fires_e1_at_once_then_follows_through_and_idles():
+    model, knowledge = knowledge_with([])
+    controller = Controller(knowledge, torch.Generator().manual_seed(0))
+    command = controller.act(*state(model, -1.0, -1.0), goal(model), explore=False)
+    assert controller.mode is Mode.FIRE and 300 < float(command[0]) <= 1000 and float(command[1]) == 0.0
+    codes, values = state(model, -1.0, -1.0, ux=float(command[0]))  # E1: ux entered (300, inf)
+    controller.act(codes, values, goal(model), explore=False)
+    assert controller.fired_at is not None
+    for _ in range(knowledge.explore.follow_through - 1):
+        controller.act(codes, values, goal(model), explore=False)
+        assert controller.mode is Mode.FIRE
+    controller.act(codes, values, goal(model), explore=False)
+    assert controller.mode is Mode.FIRE and controller.activations == 2  # idled, then began the next activation
+
+
+def test_fire_gives_up_when_e1_never_happens():
+    model, knowledge = knowledge_with([])
+    controller = Controller(knowledge, torch.Generator().manual_seed(0))
+    codes, values = state(model, -1.0, -1.0)  # ux stays at rest: E1 never happens
+    controller.act(codes, values, goal(model), explore=False)
+    ages = []
+    for _ in range(knowledge.explore.backchain_limit + 1):
+        controller.act(codes, values, goal(model), explore=False)
+        ages.append(controller.age)
+    assert max(ages) == knowledge.explore.backchain_limit and controller.age < knowledge.explore.backchain_limit
+
+
+def test_one_context_variable_reaches_into_good_then_fires():
+    model, knowledge = knowledge_with([CX], movable=True)
+    controller = Controller(knowledge, torch.Generator().manual_seed(0))
+    command = controller.act(*state(model, -1.0, 1.0), goal(model), explore=False)
+    assert controller.mode is Mode.REACH and float(command[0]) > 300  # cx rises by pushing right
+    controller.act(*state(model, 1.0, 1.0), goal(model), explore=False)  # cx > 0: Good
+    assert controller.mode is Mode.FIRE
+
+
+def test_several_context_variables_take_rl_actions_into_good_and_learn_from_reaching_it():
+    model, knowledge = knowledge_with([CX, CY])
+    problem = knowledge.problems.get(int(model.rules.uid[0]))
+    assert problem is not None and problem.context == [CX, CY]  # posed: |C| = 2, Good non-empty
+    controller = Controller(knowledge, torch.Generator().manual_seed(0))
+    start = state(model, -1.0, -1.0)
+    controller.act(*start, None, explore=True)  # training: exploration picks the one rule
+    assert controller.mode is Mode.RL and controller.rl.taken == 0 and problem.episodes == 1
+    first_state, first_action = controller.rl.state, controller.rl.action
+    controller.act(*start, None, explore=True)  # the state has not changed: the action goes on
+    assert controller.mode is Mode.RL and controller.rl.still >= 0
+    controller.act(*state(model, 1.0, 1.0), None, explore=True)  # now in Good
+    assert controller.mode is Mode.FIRE and problem.reached == 1
+    assert float(problem.values(first_state)[first_action]) == 1.0  # alpha = 1 / n = 1: Q <- reward
+
+
+def test_an_rl_episode_ends_after_its_last_action_without_reaching_good():
+    model, knowledge = knowledge_with([CX, CY], ExploreSettings(babble_probability=0.0, still_steps=1))
+    controller = Controller(knowledge, torch.Generator().manual_seed(0))
+    outside = [state(model, -1.0, -1.0), state(model, -1.0, 1.0)]  # two cells, neither in Good
+    controller.act(*outside[0], None, explore=True)
+    problem = knowledge.problems.get(int(model.rules.uid[0]))
+    last = SarsaSettings().max_actions
+    for t in range(1, last):  # each step changes the state: one primitive action ends
+        controller.act(*outside[t % 2], None, explore=True)
+        assert controller.mode is Mode.RL and controller.rl.taken == t and problem.episodes == 1
+    controller.act(*outside[last % 2], None, explore=True)
+    # the 20th action ended the episode (idle); the controller at once chose the rule again
+    assert problem.reached == 0 and problem.episodes == 2 and controller.rl.taken == 0
+
+
+def test_a_dropped_rule_sends_the_controller_back_to_idle():
+    model, knowledge = knowledge_with([CX], movable=True)
+    controller = Controller(knowledge, torch.Generator().manual_seed(0))
+    command = controller.act(*state(model, -1.0, 1.0), goal(model), explore=False)
+    assert controller.mode is Mode.REACH and float(command[0]) > 300  # cx rises by pushing right
+    model.rules.keep(torch.tensor([False, True]))
+    knowledge.refresh()
+    controller.act(*state(model, -1.0, 1.0), goal(model), explore=False)
+    assert controller.mode is Mode.BABBLE  # idle, and with no rule for the goal it babbles
+
+
+def test_babbling_holds_a_random_command_then_chooses_again():
+    model, knowledge = knowledge_with([], ExploreSettings(babble_probability=1.0))
+    controller = Controller(knowledge, torch.Generator().manual_seed(0))
+    codes, values = state(model, -1.0, -1.0)
+    first = controller.act(codes, values, None, explore=True).clone()
+    assert controller.mode is Mode.BABBLE
+    limit = controller.limit
+    assert knowledge.explore.babble_hold_min <= limit <= knowledge.explore.babble_hold_max
+    for _ in range(limit - 1):
+        assert torch.equal(controller.act(codes, values, None, explore=True), first)
+    again = controller.act(codes, values, None, explore=True)
+    assert controller.mode is Mode.BABBLE and controller.babbles == 2 and not torch.equal(again, first)
