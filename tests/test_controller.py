@@ -40,9 +40,16 @@ def knowledge_with(context: list[int], explore: ExploreSettings | None = None, m
     model.rules.context[0, : len(context)] = torch.tensor(context)
     if movable:
         cx_dot = perception.index("cx_dot")
-        model.rules.add(torch.tensor([[UX, push, push]]), torch.tensor([[cx_dot, *spaces.codes_with_sign(cx_dot, 1)]]), 0)
-    knowledge = Knowledge(model, [UX, UY], (GEOMETRY.motor_low, GEOMETRY.motor_high), SarsaSettings(),
-                          explore or ExploreSettings(babble_probability=0.0))
+        model.rules.add(
+            torch.tensor([[UX, push, push]]), torch.tensor([[cx_dot, *spaces.codes_with_sign(cx_dot, 1)]]), 0
+        )
+    knowledge = Knowledge(
+        model,
+        [UX, UY],
+        (GEOMETRY.motor_low, GEOMETRY.motor_high),
+        SarsaSettings(),
+        explore or ExploreSettings(babble_probability=0.0),
+    )
     return model, knowledge
 
 
