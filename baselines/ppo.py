@@ -1,4 +1,4 @@
-"""A torchrl PPO reference trained on the task itself (DESIGN 6), from torchrl's own parts.
+"""A torchrl PPO reference trained on the task itself (design §6), from torchrl's own parts.
 
 Reads top to bottom:
   1. make_networks   -- a ProbabilisticActor (TanhNormal squashed onto the motor range,

@@ -34,7 +34,7 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=100_000)
     parser.add_argument("--report-every", type=int, default=20_000)
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("overrides", nargs="*", help="Hydra overrides, e.g. agent.abstraction.chunk=100")
+    parser.add_argument("overrides", nargs="*", help="Hydra overrides, e.g. agent.abstraction.stream.chunk=100")
     args = parser.parse_args()
     with initialize_config_dir(config_dir=str(project_config.CONF_DIR), version_base="1.3"):
         cfg = compose(config_name="config", overrides=["agent=autonomous", f"seed={args.seed}", *args.overrides])

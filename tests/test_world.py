@@ -203,3 +203,21 @@ def test_gymnasium_registration_passes_env_checker():
     check_env(env.unwrapped, skip_render_check=True)
     observation, _ = env.reset(seed=0, options={"hand": (0.0, 0.0), "block": (4.0, 0.0)})
     assert observation["cx"][0] == -4.0 and set(observation) == set(perception.NAMES)
+
+
+def test_importing_the_package_has_no_side_effects():
+    """Importing devlearn (perception, the agent, the task) registers no gymnasium id and leaves
+    torch's thread count alone; the ids come from devlearn.gym_envs, which gym.make imports."""
+    import subprocess
+    import sys
+
+    code = (
+        "import torch; before = torch.get_num_threads()\n"
+        "import gymnasium, devlearn.world.perception, devlearn.agent, devlearn.task.envs\n"
+        "assert 'devlearn/HitBlock-v0' not in gymnasium.registry, 'registered on import'\n"
+        "assert torch.get_num_threads() == before, 'threads changed on import'\n"
+        "env = gymnasium.make('devlearn.gym_envs:devlearn/HitBlock-v0')\n"
+        "assert 'devlearn/HitBlock-v0' in gymnasium.registry\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr

@@ -9,12 +9,12 @@ abstraction:                   # the learned abstraction (devlearn/model), one s
   stream:                      # how the stream is read: qualitative values, events, the contingency window
     window: 5                    # paper 2: E2 "within a short time period (currently 0.25 seconds)": 5 steps of 0.05 s
     chunk: 500                   # our choice: statistics are updated, and a learning pass run, every 500 timesteps (25 s of experience; 2x faster than 100, same knowledge kinds)
-    tolerance_fraction: 0.001    # DESIGN 5: "at a landmark" within 1e-3 of the variable's range
+    tolerance_fraction: 0.001    # design §5: "at a landmark" within 1e-3 of the variable's range
     direction_dead_band: 0.01    # our choice: |change| <= 0.01 per step reads as 0 (above the 0.006 joint-limit rebound)
   contingencies:               # when E1 => E2 is a contingency
-    min_occurrences: 25          # DESIGN 5: a contingency needs >= 25 occurrences of E1
+    min_occurrences: 25          # design §5: a contingency needs >= 25 occurrences of E1
     min_cooccurrences: 5         # our choice: and >= 5 times E2 followed E1
-    margin: 0.05                 # DESIGN 5: Pr(E2 soon | E1) must exceed Pr(E2 soon) by 0.05
+    margin: 0.05                 # design §5: Pr(E2 soon | E1) must exceed Pr(E2 soon) by 0.05
     min_z: 3.0                   # our choice: ... and by 3 binomial standard errors ("clearly above base rate")
     identity_threshold: 0.9      # our choice: pairs that co-occur in the same step >= 90% of the time both ways are one change read twice, no rule
   landmarks:                   # new landmarks from the rules' activations (Fayyad-Irani)
@@ -25,20 +25,20 @@ abstraction:                   # the learned abstraction (devlearn/model), one s
     direction_landmarks: false   # our choice: direction-of-change variables keep their one landmark, 0 (true: speed thresholds, which multiplied the motor landmarks to 15-16 and the RL action spaces to 300+)
   contexts:                    # contexts, CPTs and Good (devlearn/model/context.py)
     theta_sr: 0.6                # paper 3, eq. 1: Good(CPT(r)) = {q : Pr(succeeds(r) | q) > theta_sr}
-    min_activations: 30          # DESIGN 5: context search after >= 30 activations
-    min_gain: 0.05               # DESIGN 5: add a context variable if it raises best reliability by >= 0.05
-    min_count: 20                # our choice (DESIGN 5 starts at 5): a CPT cell counts with >= 20 activations, a tenth of the 200 kept; with 5, lucky pockets made contexts of absolute positions (docs/interpretation.md)
-    max_variables: 3             # DESIGN 5: at most 3 context variables
+    min_activations: 30          # design §5: context search after >= 30 activations
+    min_gain: 0.05               # design §5: add a context variable if it raises best reliability by >= 0.05
+    min_count: 20                # our choice (design §5 starts at 5): a CPT cell counts with >= 20 activations, a tenth of the 200 kept; with 5, lucky pockets made contexts of absolute positions (docs/interpretation.md)
+    max_variables: 3             # design §5: at most 3 context variables
   rules:                       # which contingencies become rules, their memory, which rules go
     memory: 200                  # paper 2: real values of all variables for the last 200 activations
-    search_every: 20             # DESIGN 5: landmark (and context) search every 20 activations, over the last 200
-    tau: 20                      # DESIGN 5: I_r = brel_t - brel_{t - tau} over tau = 20 activations (paper eq. 2)
-    antecedent_gate: true        # paper 4 / DESIGN 5: E1 must be a motor event or reliably predicted (false: any E1, a diagnostic)
-    predicted_reliability: 0.6   # DESIGN 5: E1 "reliably predicted" = a rule for it with best reliability >= theta_sr
+    search_every: 20             # design §5: landmark (and context) search every 20 activations, over the last 200
+    tau: 20                      # design §5: I_r = brel_t - brel_{t - tau} over tau = 20 activations (paper eq. 2)
+    antecedent_gate: true        # paper 4 / design §5: E1 must be a motor event or reliably predicted (false: any E1, a diagnostic)
+    predicted_reliability: 0.6   # design §5: E1 "reliably predicted" = a rule for it with best reliability >= theta_sr
     move_by_direction: true      # our choice: an event on a magnitude variable (d -> 0) counts as reachable, and is backchained, by moving the variable: through its direction variable (d'), when both signs of that are reliably predicted
     interval_consequents: true   # our choice: E2 may be a magnitude variable entering an interval (false: only reaching a landmark, e.g. d -> 0); false bounds rules (152 at 100k) but starves the chain to contact
-    drop_reliability: 0.3        # DESIGN 5: drop a rule whose best reliability is < 0.3 ...
-    drop_after: 200              # DESIGN 5: ... after >= 200 activations
+    drop_reliability: 0.3        # design §5: drop a rule whose best reliability is < 0.3 ...
+    drop_after: 200              # design §5: ... after >= 200 activations
     max_rules: 300               # our choice: a hard cap at the top of the paper's range (paper 6: 250-300 rules per run)
     max_new_rules: 10            # our choice: rules made per learning pass, strongest contingencies first
     replace_redundant: true      # our choice: with max_rules reached, a contingency for an event no rule predicts reliably replaces the least reliable judged rule of an event others predict too

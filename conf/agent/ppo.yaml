@@ -1,4 +1,4 @@
-# torchrl PPO reference (baselines/ppo.py), trained on the task itself (DESIGN 6).
+# torchrl PPO reference (baselines/ppo.py), trained on the task itself (design §6).
 defaults:
   - ppo_schema   # the knobs' types (devlearn/schema.py): a wrong key or type fails at once
   - _self_

@@ -1,4 +1,4 @@
-# The evaluation task in one config (devlearn/task, DESIGN 4, paper 5): what every learner is
+# The evaluation task in one config (devlearn/task, design §4, paper 5): what every learner is
 # scored on, and the rewards of the learners trained on it (tile-coding Sarsa(lambda), PPO).
 defaults:
   - task_schema   # the knobs' types (devlearn/schema.py, from devlearn.task.TaskConfig)

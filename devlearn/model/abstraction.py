@@ -1,4 +1,4 @@
-"""The learned abstraction, online (paper section 2; DESIGN 5), read top to bottom:
+"""The learned abstraction, online (paper section 2; design §5), read top to bottom:
 
   observe(v, u)      the stream: every variable and the motor command issued then, whoever
                      chose it; buffered and processed a chunk at a time (a few tensor ops
@@ -166,7 +166,7 @@ class Abstraction:
         )
         tolerances = ranges * stream.tolerance_fraction
         for i, kind in enumerate(self.kinds):
-            if kind == "direction":  # "0 with a small dead band" (DESIGN 5)
+            if kind == "direction":  # "0 with a small dead band" (design §5)
                 tolerances[i] = stream.direction_dead_band
         self.separation = ranges * landmarks.separation_fraction
         self.spaces = QuantitySpaces(n, tolerances, landmarks.max_per_variable)

@@ -1,4 +1,4 @@
-"""Contexts (paper 2, DESIGN 5): which variables predict when a rule succeeds, its CPT and
+"""Contexts (paper 2, design §5): which variables predict when a rule succeeds, its CPT and
 Good set, all in one place.
 
   reliability_estimate   Pr(succeeds) from few activations (the Wilson lower bound)

@@ -1,4 +1,4 @@
-"""The evaluation task in one place (DESIGN 4; paper 5): hit the block left, right or forward.
+"""The evaluation task in one place (design §4; paper 5): hit the block left, right or forward.
 
 config.py     TaskConfig: goals, trial length, success rule, rewards (conf/task)
 goals.py      goals as data and the block-motion events that decide a trial

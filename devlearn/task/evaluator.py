@@ -1,4 +1,4 @@
-"""The shared evaluator (DESIGN 4; paper 5): every learner is scored here.
+"""The shared evaluator (design §4; paper 5): every learner is scored here.
 
 A trial gives the learner `task.steps` (300) timesteps. It succeeds when the block first
 moves in the goal's direction; it fails when the block first moves in a wrong direction, or

@@ -1,4 +1,4 @@
-"""Goals as data (DESIGN 4): a goal names the block motion it asks for and the motions that
+"""Goals as data (design §4): a goal names the block motion it asks for and the motions that
 count as wrong; `block_outcomes` says, step by step, which of them fired.
 
 An event (variable, sign) fires when sign * variable exceeds the motion threshold, e.g.

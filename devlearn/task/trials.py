@@ -1,4 +1,4 @@
-"""The trial sets every learner meets (DESIGN 4; paper 5).
+"""The trial sets every learner meets (design §4; paper 5).
 
 A trial places the block at random within reach and the hand at random clear of it, and
 picks a goal. The trial set is a pure function of (seed, regime, n), so every learner meets
