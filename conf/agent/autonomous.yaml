@@ -37,6 +37,7 @@ abstraction:                   # the learned abstraction (devlearn/model), one s
     predicted_reliability: 0.6   # design §5: E1 "reliably predicted" = a rule for it with best reliability >= theta_sr
     move_by_direction: true      # our choice: an event on a magnitude variable (d -> 0) counts as reachable, and is backchained, by moving the variable: through its direction variable (d'), when both signs of that are reliably predicted
     interval_consequents: true   # our choice: E2 may be a magnitude variable entering an interval (false: only reaching a landmark, e.g. d -> 0); false bounds rules (152 at 100k) but starves the chain to contact
+    state_before_e1: false         # our choice (paper silent): true = an activation (and so the CPT, Good and landmarks) records the state E1 was brought about from: the row before a sensor event (d -> 0: the hand not yet touching), a motor event's own row; false = the row at which E1 is seen
     drop_reliability: 0.3        # design §5: drop a rule whose best reliability is < 0.3 ...
     drop_after: 200              # design §5: ... after >= 200 activations
     max_rules: 300               # our choice: a hard cap at the top of the paper's range (paper 6: 250-300 rules per run)

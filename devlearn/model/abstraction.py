@@ -77,6 +77,7 @@ class RuleSettings:
     predicted_reliability: float = 0.6
     move_by_direction: bool = True
     interval_consequents: bool = True
+    state_before_e1: bool = False
     drop_reliability: float = 0.3
     drop_after: int = 200
     max_rules: int = 300
@@ -191,6 +192,9 @@ class Abstraction:
         self.history: list[dict] = []  # landmarks and rules as they appear, with their timestep
         self.on_landmark: list = []  # callbacks(insertion): tables outside the model (RL problems) remap too
         self.on_learning_pass: list = []  # callbacks(): a learning pass ran (the agent re-reads its knowledge)
+        # False: the knowledge is frozen (no new landmark, context or rule); activations are
+        # still recorded, so the CPTs keep counting (the ladder's rungs 0 and 1)
+        self.learning = True
 
     # ------------------------------------------------------------------ the stream
     def observe(self, variables, command) -> None:
@@ -213,7 +217,10 @@ class Abstraction:
         if self.buffered:
             self._update(torch.from_numpy(self.buffer[: self.buffered].copy()))
             self.buffered = 0
-            self.learn()
+            if self.learning:
+                self.learn()
+            else:  # the contexts stay; their CPTs' best cells move with the activations
+                self.rules.best_reliability = self.context_tables().best()
             for callback in self.on_learning_pass:
                 callback()
 
@@ -241,7 +248,15 @@ class Abstraction:
             cumulative = torch.cat([torch.zeros(1, consequent.shape[1], dtype=torch.float64), consequent.cumsum(0)])
             steps = torch.arange(resolvable)
             succeeded = (cumulative[steps + window + 1] - cumulative[steps]) > 0
-            self.rules.record(activated[:resolvable], succeeded, values[1:][:resolvable])
+            if self.config.rules.state_before_e1:
+                # the state E1 was brought about from: a sensor event's previous row (its cause,
+                # the command, was issued there), a motor event's own row
+                from_before = ~self.motor[self.rules.e1[:, 0]]
+                self.rules.record(
+                    activated[:resolvable], succeeded, values[1:][:resolvable], values[:-1][:resolvable], from_before
+                )
+            else:
+                self.rules.record(activated[:resolvable], succeeded, values[1:][:resolvable])
         self.carry = values[resolvable:]
 
     # ------------------------------------------------------------------ learning

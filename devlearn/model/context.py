@@ -91,7 +91,7 @@ class ContextTables:
         stored = torch.arange(memory)[None, :] < stored[:, None]
         success = rules.success[pick][stored].to(torch.float64)
         self.counts = torch.bincount(cell[stored], minlength=total).to(torch.float64)
-        self.wins = torch.bincount(cell[stored], weights=success, minlength=total)
+        self.wins = torch.bincount(cell[stored], weights=success, minlength=total).to(torch.float64)  # (Long if empty)
         estimate = reliability_estimate(self.wins, self.counts)
         self.probability = torch.where(
             self.counts >= settings.min_count, estimate, torch.full_like(estimate, float("nan"))

@@ -84,8 +84,17 @@ class RuleSet:
         inside = (series >= events[:, 1]) & (series <= events[:, 2])
         return inside[1:] & ~inside[:-1]
 
-    def record(self, activated: torch.Tensor, succeeded: torch.Tensor, values: torch.Tensor) -> None:
-        """Store activations: activated/succeeded [T, R] bool, values [T, V] real values."""
+    def record(
+        self,
+        activated: torch.Tensor,
+        succeeded: torch.Tensor,
+        values: torch.Tensor,
+        before: torch.Tensor | None = None,
+        from_before: torch.Tensor | None = None,
+    ) -> None:
+        """Store activations: activated/succeeded [T, R] bool, values [T, V] real values at the
+        step E1 is seen; before [T, V] the values a step earlier, stored instead for the rules
+        where from_before [R] is True."""
         if not activated.any():
             return
         rank = activated.long().cumsum(0) - 1  # order of each activation within its rule
@@ -93,7 +102,10 @@ class RuleSet:
         slots = (self.pointer[rules] + rank[steps, rules]) % self.memory
         number = self.activations[rules] + rank[steps, rules]
         self.reliability_log[rules, number % self.tau] = self.best_reliability[rules]
-        self.values[rules, slots] = values[steps].to(torch.float32)
+        stored = values[steps]
+        if from_before is not None:
+            stored = torch.where(from_before[rules][:, None], before[steps], stored)
+        self.values[rules, slots] = stored.to(torch.float32)
         self.success[rules, slots] = succeeded[steps, rules]
         counts = activated.sum(0)
         self.pointer = (self.pointer + counts) % self.memory

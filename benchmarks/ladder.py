@@ -1,0 +1,196 @@
+"""`python -m benchmarks.ladder --rung 0 --seed K [--fill N] [--practice N] [--every N] [overrides]`
+
+The autonomous agent's ladder (issues 14, 15): hand the agent's own control (goal -> rule ->
+Good(CPT(r)) -> E1, devlearn/control/explore.py) knowledge of a known quality, let it learn
+its RL problems' policies with its own machinery, and score it on the shared evaluator.
+A failing rung says where the fault is.
+
+  rung 0  perfect knowledge (Figure 2 written into the agent's own structures): landmarks on
+          cx, cy at the block's faces (+-2.0) and at 0, on the motors at +-300; the rules that
+          move the hand (motor -> hx', hy', cx', cy'; motor -> d' < 0 with context {cx, cy})
+          and the contact rules <{cx, cy} : d -> 0 => bx' / by' -> ...>. Their CPTs are
+          counted from a scripted stream of the world (straight strokes beside the block), never
+          typed in. Then the abstraction is frozen (no new landmark, context or rule; the CPTs
+          keep counting) and the agent explores as in training, learning its RL problems.
+
+Prints one JSON line per evaluation (timestep 0 = before any practice) with `rung`, `seed`,
+`practice_steps`, `hard`, `uniform` and their wrong-direction and time-out counts, and a
+last line with the final rates. Overrides are Hydra's (e.g. agent.rl.epsilon=0.1).
+
+This is a benchmark fixture: nothing in training can reach the knowledge built here.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+
+import torch
+from hydra import compose, initialize_config_dir
+from tqdm import tqdm
+
+from devlearn import config as project_config
+from devlearn.agent import AutonomousLearner, AutonomousTraining
+from devlearn.config import CONF_DIR
+from devlearn.learner import TrainingSetup
+from devlearn.registry import make_learner
+from devlearn.task.evaluator import evaluate
+from devlearn.world import perception
+from devlearn.world.world import ArmBlockWorld, WorldConfig
+
+UX, UY, CX, CY, D = perception.indices(["ux", "uy", "cx", "cy", "d"])
+HAND_MOTION = {UX: perception.indices(["hx_dot", "cx_dot"]), UY: perception.indices(["hy_dot", "cy_dot"])}
+D_DOT, BX_DOT, BY_DOT = perception.indices(["d_dot", "bx_dot", "by_dot"])
+FACES = (-2.0, 0.0, 2.0)  # the block's faces in the hand's frame (squares of side 2.0), and its centre
+DEAD_ZONE = 300.0
+REST = 3  # steps at rest before each stroke
+
+
+def perfect_knowledge(learner: AutonomousLearner, fill_steps: int, seed: int) -> list[str]:
+    """Write rung 0's landmarks and rules into the learner's abstraction, count their CPTs from
+    `fill_steps` timesteps of scripted strokes, freeze the abstraction; returns the rules."""
+    model = learner.abstraction
+    model.learning = False
+    spaces = model.spaces
+    for motor in (UX, UY):
+        for value in (-DEAD_ZONE, DEAD_ZONE):
+            model.insert_landmark(motor, value)
+    for relation in (CX, CY):
+        for value in FACES:
+            model.insert_landmark(relation, value)
+
+    def push(motor: int, sign: int) -> tuple[int, int, int]:
+        """motor -> (300, inf) or (-inf, -300): beyond the dead zone."""
+        code = 2 * spaces.values(motor).index(DEAD_ZONE) + 2 if sign > 0 else 0
+        return (motor, code, code)
+
+    def direction(variable: int, sign: int) -> tuple[int, int, int]:
+        return (variable, *spaces.codes_with_sign(variable, sign))
+
+    touch = (D, 1, 1)  # d -> 0: the squares touch
+    rules: list[tuple[tuple, tuple, list[int]]] = []
+    for motor, moved in HAND_MOTION.items():
+        for sign in (-1, 1):
+            rules += [(push(motor, sign), direction(variable, sign), []) for variable in moved]
+            rules.append((push(motor, sign), direction(D_DOT, -1), [CX, CY]))  # toward the block
+    for block_motion in (BX_DOT, BY_DOT):
+        for sign in (-1, 1):
+            rules.append((touch, direction(block_motion, sign), [CX, CY]))
+    model.rules.add(torch.tensor([r[0] for r in rules]), torch.tensor([r[1] for r in rules]), 0)
+    for r, (_, _, context) in enumerate(rules):
+        model.rules.context[r, : len(context)] = torch.tensor(context, dtype=torch.long)
+    scripted_strokes(model, fill_steps, seed)
+    learner.knowledge.refresh()
+    return [model.describe_rule(r) for r in range(len(model.rules))]
+
+
+def scripted_strokes(model, steps: int, seed: int) -> None:
+    """The world under straight strokes: the hand placed beside one of the block's four faces
+    (0.2-6 beyond it, up to 3 off its axis), a few steps at rest, then one motor pushed
+    beyond the dead zone, the other at rest, held 10-40 steps: toward the block half the
+    time (a touch from that side, or a miss when off its axis), any way the other half."""
+    world = ArmBlockWorld(1, WorldConfig(block_resets=True), seed=seed + 211)
+    generator = torch.Generator().manual_seed(seed + 223)
+    geometry = world.geometry
+    low, high = torch.tensor(geometry.reach_low), torch.tensor(geometry.reach_high)
+
+    def uniform(a: float, b: float) -> float:
+        return a + (b - a) * float(torch.rand((), generator=generator, dtype=torch.float64))
+
+    rest = torch.zeros(2, dtype=torch.float64)
+    done = 0
+    while done < steps:
+        block = low + 1.0 + (high - low - 2.0) * torch.rand(2, generator=generator, dtype=torch.float64)
+        axis, side = int(torch.randint(2, (), generator=generator)), 1.0 if uniform(0, 1) < 0.5 else -1.0
+        offset = torch.zeros(2, dtype=torch.float64)
+        offset[axis] = side * (geometry.contact_distance + uniform(0.2, 6.0))
+        offset[1 - axis] = uniform(-3.0, 3.0)
+        hand = (block + offset).clamp(low, high)
+        if bool(((hand - block).abs() < geometry.contact_distance + 0.2).all()):
+            continue  # the reach clipped the hand onto the block
+        variables = world.reset(hand_xy=hand[None], block_xy=block[None])[0]
+        model.restart_stream()
+        command = rest.clone()
+        if uniform(0, 1) < 0.5:
+            push = axis, -side  # toward the block
+        else:
+            push = int(torch.randint(2, (), generator=generator)), 1.0 if uniform(0, 1) < 0.5 else -1.0
+        command[push[0]] = push[1] * uniform(DEAD_ZONE, geometry.motor_high)
+        hold = int(torch.randint(10, 41, (), generator=generator))
+        for t in range(REST + hold):  # at rest first, so the stroke's motor event happens in the stream
+            issued = command if t >= REST else rest
+            model.observe(variables, issued)
+            variables = world.step(issued[None])[0]
+            done += 1
+    model.restart_stream()
+    world.close()
+
+
+def evaluation(learner, cfg) -> dict:
+    row = {}
+    for regime in ("hard", "uniform"):
+        summary = evaluate(
+            learner, project_config.trials(cfg, regime), project_config.world_config(cfg), project_config.task(cfg)
+        ).summary()
+        row[regime] = summary["success_rate"]
+        row[f"{regime}_wrong"], row[f"{regime}_timeouts"] = summary["wrong_direction"], summary["timeouts"]
+    return row
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--rung", type=int, choices=[0], required=True)
+    parser.add_argument("--seed", type=int, default=0, help="trials, strokes, practice")
+    parser.add_argument("--fill", type=int, default=100_000, help="timesteps of scripted strokes that count the CPTs")
+    parser.add_argument("--practice", type=int, default=100_000, help="timesteps the agent explores, knowledge frozen")
+    parser.add_argument("--every", type=int, default=20_000, help="evaluate every this many practice timesteps")
+    parser.add_argument("overrides", nargs="*", help="Hydra overrides, e.g. agent.rl.epsilon=0.1 eval.trials=50")
+    args = parser.parse_intermixed_args(argv)
+    if args.fill <= 0 or args.practice < 0 or args.every <= 0:
+        raise SystemExit("need --fill > 0, --practice >= 0 and --every > 0")
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=["agent=autonomous", f"seed={args.seed}", *args.overrides])
+    project_config.apply_threads(cfg)
+    learner = make_learner(cfg.agent, project_config.learner_context(cfg))
+    start = time.perf_counter()
+    rules = perfect_knowledge(learner, args.fill, args.seed)
+    print(
+        json.dumps(
+            {"rung": args.rung, "seed": args.seed, "rules": rules, "rl_problems": len(learner.knowledge.problems)}
+        ),
+        flush=True,
+    )
+    session = AutonomousTraining(
+        learner, TrainingSetup(project_config.world_config(cfg), project_config.task(cfg), args.seed)
+    )
+    row = {"rung": args.rung, "seed": args.seed, "practice_steps": 0, **evaluation(learner, cfg)}
+    print(json.dumps(row), flush=True)
+    bar = tqdm(total=args.practice, desc="practice", unit="step", mininterval=2.0)
+    done = 0
+    while done < args.practice:
+        chunk = min(args.every, args.practice - done)
+        session.advance(chunk)
+        session.end_episodes()
+        done += chunk
+        bar.update(chunk)
+        row = {"rung": args.rung, "seed": args.seed, "practice_steps": done, **evaluation(learner, cfg)}
+        print(json.dumps(row), flush=True)
+    bar.close()
+    session.close()
+    problems = learner.knowledge.problems.problems.values()
+    print(
+        json.dumps(
+            {
+                **row,
+                "episodes": sum(p.episodes for p in problems),
+                "reached": sum(p.reached for p in problems),
+                "seconds": round(time.perf_counter() - start, 1),
+            }
+        ),
+        flush=True,
+    )
+
+
+if __name__ == "__main__":
+    main()
