@@ -17,7 +17,7 @@ from typing import Any
 import torch
 
 from devlearn.control.explore import Controller, ExploreSettings, Knowledge
-from devlearn.control.rl_problem import SarsaSettings
+from devlearn.control.rl_problem import RLSettings
 from devlearn.learner import Learner, LearnerContext, TrainingSession, TrainingSetup
 from devlearn.model.abstraction import Abstraction, AbstractionConfig, default_ranges
 from devlearn.world import perception
@@ -33,7 +33,7 @@ def _settings(cls, values: dict | None, section: str):
 
 class AutonomousLearner(Learner):
     name = "autonomous"
-    config_sections = {"abstraction": AbstractionConfig, "rl": SarsaSettings, "explore": ExploreSettings}
+    config_sections = {"abstraction": AbstractionConfig, "rl": RLSettings, "explore": ExploreSettings}
 
     def __init__(
         self,
@@ -55,7 +55,7 @@ class AutonomousLearner(Learner):
             self.abstraction,
             perception.indices(perception.MOTORS),
             (geometry.motor_low, geometry.motor_high),
-            _settings(SarsaSettings, rl, "rl"),
+            _settings(RLSettings, rl, "rl"),
             _settings(ExploreSettings, explore, "explore"),
         )
         self.controllers: list[Controller] = []  # one per evaluation world, drawing from evaluation_generator

@@ -14,7 +14,7 @@ import json
 import sys
 
 from devlearn.checkpoints import read_checkpoint
-from devlearn.control.rl_problem import RLProblem, SarsaSettings
+from devlearn.control.rl_problem import RLProblem, RLSettings
 from devlearn.model.abstraction import Abstraction, AbstractionConfig
 from devlearn.qualitative import cells
 
@@ -31,7 +31,7 @@ def load_knowledge(path) -> tuple[Abstraction, list[RLProblem]]:
     abstraction = Abstraction(config)
     abstraction.load_state_dict(state)
     problems = payload["learner"].get("problems", {"problems": []})["problems"]
-    return abstraction, [RLProblem.from_state(p, SarsaSettings()) for p in problems]
+    return abstraction, [RLProblem.from_state(p, RLSettings()) for p in problems]
 
 
 def describe_problems(abstraction: Abstraction, problems: list[RLProblem]) -> list[dict]:

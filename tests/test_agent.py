@@ -9,7 +9,7 @@ from devlearn.checkpoints import read_checkpoint
 from devlearn.config import CONF_DIR
 from devlearn.control.backchain import Backchainer
 from devlearn.control.explore import exploration_weights
-from devlearn.control.rl_problem import RLProblem, SarsaSettings
+from devlearn.control.rl_problem import RLProblem, RLSettings
 from devlearn.model.abstraction import Abstraction, AbstractionConfig, default_ranges
 from devlearn.model.context import ContextSettings, ContextTables, reliability_estimate
 from devlearn.model.rules import RuleSet
@@ -104,7 +104,7 @@ def test_backchaining_moves_a_position_no_rule_predicts():
 
 def _grid_problem(sizes=(5, 5)):
     """A planted world: state = two qualitative values, actions = (-, 0, +) per motor."""
-    return RLProblem(0, [0, 1], list(sizes), [2, 3], [3, 3], SarsaSettings())
+    return RLProblem(0, [0, 1], list(sizes), [2, 3], [3, 3], RLSettings())
 
 
 def _run_episode(problem, generator, start, goal, explore, learn=True):

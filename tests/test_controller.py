@@ -9,7 +9,7 @@ when its rule is dropped. Each test drives `Controller.act` itself, as the agent
 import torch
 
 from devlearn.control.explore import Controller, ExploreSettings, Knowledge, Mode
-from devlearn.control.rl_problem import SarsaSettings
+from devlearn.control.rl_problem import RLSettings
 from devlearn.model.abstraction import Abstraction, AbstractionConfig, default_ranges
 from devlearn.world import perception
 from devlearn.world.physics import Geometry, load_model
@@ -47,7 +47,7 @@ def knowledge_with(context: list[int], explore: ExploreSettings | None = None, m
         model,
         [UX, UY],
         (GEOMETRY.motor_low, GEOMETRY.motor_high),
-        SarsaSettings(),
+        RLSettings(),
         explore or ExploreSettings(babble_probability=0.0),
     )
     return model, knowledge
@@ -121,7 +121,7 @@ def test_an_rl_episode_ends_after_its_last_action_without_reaching_good():
     outside = [state(model, -1.0, -1.0), state(model, -1.0, 1.0)]  # two cells, neither in Good
     controller.act(*outside[0], None, explore=True)
     problem = knowledge.problems.get(int(model.rules.uid[0]))
-    last = SarsaSettings().max_actions
+    last = RLSettings().max_actions
     for t in range(1, last):  # each step changes the state: one primitive action ends
         controller.act(*outside[t % 2], None, explore=True)
         assert controller.mode is Mode.RL and controller.rl.taken == t and problem.episodes == 1

@@ -48,6 +48,10 @@ rl:                            # the RL problem of each rule with |C| > 1 and Go
   gamma: 0.9                   # paper 3: gamma = 0.9 (alpha = 1 / n(s, a), paper 3, is not a knob)
   epsilon: 0.25                # paper 3: epsilon-greedy with epsilon = 0.25
   max_actions: 20              # paper 3: an episode ends in Good or after 20 primitive actions
+  learner: sarsa               # paper 3: on-line Sarsa(lambda); model = options learned from all experience: a transition model from every timestep, planned by value iteration (QLAP's direction, docs/interpretation.md)
+  reward: good                 # model: good = 1 on entering Good(CPT(r)) (paper 3); e2 = the rule's outcome (an E1 ends the plan, 1 if E2 followed)
+  iterations: 30               # our choice: value-iteration sweeps after each learning pass (gamma 0.9: 0.9^30 = 0.04)
+  step_gamma: 0.98             # our choice: model's discount per timestep (0.9 per 5 steps, the contingency window): a plan prefers the quicker way, long ones keep their value
 explore:                       # the activation loop (paper 4)
   babble_probability: 0.2      # paper 4: a random motor babbling action with probability 0.2
   min_weight: 0.001            # paper 4: w_r = max(epsilon, I_r P_r), epsilon = 0.001

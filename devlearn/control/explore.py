@@ -27,8 +27,9 @@ from enum import Enum
 
 import torch
 
+from devlearn.control import options
 from devlearn.control.backchain import Backchainer, sample_motor
-from devlearn.control.rl_problem import RLProblem, RLProblems, SarsaSettings
+from devlearn.control.rl_problem import RLProblem, RLProblems, RLSettings
 from devlearn.model.abstraction import Abstraction
 
 
@@ -63,7 +64,7 @@ class Knowledge:
         abstraction: Abstraction,
         motors: list[int],
         bounds: tuple[float, float],
-        rl: SarsaSettings,
+        rl: RLSettings,
         explore: ExploreSettings,
     ):
         self.abstraction = abstraction
@@ -75,11 +76,33 @@ class Knowledge:
         self.landmarks_seen = 0  # bumped on every new landmark: in-flight RL steps are void
         abstraction.on_landmark.append(self._on_landmark)
         abstraction.on_learning_pass.append(self.refresh)
+        abstraction.on_stream.append(self._on_stream)
         self.refresh()
 
     def _on_landmark(self, insertion) -> None:
         self.problems.remap(insertion)
         self.landmarks_seen += 1
+
+    def _on_stream(self, codes: torch.Tensor, activated: torch.Tensor, succeeded: torch.Tensor) -> None:
+        """rl.learner = model: every timestep lived feeds every problem's transition model."""
+        settings = self.problems.settings
+        if settings.learner == "model":
+            motor_e1 = self.abstraction.motor[self.abstraction.rules.e1[:, 0]]
+            options.observe(
+                self.problems.problems.values(),
+                self.index_of,
+                motor_e1,
+                codes,
+                activated,
+                succeeded,
+                with_outcomes=settings.reward == "e2",
+            )
+
+    def plans_to_e2(self, problem) -> bool:
+        """A problem whose plan aims at E2 itself (rl.learner = model, rl.reward = e2): its policy
+        brings E1 about too, so reaching Good does not hand over to backchaining."""
+        settings = self.problems.settings
+        return problem is not None and settings.learner == "model" and settings.reward == "e2"
 
     def refresh(self) -> None:
         model = self.abstraction
@@ -87,6 +110,16 @@ class Knowledge:
         self.problems.sync(model.rules, self.tables, model.spaces)
         self.index_of = {uid: i for i, uid in enumerate(model.rules.uid.tolist())}
         self.improvement = model.rules.improvement()
+        settings = self.problems.settings
+        if settings.learner == "model":  # the plans, from every problem's model at once
+            options.plan(
+                self.problems.problems.values(),
+                self.tables,
+                self.index_of,
+                settings.step_gamma,
+                settings.iterations,
+                settings.reward,
+            )
 
 
 class Mode(Enum):
@@ -185,7 +218,8 @@ class Controller:
         self.activations += 1
         self.rule_uid = int(rules.uid[rule])
         context = rules.context_of(rule)
-        if not context or bool(knowledge.tables.in_good(codes)[rule]):
+        problem = knowledge.problems.get(self.rule_uid) if len(context) > 1 else None
+        if not context or (bool(knowledge.tables.in_good(codes)[rule]) and not knowledge.plans_to_e2(problem)):
             return self._fire(rule, codes)
         if len(context) == 1:
             good = knowledge.tables.good(rule)
@@ -204,7 +238,6 @@ class Controller:
                 return self._fire(rule, codes)
             self.mode, self.age, self.limit, self.command = Mode.REACH, 0, knowledge.explore.reach_limit, command
             return
-        problem = knowledge.problems.get(self.rule_uid)
         if problem is None:  # Good(CPT(r)) empty: no RL problem posed
             return self._fire(rule, codes)
         if explore:
@@ -233,6 +266,13 @@ class Controller:
         problem, state, action = step.problem, step.state, step.action
         if step.landmarks_seen != knowledge.landmarks_seen:  # a landmark re-indexed the tables under this step
             return self.idle()
+        if knowledge.plans_to_e2(problem):
+            variable, low, high = (int(x) for x in knowledge.abstraction.rules.e1[rule])
+            if low <= int(codes[variable]) <= high:  # the plan brought E1 about: hold on so E2 can follow
+                if explore:
+                    problem.update(state, action, 1.0, None, None)
+                self.mode, self.fired_at, self.limit = Mode.FIRE, self.age, knowledge.explore.backchain_limit
+                return
         context_values = values[problem.context]
         if step.previous is not None:
             tolerance = knowledge.abstraction.spaces.tolerances[problem.context]

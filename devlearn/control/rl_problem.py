@@ -25,18 +25,29 @@ from dataclasses import dataclass
 
 import torch
 
+from devlearn.control.options import TransitionModel
 from devlearn.qualitative import cells
 from devlearn.qualitative.quantity_space import Insertion
 
 
 @dataclass
-class SarsaSettings:
+class RLSettings:
     """Paper section 3 (conf/agent/autonomous.yaml: rl)."""
 
     lam: float = 0.9
     gamma: float = 0.9
     epsilon: float = 0.25
     max_actions: int = 20
+    learner: str = "sarsa"  # "sarsa": on-line Sarsa(lambda) (paper 3); "model": planned (devlearn/control/options.py)
+    reward: str = "good"  # model: "good" (1 on entering Good, paper 3) or "e2" (E1's outcome: 1 if E2 followed)
+    iterations: int = 30  # model: value-iteration sweeps after each learning pass
+    step_gamma: float = 0.98  # model: the discount per timestep
+
+    def __post_init__(self) -> None:
+        if self.learner not in ("sarsa", "model"):
+            raise ValueError(f"rl.learner must be sarsa or model, got {self.learner!r}")
+        if self.reward not in ("good", "e2"):
+            raise ValueError(f"rl.reward must be good or e2, got {self.reward!r}")
 
 
 def split_index(size: int, insertion: Insertion) -> torch.Tensor:
@@ -58,7 +69,7 @@ class RLProblem:
         state_sizes: list[int],
         motors: list[int],
         action_sizes: list[int],
-        settings: SarsaSettings,
+        settings: RLSettings,
     ):
         self.rule_uid = rule_uid
         self.context = list(context)  # variable ids, most significant first (as CPT(r))
@@ -73,6 +84,7 @@ class RLProblem:
         self.traced: list[int] = []  # flat (row, action) cells with a trace this episode
         self.episodes = 0
         self.reached = 0  # episodes that reached Good
+        self.model = TransitionModel()  # rl.learner = model: n(s, a, s') from every timestep
 
     @property
     def n_states(self) -> int:
@@ -124,8 +136,11 @@ class RLProblem:
 
         delta = r + gamma Q(s', a') - Q(s, a); e(s, a) = 1 (replacing traces); every traced
         cell moves by alpha(s, a) delta e(s, a) with alpha = 1 / n(s, a); traces decay by
-        gamma lambda."""
+        gamma lambda. With rl.learner = model the plan holds Q: only the episode is counted."""
         settings = self.settings
+        if settings.learner == "model":
+            self.reached += next_state is None
+            return
         row = self._row(state)
         self.visits[row, action] += 1
         future = 0.0 if next_state is None else settings.gamma * float(self.values(next_state)[next_action])
@@ -142,6 +157,23 @@ class RLProblem:
         if next_state is None:
             self.reached += 1
 
+    def set_plan(self, states: torch.Tensor, actions: torch.Tensor, values: torch.Tensor, counts: torch.Tensor) -> None:
+        """rl.learner = model: Q(s, a) and n(s, a) from the plan, for the pairs the model has seen
+        (every other pair: 0)."""
+        new = [s for s in torch.unique(states).tolist() if s not in self.row_of]
+        if new:
+            for state in new:
+                self.row_of[state] = len(self.row_of)  # rows are numbered in order of arrival
+            grow = len(self.row_of) - len(self.q)
+            for name in ("q", "visits", "trace"):
+                table = getattr(self, name)
+                setattr(self, name, torch.cat([table, torch.zeros(grow, self.n_actions, dtype=table.dtype)]))
+        rows = torch.tensor([self.row_of[s] for s in states.tolist()], dtype=torch.long)
+        self.q.zero_()
+        self.visits.zero_()
+        self.q[rows, actions] = values
+        self.visits[rows, actions] = counts.round().long()
+
     def greedy_policy(self) -> dict[int, int]:
         """{state: best action} over the states where some action has been tried."""
         best = self.q.argmax(dim=1).tolist()
@@ -151,9 +183,11 @@ class RLProblem:
     # ------------------------------------------------------------------ new landmarks
     def remap(self, insertion: Insertion) -> None:
         """Split the axis of the variable that got a landmark (context or motor): the split
-        value's row (or action column) is copied into the three that replace it."""
+        value's row (or action column) is copied into the three that replace it; the model's
+        transitions through the split value are dropped."""
         if insertion.variable in self.motors:
             axis = self.motors.index(insertion.variable)
+            self.model.remap(insertion, axis, False, self.state_sizes, self.action_sizes)
             sizes = list(self.action_sizes)
             index = split_index(sizes[axis], insertion)
             for name in ("q", "visits", "trace"):
@@ -164,6 +198,7 @@ class RLProblem:
                 setattr(self, name, getattr(self, name).reshape(len(self.q), self.n_actions))
         elif insertion.variable in self.context:
             axis = self.context.index(insertion.variable)
+            self.model.remap(insertion, axis, True, self.state_sizes, self.action_sizes)
             new_sizes = list(self.state_sizes)
             new_sizes[axis] += 2
             row_of, rows = {}, []
@@ -195,16 +230,18 @@ class RLProblem:
             "trace": self.trace.clone(),
             "episodes": self.episodes,
             "reached": self.reached,
+            "model": self.model.state_dict(),
         }
 
     @classmethod
-    def from_state(cls, state: dict, settings: SarsaSettings) -> "RLProblem":
+    def from_state(cls, state: dict, settings: RLSettings) -> "RLProblem":
         problem = cls(
             state["rule_uid"], state["context"], state["state_sizes"], state["motors"], state["action_sizes"], settings
         )
         problem.row_of = dict(state["row_of"])
         problem.q, problem.visits, problem.trace = state["q"].clone(), state["visits"].clone(), state["trace"].clone()
         problem.episodes, problem.reached = state["episodes"], state["reached"]
+        problem.model.load_state_dict(state["model"])
         problem.traced = problem.trace.view(-1).nonzero().reshape(-1).tolist()
         return problem
 
@@ -217,7 +254,7 @@ class RLProblems:
     whose context changes poses a new problem over the new state space: our choice, the
     paper is silent)."""
 
-    def __init__(self, motors: list[int], settings: SarsaSettings):
+    def __init__(self, motors: list[int], settings: RLSettings):
         self.motors = motors
         self.settings = settings
         self.problems: dict[int, RLProblem] = {}

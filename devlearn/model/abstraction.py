@@ -192,6 +192,9 @@ class Abstraction:
         self.history: list[dict] = []  # landmarks and rules as they appear, with their timestep
         self.on_landmark: list = []  # callbacks(insertion): tables outside the model (RL problems) remap too
         self.on_learning_pass: list = []  # callbacks(): a learning pass ran (the agent re-reads its knowledge)
+        # callbacks(codes [T + 1, V], activated [T, R], succeeded [T, R]): a resolved stretch of the
+        # stream, row t -> t + 1 under row t's command, and each rule's E1 seen at row t + 1
+        self.on_stream: list = []
         # False: the knowledge is frozen (no new landmark, context or rule); activations are
         # still recorded, so the CPTs keep counting (the ladder's rungs 0 and 1)
         self.learning = True
@@ -257,6 +260,8 @@ class Abstraction:
                 )
             else:
                 self.rules.record(activated[:resolvable], succeeded, values[1:][:resolvable])
+            for callback in self.on_stream:
+                callback(codes[: resolvable + 1], activated[:resolvable], succeeded)
         self.carry = values[resolvable:]
 
     # ------------------------------------------------------------------ learning

@@ -1,0 +1,183 @@
+"""Options learned from all experience (`rl.learner: model`): each RL problem's policy is
+planned from a transition model, not learned by on-line trial and error. The direction the
+authors themselves took later (QLAP, Mugan & Kuipers 2012: a rule's model becomes a plan).
+
+Model. Every timestep the agent lives, whatever it was doing, moves each RL problem's state
+s (its context's cell) to s' (often s itself) under the qualitative action a = (Q(ux), Q(uy))
+of the command issued; the model counts n(s, a, s'). With `rl.reward: e2` an occurrence of
+the rule's E1 ends the transition instead, in one of two terminal outcomes: E2 followed
+within the window, or it did not.
+
+Plan. A primitive action is held until the state changes (paper 3), so its value is that of
+holding a in s until s is left, with a discount g per timestep (`rl.step_gamma`):
+
+    Q(s, a) = sum_{s' != s} p(s' | s, a) target(s') / (1 - g p(s | s, a))
+    target(s') = 1                     s' in Good(CPT(r))           (reward "good", paper 3)
+               = 1 or 0                E2 followed E1, or not       (reward "e2")
+               = g * max_a Q(s', a)    otherwise
+
+An action that moves nothing (inside the dead zone) stays in s and is worth little; one
+that crosses the cell quickly is worth nearly its target. After each learning pass, value
+iteration over all problems at once (one flat tensor of every problem's transitions); a
+plan aims at Good (or at E2 itself: a touch from the wrong side is a failed outcome, not a
+way into Good). Q is written into each problem's table; the controller's epsilon-greedy
+choice reads it as it reads Sarsa's.
+"""
+
+from __future__ import annotations
+
+import torch
+
+from devlearn.qualitative import cells
+from devlearn.qualitative.quantity_space import Insertion
+
+FAILED, SUCCEEDED = 0, 1  # terminal outcomes, stored as s' = n_states + outcome
+
+
+class TransitionModel:
+    """Counts n(s, a, s') as sorted unique flat keys ((s * A) + a) * (S + 2) + s'."""
+
+    def __init__(self):
+        self.keys = torch.zeros(0, dtype=torch.long)
+        self.counts = torch.zeros(0, dtype=torch.float64)
+
+    def __len__(self) -> int:
+        return len(self.keys)
+
+    def add(
+        self, states: torch.Tensor, actions: torch.Tensor, following: torch.Tensor, n_states: int, n_actions: int
+    ) -> None:
+        keys = (states * n_actions + actions) * (n_states + 2) + following
+        merged, inverse = torch.unique(torch.cat([self.keys, keys]), return_inverse=True)
+        counts = torch.cat([self.counts, torch.ones(len(keys), dtype=torch.float64)])
+        self.keys = merged
+        self.counts = torch.zeros(len(merged), dtype=torch.float64).index_add_(0, inverse, counts)
+
+    def decode(self, n_states: int, n_actions: int) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        following = self.keys % (n_states + 2)
+        pair = self.keys // (n_states + 2)
+        return pair // n_actions, pair % n_actions, following
+
+    def remap(
+        self, insertion: Insertion, axis: int, on_states: bool, state_sizes: list[int], action_sizes: list[int]
+    ) -> None:
+        """A landmark split one axis: transitions touching the split cell are dropped (what
+        each of its three new cells does is not known yet), the rest are renumbered."""
+        n_states, n_actions = cells_count(state_sizes), cells_count(action_sizes)
+        states, actions, following = self.decode(n_states, n_actions)
+        sizes = state_sizes if on_states else action_sizes
+        new_sizes = list(sizes)
+        new_sizes[axis] += 2
+        strides = cells.strides(torch.tensor(sizes))
+        new_strides = cells.strides(torch.tensor(new_sizes))
+
+        def split(index: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+            digits = (index[:, None] // strides) % torch.tensor(sizes)
+            code = digits[:, axis]
+            digits[:, axis] = torch.where(code > insertion.split_code, code + 2, code)
+            return (digits * new_strides).sum(1), code == insertion.split_code
+
+        if on_states:
+            terminal = following >= n_states
+            states, lost = split(states)
+            moved, lost_next = split(torch.where(terminal, torch.zeros_like(following), following))
+            new_n_states = cells_count(new_sizes)
+            following = torch.where(terminal, following - n_states + new_n_states, moved)
+            keep = ~lost & (terminal | ~lost_next)
+            n_states = new_n_states
+        else:
+            actions, lost = split(actions)
+            keep = ~lost
+            n_actions = cells_count(new_sizes)
+        keys = ((states * n_actions + actions) * (n_states + 2) + following)[keep]
+        order = keys.argsort()
+        self.keys, self.counts = keys[order], self.counts[keep][order]
+
+    def state_dict(self) -> dict:
+        return {"keys": self.keys.clone(), "counts": self.counts.clone()}
+
+    def load_state_dict(self, state: dict) -> None:
+        self.keys, self.counts = state["keys"].clone(), state["counts"].clone()
+
+
+def cells_count(sizes: list[int]) -> int:
+    count = 1
+    for size in sizes:
+        count *= int(size)
+    return count
+
+
+def observe(
+    problems,
+    rule_of: dict[int, int],
+    motor_e1: torch.Tensor,
+    codes: torch.Tensor,
+    activated: torch.Tensor,
+    succeeded: torch.Tensor,
+    with_outcomes: bool,
+) -> None:
+    """Feed a resolved stretch of the stream to every problem's model.
+
+    codes [T + 1, V]: rows 0..T (the command issued at row t in its motor columns);
+    activated, succeeded [T, R]: rule r's E1 seen at row t + 1, and whether E2 followed.
+    Transition t goes from row t to row t + 1 under row t's command."""
+    if len(codes) < 2:
+        return
+    for problem in problems:
+        rule = rule_of.get(problem.rule_uid)
+        if rule is None:
+            continue
+        context = codes[:, problem.context]
+        states = (context * cells.strides(torch.tensor(problem.state_sizes))).sum(1)
+        actions = (codes[:-1, problem.motors] * cells.strides(torch.tensor(problem.action_sizes))).sum(1)
+        now, following = states[:-1], states[1:]
+        if with_outcomes:
+            fired = activated[:, rule]
+            outcome = succeeded[:, rule].long()
+            if bool(motor_e1[rule]):  # a motor event is the command of its own row: transition t + 1
+                fired = torch.cat([torch.zeros(1, dtype=torch.bool), fired[:-1]])
+                outcome = torch.cat([torch.zeros(1, dtype=torch.long), outcome[:-1]])
+            following = torch.where(fired, problem.n_states + outcome, following)
+        problem.model.add(now, actions, following, problem.n_states, problem.n_actions)
+
+
+def plan(problems, tables, rule_of: dict[int, int], gamma: float, iterations: int, reward: str) -> None:
+    """gamma: the discount per timestep."""
+    """Value iteration over every problem's model at once; writes Q into the problems."""
+    problems = [p for p in problems if len(p.model) and p.rule_uid in rule_of]
+    if not problems:
+        return
+    pair_index, pair_state, following, final, final_value, counts, stays, spans = [], [], [], [], [], [], [], []
+    n_states = n_pairs = 0
+    for problem in problems:
+        size, n_actions = problem.n_states, problem.n_actions
+        states, actions, after = problem.model.decode(size, n_actions)
+        pairs, index = torch.unique(states * n_actions + actions, return_inverse=True)
+        outcome = after >= size  # E1 happened: its outcome is the value (reward "e2")
+        ends = outcome.clone()
+        if reward == "good":  # entering Good(CPT(r)) ends the episode with reward 1
+            ends |= tables.good_mask(rule_of[problem.rule_uid])[after.clamp(max=size - 1)] & ~outcome
+        stays.append(after == states)
+        pair_index.append(index + n_pairs)
+        pair_state.append(pairs // n_actions + n_states)
+        following.append(torch.where(ends, 0, after) + n_states)
+        final.append(ends)
+        final_value.append(torch.where(outcome, (after - size).to(torch.float64), 1.0))
+        counts.append(problem.model.counts)
+        spans.append((pairs, n_pairs))
+        n_states += size
+        n_pairs += len(pairs)
+    pair_index, pair_state, following = torch.cat(pair_index), torch.cat(pair_state), torch.cat(following)
+    final, final_value, counts, stay = torch.cat(final), torch.cat(final_value), torch.cat(counts), torch.cat(stays)
+    totals = torch.zeros(n_pairs, dtype=torch.float64).index_add_(0, pair_index, counts)
+    weight = counts / totals[pair_index]  # p(s' | s, a)
+    staying = torch.zeros(n_pairs, dtype=torch.float64).index_add_(0, pair_index, torch.where(stay, weight, 0.0))
+    weight = torch.where(stay, 0.0, weight) / (1 - gamma * staying)[pair_index]  # the action held until s is left
+    value = torch.zeros(n_states, dtype=torch.float64)
+    for _ in range(iterations):
+        target = torch.where(final, final_value, gamma * value[following])
+        q = torch.zeros(n_pairs, dtype=torch.float64).index_add_(0, pair_index, weight * target)
+        value = torch.zeros(n_states, dtype=torch.float64).scatter_reduce(0, pair_state, q, "amax", include_self=False)
+    for problem, (pairs, start) in zip(problems, spans):
+        mine = slice(start, start + len(pairs))
+        problem.set_plan(pairs // problem.n_actions, pairs % problem.n_actions, q[mine], totals[mine])
