@@ -153,3 +153,35 @@ def test_babbling_holds_a_random_command_then_chooses_again():
         assert torch.equal(controller.act(codes, values, None, explore=True), first)
     again = controller.act(codes, values, None, explore=True)
     assert controller.mode is Mode.BABBLE and controller.babbles == 2 and not torch.equal(again, first)
+
+
+def test_rung_0_knowledge_with_the_real_controller_hits_the_block_the_right_way():
+    """End to end, the chain the agent uses at evaluation (goal -> rule -> Good -> E1) on
+    perfect knowledge (benchmarks.ladder rung 0: Figure 2's landmarks and rules, CPTs
+    counted from 20,000 timesteps of scripted strokes), planned from that experience
+    (rl.learner = model, rl.reward = e2): >= 0.9 of 30 hard trials. Measured at 20,000 steps:
+    0.94 hard / 0.96 uniform on 100 trials (seed 100)."""
+    from hydra import compose, initialize_config_dir
+
+    from benchmarks.ladder import perfect_knowledge
+    from devlearn import config as project_config
+    from devlearn.config import CONF_DIR
+    from devlearn.registry import make_learner
+    from devlearn.task.evaluator import evaluate
+
+    overrides = [
+        "agent=autonomous",
+        "seed=100",
+        "eval.trials=30",
+        "agent.abstraction.rules.state_before_e1=true",
+        "agent.rl.learner=model",
+        "agent.rl.reward=e2",
+    ]
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=overrides)
+    learner = make_learner(cfg.agent, project_config.learner_context(cfg))
+    perfect_knowledge(learner, 20_000, seed=100)
+    result = evaluate(
+        learner, project_config.trials(cfg, "hard"), project_config.world_config(cfg), project_config.task(cfg)
+    )
+    assert result.success_rate >= 0.9, result.summary()

@@ -260,6 +260,9 @@ class Abstraction:
                 )
             else:
                 self.rules.record(activated[:resolvable], succeeded, values[1:][:resolvable])
+        if resolvable and self.on_stream:
+            if not len(self.rules):
+                activated = succeeded = torch.zeros(resolvable, 0, dtype=torch.bool)
             for callback in self.on_stream:
                 callback(codes[: resolvable + 1], activated[:resolvable], succeeded)
         self.carry = values[resolvable:]

@@ -1,0 +1,203 @@
+"""Options learned from all experience (devlearn/control/options.py) and the RL problems' life
+cycle: planted grids for value iteration, the real world for the transition model."""
+
+import torch
+
+from devlearn.control import options
+from devlearn.control.explore import Knowledge
+from devlearn.control.rl_problem import RLProblem, RLSettings
+from devlearn.model.abstraction import Abstraction, AbstractionConfig, default_ranges
+from devlearn.model.babble import babble
+from devlearn.world import perception
+from devlearn.world.physics import Geometry, load_model
+
+SIDE = 6  # a 6 x 6 grid of cells; actions: one code per motor, 0 = minus, 1 = rest, 2 = plus
+
+
+class GoodCells:
+    """What `plan` reads of a rule's CPT: its Good cells."""
+
+    def __init__(self, good: torch.Tensor):
+        self.good = good
+
+    def good_mask(self, rule: int) -> torch.Tensor:
+        return self.good
+
+
+def grid_step(state: int, action: int, generator: torch.Generator) -> int:
+    """The planted world: each motor moves its coordinate by one cell with probability 0.3 a
+    step (0.7 stays: time inside a cell), walls at the edges."""
+    x, y = divmod(state, SIDE)
+    dx, dy = divmod(action, 3)
+    if float(torch.rand((), generator=generator)) < 0.3:
+        x = min(max(x + dx - 1, 0), SIDE - 1)
+    if float(torch.rand((), generator=generator)) < 0.3:
+        y = min(max(y + dy - 1, 0), SIDE - 1)
+    return x * SIDE + y
+
+
+def planted_problem(steps: int, seed: int, outcome_cells: dict[int, int] | None = None) -> RLProblem:
+    """A problem over the grid whose model has seen `steps` random-action timesteps; with
+    outcome_cells {cell: outcome}, entering such a cell is the rule's E1 with that outcome."""
+    problem = RLProblem(0, [0, 1], [SIDE, SIDE], [2, 3], [3, 3], RLSettings(learner="model"))
+    generator = torch.Generator().manual_seed(seed)
+    states, actions, following = [], [], []
+    state = 0
+    for _ in range(steps):
+        action = int(torch.randint(9, (), generator=generator))
+        after = grid_step(state, action, generator)
+        states.append(state), actions.append(action)
+        if outcome_cells and after in outcome_cells:
+            following.append(problem.n_states + outcome_cells[after])
+            after = int(torch.randint(problem.n_states, (), generator=generator))  # placed afresh
+        else:
+            following.append(after)
+        state = after
+    problem.model.add(torch.tensor(states), torch.tensor(actions), torch.tensor(following), problem.n_states, 9)
+    return problem
+
+
+def greedy_trials(problem: RLProblem, done, trials: int = 200, seed: int = 1) -> float:
+    """Share of greedy runs from random cells that end `done` within 20 primitive actions."""
+    generator = torch.Generator().manual_seed(seed)
+    reached = 0
+    for _ in range(trials):
+        state = int(torch.randint(problem.n_states, (), generator=generator))
+        for _ in range(20):
+            if done(state) is not None:
+                break
+            action = problem.choose(state, explore=False, generator=generator)
+            after = state
+            for _ in range(100):  # held until the state changes (paper 3)
+                after = grid_step(after, action, generator)
+                if after != state:
+                    break
+            state = after
+        reached += done(state) is True
+    return reached / trials
+
+
+def test_value_iteration_on_a_planted_grid_reaches_good():
+    problem = planted_problem(20_000, seed=0)
+    good = torch.zeros(problem.n_states, dtype=torch.bool)
+    good[SIDE * SIDE - 1] = True  # the far corner
+    options.plan([problem], GoodCells(good), {0: 0}, gamma=0.98, iterations=30, reward="good")
+    rate = greedy_trials(problem, lambda s: True if good[s] else None)
+    assert rate >= 0.95, rate
+    # a rest action (both motors at code 1) never moves: the plan never chooses it
+    assert all(problem.choose(s, False, torch.Generator()) != 4 for s in range(problem.n_states - 1))
+
+
+def test_a_plan_aimed_at_e2_goes_round_a_failing_cell():
+    """reward e2: entering the corner is E1 followed by E2 (success), entering the cell on the
+    straight diagonal next to it is E1 without E2. The plan reaches the corner and passes
+    the failing cell by; with reward 'good' on the same model it does not know to."""
+    corner, trap = SIDE * SIDE - 1, (SIDE - 2) * SIDE + (SIDE - 2)
+    problem = planted_problem(40_000, seed=0, outcome_cells={corner: 1, trap: 0})
+    options.plan([problem], GoodCells(torch.zeros(problem.n_states, dtype=torch.bool)), {0: 0}, 0.98, 30, "e2")
+    outcome = {corner: True, trap: False}
+    rate = greedy_trials(problem, lambda s: outcome.get(s))
+    assert rate >= 0.95, rate
+
+
+def test_a_transition_model_learned_from_babbling_predicts_the_hand_cells():
+    """A problem over (hx, hy) with landmarks at -5, 0, 5, its model fed by 40,000 babbling
+    timesteps. On 10,000 more, wherever the hand changed cell under a command the model has
+    seen leave that cell >= 5 times: the cell it entered had probability >= 0.05 under the
+    model (given that the hand leaves) in >= 90% of the changes, and under a command that
+    moves one motor only (the other inside the dead zone) it was the model's likeliest
+    next cell in >= 75% (a guess among the 3-4 cells next to it: about 30%). Measured: 92%
+    and 82%. The rest is real: the way out of a cell depends on where in it the hand is (a
+    thin landmark cell is entered at one step's phase and jumped over at another)."""
+    geometry = Geometry.from_model(load_model())
+    model = Abstraction(AbstractionConfig(variable_ranges=default_ranges(geometry)))
+    model.learning = False
+    hx, hy, ux, uy = perception.indices(["hx", "hy", "ux", "uy"])
+    for motor in (ux, uy):
+        for value in (-300.0, 300.0):
+            model.insert_landmark(motor, value)
+    for variable in (hx, hy):
+        for value in (-5.0, 0.0, 5.0):
+            model.insert_landmark(variable, value)
+    sizes = model.spaces.n_values()
+    problem = RLProblem(
+        0,
+        [hx, hy],
+        [int(sizes[hx]), int(sizes[hy])],
+        [ux, uy],
+        [int(sizes[ux]), int(sizes[uy])],
+        RLSettings(learner="model"),
+    )
+    no_rules = torch.zeros(0, dtype=torch.bool)
+    model.on_stream.append(lambda codes, a, s: options.observe([problem], {0: 0}, no_rules, codes, a, s, False))
+    babble(model, 40_000, seed=0)
+    chunks = []
+    model.on_stream[:] = [lambda codes, a, s: chunks.append(codes)]
+    babble(model, 10_000, seed=1)
+    known_states, known_actions, known_next = problem.model.decode(problem.n_states, problem.n_actions)
+    dead_zone = 2  # the code of (-300, 300) on each motor
+    likely = changes = single = single_right = 0
+    for codes in chunks:
+        states = codes[:, hx] * int(sizes[hy]) + codes[:, hy]
+        actions = codes[:-1, ux] * int(sizes[uy]) + codes[:-1, uy]
+        for t in (states[1:] != states[:-1]).nonzero().reshape(-1).tolist():
+            mine = (known_states == states[t]) & (known_actions == actions[t])
+            counts, following = problem.model.counts[mine], known_next[mine]
+            moving = following != states[t]
+            if counts[moving].sum() < 5:  # the model has seen too few ways out of here to say
+                continue
+            changes += 1
+            # the model's chance of that cell, given that the hand leaves this one
+            likely += float(counts[following == states[t + 1]].sum() / counts[moving].sum()) >= 0.05
+            if (codes[t, ux] == dead_zone) != (codes[t, uy] == dead_zone) and moving.any():
+                single += 1
+                single_right += int(following[moving][counts[moving].argmax()]) == int(states[t + 1])
+    assert likely >= 200 and likely / changes >= 0.9, (likely, changes)
+    assert single >= 30 and single_right / single >= 0.75, (single_right, single)
+
+
+def _rule_with_context(model, context):
+    ux, hx_dot = perception.indices(["ux", "hx_dot"])
+    push = 2 * model.spaces.values(ux).index(300.0) + 2
+    model.rules.add(
+        torch.tensor([[ux, push, push]]), torch.tensor([[hx_dot, *model.spaces.codes_with_sign(hx_dot, 1)]]), 0
+    )
+    values = torch.zeros(100, perception.N_VARIABLES, dtype=torch.float64)
+    values[:, context[0]] = torch.tensor([1.0, -1.0]).repeat(50)
+    model.rules.record(torch.ones(100, 1, dtype=torch.bool), (values[:, context[0]] > 0)[:, None], values)
+    model.rules.context[-1, : len(context)] = torch.tensor(context)
+
+
+def test_rl_problems_are_posed_reposed_on_a_new_context_and_gone_with_their_rule():
+    geometry = Geometry.from_model(load_model())
+    model = Abstraction(AbstractionConfig(variable_ranges=default_ranges(geometry)))
+    cx, cy, d, ux, uy = perception.indices(["cx", "cy", "d", "ux", "uy"])
+    for motor in (ux, uy):
+        model.insert_landmark(motor, 300.0)
+    model.insert_landmark(cx, 0.0)
+    model.insert_landmark(cy, 0.0)
+    _rule_with_context(model, [cx])  # one context variable: no RL problem (backchaining does it)
+    knowledge = Knowledge(model, [ux, uy], (-1000.0, 1000.0), RLSettings(), _explore())
+    assert len(knowledge.problems) == 0
+    model.rules.context[0, :2] = torch.tensor([cx, cy])  # two: posed over Q(cx) x Q(cy)
+    knowledge.refresh()
+    uid = int(model.rules.uid[0])
+    first = knowledge.problems.get(uid)
+    assert first is not None and first.context == [cx, cy] and first.n_states == 9
+    knowledge.refresh()
+    assert knowledge.problems.get(uid) is first and knowledge.problems.generated == 1  # kept while the context is
+    model.rules.context[0, :2] = torch.tensor([cx, d])
+    knowledge.refresh()
+    second = knowledge.problems.get(uid)
+    assert second is not first and second.context == [cx, d] and knowledge.problems.generated == 2
+    model.insert_landmark(cx, 2.0)  # a landmark splits the problem's axis at once
+    assert second.state_sizes == [5, 3]
+    model.rules.keep(torch.zeros(1, dtype=torch.bool))
+    knowledge.refresh()
+    assert len(knowledge.problems) == 0
+
+
+def _explore():
+    from devlearn.control.explore import ExploreSettings
+
+    return ExploreSettings()
