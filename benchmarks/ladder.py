@@ -12,6 +12,9 @@ A failing rung says where the fault is.
           counted from a scripted stream of the world (straight strokes beside the block), never
           typed in. Then the abstraction is frozen (no new landmark, context or rule; the CPTs
           keep counting) and the agent explores as in training, learning its RL problems.
+  rung 1  knowledge learned by random motor babbling (`--fill` timesteps, as
+          benchmarks.abstraction does), then frozen the same way; the agent explores and
+          learns its RL problems.
 
 Prints one JSON line per evaluation (timestep 0 = before any practice) with `rung`, `seed`,
 `practice_steps`, `hard`, `uniform` and their wrong-direction and time-out counts, and a
@@ -34,6 +37,7 @@ from devlearn import config as project_config
 from devlearn.agent import AutonomousLearner, AutonomousTraining
 from devlearn.config import CONF_DIR
 from devlearn.learner import TrainingSetup
+from devlearn.model.babble import babble
 from devlearn.registry import make_learner
 from devlearn.task.evaluator import evaluate
 from devlearn.world import perception
@@ -83,6 +87,17 @@ def perfect_knowledge(learner: AutonomousLearner, fill_steps: int, seed: int) ->
     scripted_strokes(model, fill_steps, seed)
     learner.knowledge.refresh()
     return [model.describe_rule(r) for r in range(len(model.rules))]
+
+
+def babbled_knowledge(learner: AutonomousLearner, steps: int, seed: int) -> list[str]:
+    """Rung 1: the abstraction learns from `steps` timesteps of babbling, then is frozen;
+    returns the contact rules (E1 on d)."""
+    explore = learner.knowledge.explore
+    babble(learner.abstraction, steps, seed=seed, hold_min=explore.babble_hold_min, hold_max=explore.babble_hold_max)
+    learner.abstraction.learning = False
+    learner.knowledge.refresh()
+    model = learner.abstraction
+    return [model.describe_rule(r) for r in range(len(model.rules)) if model.names[int(model.rules.e1[r, 0])] == "d"]
 
 
 def scripted_strokes(model, steps: int, seed: int) -> None:
@@ -140,9 +155,14 @@ def evaluation(learner, cfg) -> dict:
 
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--rung", type=int, choices=[0], required=True)
+    parser.add_argument("--rung", type=int, choices=[0, 1], required=True)
     parser.add_argument("--seed", type=int, default=0, help="trials, strokes, practice")
-    parser.add_argument("--fill", type=int, default=100_000, help="timesteps of scripted strokes that count the CPTs")
+    parser.add_argument(
+        "--fill",
+        type=int,
+        default=100_000,
+        help="timesteps of experience before practice: scripted strokes (rung 0), babbling (rung 1)",
+    )
     parser.add_argument("--practice", type=int, default=100_000, help="timesteps the agent explores, knowledge frozen")
     parser.add_argument("--every", type=int, default=20_000, help="evaluate every this many practice timesteps")
     parser.add_argument("overrides", nargs="*", help="Hydra overrides, e.g. agent.rl.epsilon=0.1 eval.trials=50")
@@ -154,7 +174,8 @@ def main(argv=None) -> None:
     project_config.apply_threads(cfg)
     learner = make_learner(cfg.agent, project_config.learner_context(cfg))
     start = time.perf_counter()
-    rules = perfect_knowledge(learner, args.fill, args.seed)
+    build = perfect_knowledge if args.rung == 0 else babbled_knowledge
+    rules = build(learner, args.fill, args.seed)
     print(
         json.dumps(
             {"rung": args.rung, "seed": args.seed, "rules": rules, "rl_problems": len(learner.knowledge.problems)}

@@ -143,7 +143,10 @@ class AutonomousTraining(TrainingSession):
             # pass, after which the knowledge the controller reads is refreshed
             model.observe(variables, command)
             variables = self.world.step(command[None])[0]
-            self.block_resets += int(self.world.resets[0])
+            if bool(self.world.resets[0]):
+                self.block_resets += 1
+                if model.config.stream.break_at_resets:  # the jump is nobody's doing: no event spans it
+                    model.restart_stream()
         return {
             "activations": self.controller.activations,
             "babbles": self.controller.babbles,

@@ -11,6 +11,7 @@ abstraction:                   # the learned abstraction (devlearn/model), one s
     chunk: 500                   # our choice: statistics are updated, and a learning pass run, every 500 timesteps (25 s of experience; 2x faster than 100, same knowledge kinds)
     tolerance_fraction: 0.001    # design §5: "at a landmark" within 1e-3 of the variable's range
     direction_dead_band: 0.01    # our choice: |change| <= 0.01 per step reads as 0 (above the 0.006 joint-limit rebound)
+    break_at_resets: false       # our choice: true = a block reset in training (paper 5) breaks the stream, so no event, activation or RL transition spans the jump; false = the jump is perceived as motion
   contingencies:               # when E1 => E2 is a contingency
     min_occurrences: 25          # design §5: a contingency needs >= 25 occurrences of E1
     min_cooccurrences: 5         # our choice: and >= 5 times E2 followed E1
@@ -52,6 +53,7 @@ rl:                            # the RL problem of each rule with |C| > 1 and Go
   reward: good                 # model: good = 1 on entering Good(CPT(r)) (paper 3); e2 = the rule's outcome (an E1 ends the plan, 1 if E2 followed)
   iterations: 30               # our choice: value-iteration sweeps after each learning pass (gamma 0.9: 0.9^30 = 0.04)
   step_gamma: 0.98             # our choice: model's discount per timestep (0.9 per 5 steps, the contingency window): a plan prefers the quicker way, long ones keep their value
+  prior_stays: 0.0             # our choice: model's phantom timesteps each (state, action) stayed put before any data (0: the counts alone)
 explore:                       # the activation loop (paper 4)
   babble_probability: 0.2      # paper 4: a random motor babbling action with probability 0.2
   min_weight: 0.001            # paper 4: w_r = max(epsilon, I_r P_r), epsilon = 0.001

@@ -141,8 +141,11 @@ def observe(
         problem.model.add(now, actions, following, problem.n_states, problem.n_actions)
 
 
-def plan(problems, tables, rule_of: dict[int, int], gamma: float, iterations: int, reward: str) -> None:
-    """gamma: the discount per timestep."""
+def plan(
+    problems, tables, rule_of: dict[int, int], gamma: float, iterations: int, reward: str, prior_stays: float = 0.0
+) -> None:
+    """gamma: the discount per timestep; prior_stays: timesteps each (s, a) is assumed to have
+    stayed in s before any data, so an action seen a few times is not trusted at once."""
     """Value iteration over every problem's model at once; writes Q into the problems."""
     problems = [p for p in problems if len(p.model) and p.rule_uid in rule_of]
     if not problems:
@@ -170,8 +173,9 @@ def plan(problems, tables, rule_of: dict[int, int], gamma: float, iterations: in
     pair_index, pair_state, following = torch.cat(pair_index), torch.cat(pair_state), torch.cat(following)
     final, final_value, counts, stay = torch.cat(final), torch.cat(final_value), torch.cat(counts), torch.cat(stays)
     totals = torch.zeros(n_pairs, dtype=torch.float64).index_add_(0, pair_index, counts)
-    weight = counts / totals[pair_index]  # p(s' | s, a)
+    weight = counts / (totals + prior_stays)[pair_index]  # p(s' | s, a), with prior_stays phantom stays
     staying = torch.zeros(n_pairs, dtype=torch.float64).index_add_(0, pair_index, torch.where(stay, weight, 0.0))
+    staying += prior_stays / (totals + prior_stays)
     weight = torch.where(stay, 0.0, weight) / (1 - gamma * staying)[pair_index]  # the action held until s is left
     value = torch.zeros(n_states, dtype=torch.float64)
     for _ in range(iterations):

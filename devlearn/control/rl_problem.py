@@ -42,6 +42,7 @@ class RLSettings:
     reward: str = "good"  # model: "good" (1 on entering Good, paper 3) or "e2" (E1's outcome: 1 if E2 followed)
     iterations: int = 30  # model: value-iteration sweeps after each learning pass
     step_gamma: float = 0.98  # model: the discount per timestep
+    prior_stays: float = 0.0  # model: phantom timesteps each (s, a) stayed in s, before any data
 
     def __post_init__(self) -> None:
         if self.learner not in ("sarsa", "model"):

@@ -42,6 +42,7 @@ class StreamSettings:
     chunk: int = 500
     tolerance_fraction: float = 1e-3
     direction_dead_band: float = 0.01
+    break_at_resets: bool = False
 
 
 @dataclass
