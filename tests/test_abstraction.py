@@ -265,3 +265,35 @@ def test_inspect_names_a_checkpoint_from_another_version_in_one_line(tmp_path):
     shown = subprocess.run([sys.executable, "-m", "devlearn.inspect", str(path)], capture_output=True, text=True)
     assert shown.returncode == 2 and len(shown.stderr.strip().splitlines()) == 1
     assert "a_setting_from_the_future" in shown.stderr
+
+
+def test_the_entropy_score_picks_the_variable_that_decides_success_everywhere():
+    """Success is decided by the side (90% on one side, 10% on the other); another variable,
+    the motion, has one small pure pocket (25 activations, all successes, all on the good
+    side) and is uninformative elsewhere. The best-cell score (paper 2) takes the pocket;
+    the entropy score takes the side, and its Good cells lie on the good side."""
+    from devlearn.model.context import ContextSettings, ContextTables, learn_contexts
+    from devlearn.model.rules import RuleSet
+
+    generator = torch.Generator().manual_seed(0)
+    side = torch.where(torch.arange(200) % 2 == 0, 1.0, -1.0)
+    success = torch.rand(200, generator=generator) < torch.where(side > 0, 0.9, 0.1)
+    motion = torch.rand(200, generator=generator) * 2 - 1  # in (-1, 1): uninformative
+    pocket = torch.arange(0, 50, 2)  # 25 activations on the good side
+    motion[pocket], success[pocket] = 3.0, True
+    values = torch.stack([side, motion], dim=1).to(torch.float64)
+    spaces = QuantitySpaces(2, torch.full((2,), 1e-6))
+    spaces.insert(0, 0.0)
+    spaces.insert(1, 2.0)  # the pocket's landmark
+    chosen = {}
+    for score in ("best_cell", "entropy"):
+        rules = RuleSet(n_variables=2, memory=200, max_context=2)
+        rules.add(torch.tensor([[0, 0, 0]]), torch.tensor([[1, 0, 0]]), 0)
+        rules.record(torch.ones(200, 1, dtype=torch.bool), success[:, None], values)
+        settings = ContextSettings(min_gain=0.05, min_count=20, max_variables=1, score=score)
+        learn_contexts(rules, [0], spaces, torch.ones(1, 2, dtype=torch.bool), settings)
+        chosen[score] = rules.context_of(0)
+        if score == "entropy":
+            good = ContextTables(rules, spaces, settings).good(0)
+    assert chosen == {"best_cell": [1], "entropy": [0]}, chosen
+    assert good == [[2]]  # side in (0, inf)

@@ -30,6 +30,8 @@ abstraction:                   # the learned abstraction (devlearn/model), one s
     min_gain: 0.05               # design §5: add a context variable if it raises best reliability by >= 0.05
     min_count: 20                # our choice (design §5 starts at 5): a CPT cell counts with >= 20 activations, a tenth of the 200 kept; with 5, lucky pockets made contexts of absolute positions (docs/interpretation.md)
     max_variables: 3             # design §5: at most 3 context variables
+    score: best_cell             # paper 2: a variable joins the context if it raises the best cell's reliability; entropy = if it removes >= min_information bits of H(succeeds | C) over all cells (cells under min_count pooled): a context good in every cell, not in one
+    min_information: 0.05        # our choice: bits a variable must remove from H(succeeds | C) (score: entropy), as min_gain is for best_cell
   rules:                       # which contingencies become rules, their memory, which rules go
     memory: 200                  # paper 2: real values of all variables for the last 200 activations
     search_every: 20             # design §5: landmark (and context) search every 20 activations, over the last 200

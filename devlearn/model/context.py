@@ -33,6 +33,12 @@ class ContextSettings:
     min_gain: float = 0.05
     min_count: int = 20
     max_variables: int = 3
+    score: str = "best_cell"  # "best_cell": the best cell's reliability (paper 2); "entropy": H(succeeds | C)
+    min_information: float = 0.05  # entropy: bits a new variable must remove from H(succeeds | C)
+
+    def __post_init__(self) -> None:
+        if self.score not in ("best_cell", "entropy"):
+            raise ValueError(f"contexts.score must be best_cell or entropy, got {self.score!r}")
 
 
 def reliability_estimate(successes: torch.Tensor, counts: torch.Tensor, z: float = 1.0) -> torch.Tensor:
@@ -44,6 +50,27 @@ def reliability_estimate(successes: torch.Tensor, counts: torch.Tensor, z: float
     centre = p + z * z / (2 * n)
     spread = z * torch.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
     return torch.where(counts > 0, (centre - spread) / (1 + z * z / n), torch.zeros_like(p))
+
+
+def entropy_bits(p: torch.Tensor) -> torch.Tensor:
+    """H(p) of a Bernoulli(p) in bits (0 at p = 0 or 1)."""
+    q = 1 - p
+    return -(torch.special.xlogy(p, p) + torch.special.xlogy(q, q)) / torch.log(torch.tensor(2.0, dtype=p.dtype))
+
+
+def information_score(
+    counts: torch.Tensor, wins: torch.Tensor, known: torch.Tensor, owner: torch.Tensor, n_owners: int
+) -> torch.Tensor:
+    """[owners] -H(succeeds | cell) in bits, each owner's cells weighted by their activations;
+    the cells with too few activations to know (known False) are pooled into one."""
+    rate = wins / counts.clamp(min=1)
+    part = torch.where(known, counts * entropy_bits(rate), torch.zeros_like(rate))
+    zeros = torch.zeros(n_owners, dtype=torch.float64)
+    total = zeros.index_add(0, owner, counts)
+    pooled = zeros.index_add(0, owner, torch.where(known, 0.0, counts))
+    pooled_wins = zeros.index_add(0, owner, torch.where(known, 0.0, wins))
+    entropy = zeros.index_add(0, owner, part) + pooled * entropy_bits(pooled_wins / pooled.clamp(min=1))
+    return -entropy / total.clamp(min=1)
 
 
 def best_cell_reliability(codes: torch.Tensor, success: torch.Tensor, min_count: int) -> float:
@@ -138,6 +165,13 @@ class ContextTables:
         wins = torch.zeros(len(self.cells), dtype=torch.float64).index_add_(0, owner, self.wins)
         return torch.where(best < 0, reliability_estimate(wins, counts), best)
 
+    def information(self) -> torch.Tensor:
+        """[R] -H(succeeds(r) | C) in bits over each rule's stored activations (contexts.score =
+        entropy: a context predicts success in every cell, not only in its best one)."""
+        owner = torch.repeat_interleave(torch.arange(len(self.cells)), self.cells)
+        known = ~torch.isnan(self.probability)
+        return information_score(self.counts, self.wins, known, owner, len(self.cells))
+
     def good(self, rule: int) -> list[list[int]]:
         """Good(CPT(r)) as lists of context codes."""
         return [self.cell_codes(rule, c) for c in self.good_mask(rule).nonzero().reshape(-1).tolist()]
@@ -160,10 +194,12 @@ def learn_contexts(
     A rule keeps the context it has unless the new one is better by `min_gain` on the
     same activations (our choice): contexts that flip on noise would re-pose the rule's
     RL problem over another state space each time."""
-    min_gain = settings.min_gain
+    by_entropy = settings.score == "entropy"
+    min_gain = settings.min_information if by_entropy else settings.min_gain
     result = torch.zeros(len(due), dtype=torch.float64)
     previous = rules.context[due].clone()
-    previous_best = ContextTables(rules, spaces, settings, due).best()
+    before = ContextTables(rules, spaces, settings, due)
+    previous_best = before.information() if by_entropy else before.best()
     groups: dict[int, list[int]] = {}
     for position, rule in enumerate(due):
         groups.setdefault(int(rules.stored[rule]), []).append(position)
@@ -180,6 +216,9 @@ def learn_contexts(
         rules.context[kept] = previous[keep]
         rules.best_reliability[kept] = previous_best[keep]
         result[keep] = previous_best[keep]
+    if by_entropy:  # chosen by information; the best reliability is still the best cell's
+        result = ContextTables(rules, spaces, settings, due).best()
+        rules.best_reliability[due] = result
     return result
 
 
@@ -192,14 +231,20 @@ def _greedy_contexts(
     allowed: torch.Tensor,
     settings: ContextSettings,
 ) -> torch.Tensor:
-    """The greedy search for rules that all have n stored activations."""
-    min_count, min_gain = settings.min_count, settings.min_gain
+    """The greedy search for rules that all have n stored activations; returns the score of
+    the context found (best cell reliability, or -H(succeeds | C) with contexts.score entropy)."""
+    by_entropy = settings.score == "entropy"
+    min_count = settings.min_count
+    min_gain = settings.min_information if by_entropy else settings.min_gain
     k, v = len(members), rules.n_variables
     values = rules.values[members, :n].to(torch.float64)  # [K, n, V]
     success = rules.success[members, :n].to(torch.float64)  # [K, n]
     codes = spaces.code(values)  # [K, n, V]
     allowed = allowed & (sizes > 1)[None, :]
-    best = reliability_estimate(success.sum(1), torch.full((k,), float(n), dtype=torch.float64))
+    if by_entropy:
+        best = -entropy_bits(success.sum(1) / max(n, 1))
+    else:
+        best = reliability_estimate(success.sum(1), torch.full((k,), float(n), dtype=torch.float64))
     base = torch.zeros(k, n, dtype=torch.long)  # each sample's context cell, ranked within its rule
     contexts = [[] for _ in range(k)]
     active = torch.ones(k, dtype=torch.bool)
@@ -212,11 +257,15 @@ def _greedy_contexts(
         flat = ((rows[:, None, None] * v + torch.arange(v)[None, None, :]) * width + joint).reshape(-1)
         counts = torch.bincount(flat, minlength=k * v * width)
         wins = torch.bincount(flat, weights=success[:, :, None].expand(k, n, v).reshape(-1), minlength=k * v * width)
-        # only cells with enough activations count (at most n / min_count per rule and variable)
-        known = (counts >= min_count).nonzero().reshape(-1)
-        rate = reliability_estimate(wins[known], counts[known].to(torch.float64))
-        score = torch.full((k * v,), -1.0, dtype=torch.float64).scatter_reduce(0, known // width, rate, "amax")
-        score = score.reshape(k, v).masked_fill(~allowed, -1.0)  # [K, V]
+        if by_entropy:  # cells below min_count pooled into one
+            owner = torch.arange(k * v * width) // width
+            score = information_score(counts.to(torch.float64), wins, counts >= min_count, owner, k * v)
+            score = score.reshape(k, v).masked_fill(~allowed, -float("inf"))  # [K, V]
+        else:  # only cells with enough activations count (at most n / min_count per rule and variable)
+            known = (counts >= min_count).nonzero().reshape(-1)
+            rate = reliability_estimate(wins[known], counts[known].to(torch.float64))
+            score = torch.full((k * v,), -1.0, dtype=torch.float64).scatter_reduce(0, known // width, rate, "amax")
+            score = score.reshape(k, v).masked_fill(~allowed, -1.0)  # [K, V]
         score, choice = score.max(dim=1)
         take = active & (score >= best + min_gain)
         if not take.any():
