@@ -5,6 +5,7 @@ A and B are run directories (`runs/.../seed_K`: curve.csv, knowledge.jsonl and e
 checkpoint are compared) or two checkpoint files. Settings (`config` entries), the
 checkpoint format's version and wall-clock timings are not compared: a refactor may
 reorganise or bump them; the knowledge they produced must not move.
+`--ignore KEY` leaves out more keys (e.g. a field a change adds: `--ignore model`).
 Prints `IDENTICAL` or the first differences, and exits 1 when they differ.
 """
 
@@ -19,19 +20,19 @@ import torch
 IGNORED = {"config", "version", "train_seconds", "collect_seconds", "update_seconds"}
 
 
-def flatten(value, path: str = "") -> dict[str, object]:
-    """Nested dicts/lists/tuples -> {dotted path: leaf}; IGNORED keys are left out."""
+def flatten(value, path: str = "", ignored: frozenset = frozenset(IGNORED)) -> dict[str, object]:
+    """Nested dicts/lists/tuples -> {dotted path: leaf}; ignored keys are left out."""
     if isinstance(value, dict):
         leaves = {}
         for key, item in value.items():
-            if key in IGNORED:
+            if key in ignored:
                 continue
-            leaves.update(flatten(item, f"{path}.{key}" if path else str(key)))
+            leaves.update(flatten(item, f"{path}.{key}" if path else str(key), ignored))
         return leaves
     if isinstance(value, (list, tuple)):
         leaves = {}
         for i, item in enumerate(value):
-            leaves.update(flatten(item, f"{path}[{i}]"))
+            leaves.update(flatten(item, f"{path}[{i}]", ignored))
         return leaves
     return {path: value}
 
@@ -48,8 +49,8 @@ def same(a, b) -> bool:
     return type(a) is type(b) and a == b
 
 
-def differences(a, b, limit: int = 10) -> list[str]:
-    left, right = flatten(a), flatten(b)
+def differences(a, b, limit: int = 10, ignored: frozenset = frozenset(IGNORED)) -> list[str]:
+    left, right = flatten(a, ignored=ignored), flatten(b, ignored=ignored)
     found = [f"only in A: {k}" for k in sorted(set(left) - set(right))]
     found += [f"only in B: {k}" for k in sorted(set(right) - set(left))]
     found += [f"differs: {k}" for k in sorted(set(left) & set(right)) if not same(left[k], right[k])]
@@ -60,9 +61,9 @@ def load(path: Path):
     return torch.load(path, map_location="cpu", weights_only=True)
 
 
-def compare(a: Path, b: Path) -> list[str]:
+def compare(a: Path, b: Path, ignored: frozenset = frozenset(IGNORED)) -> list[str]:
     if a.is_file():
-        return differences(load(a), load(b))
+        return differences(load(a), load(b), ignored=ignored)
     found = []
     for name in ("curve.csv", "knowledge.jsonl"):
         if (a / name).read_text() != (b / name).read_text():
@@ -71,7 +72,10 @@ def compare(a: Path, b: Path) -> list[str]:
     if names != sorted(p.name for p in (b / "checkpoints").glob("step_*.pt")):
         found.append("the checkpoints differ in number")
     for name in names:
-        found += [f"{name}: {d}" for d in differences(load(a / "checkpoints" / name), load(b / "checkpoints" / name))]
+        found += [
+            f"{name}: {d}"
+            for d in differences(load(a / "checkpoints" / name), load(b / "checkpoints" / name), ignored=ignored)
+        ]
     return found
 
 
@@ -79,8 +83,9 @@ def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("a", type=Path)
     parser.add_argument("b", type=Path)
+    parser.add_argument("--ignore", action="append", default=[], metavar="KEY", help="a key to leave out too")
     args = parser.parse_args(argv)
-    found = compare(args.a, args.b)
+    found = compare(args.a, args.b, frozenset(IGNORED | set(args.ignore)))
     print("IDENTICAL" if not found else "\n".join(found))
     sys.exit(1 if found else 0)
 
