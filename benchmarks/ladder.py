@@ -15,6 +15,9 @@ A failing rung says where the fault is.
   rung 1  knowledge learned by random motor babbling (`--fill` timesteps, as
           benchmarks.abstraction does), then frozen the same way; the agent explores and
           learns its RL problems.
+  rung 2  the autonomous agent as the paper runs it: `devlearn.train` (340,000 timesteps of
+          its own exploration, the shared evaluator at every checkpoint) in `--run-dir`;
+          --fill, --practice and --every do not apply.
 
 Prints one JSON line per evaluation (timestep 0 = before any practice) with `rung`, `seed`,
 `practice_steps`, `hard`, `uniform` and their wrong-direction and time-out counts, and a
@@ -153,9 +156,34 @@ def evaluation(learner, cfg) -> dict:
     return row
 
 
+def full_run(args) -> None:
+    """Rung 2: a training run of the autonomous agent; one JSON line per checkpoint, then the final rates."""
+    from devlearn.results import read_curve
+    from devlearn.train import run
+
+    run_dir = args.run_dir or f"runs/ladder/seed_{args.seed}"
+    overrides = [
+        "agent=autonomous",
+        f"seed={args.seed}",
+        f"train.run_dir={run_dir}",
+        "wandb.mode=disabled",
+        *args.overrides,
+    ]
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=overrides)
+    summary = run(cfg)
+    rows: dict[int, dict] = {}
+    for row in read_curve(f"{run_dir}/curve.csv"):
+        rows.setdefault(row["timestep"], {"rung": 2, "seed": args.seed, "timestep": row["timestep"]})
+        rows[row["timestep"]][row["regime"]] = row["success_rate"]
+    for row in rows.values():
+        print(json.dumps(row), flush=True)
+    print(json.dumps({"rung": 2, "seed": args.seed, **summary["final_success_rate"], "run_dir": run_dir}), flush=True)
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--rung", type=int, choices=[0, 1], required=True)
+    parser.add_argument("--rung", type=int, choices=[0, 1, 2], required=True)
     parser.add_argument("--seed", type=int, default=0, help="trials, strokes, practice")
     parser.add_argument(
         "--fill",
@@ -165,8 +193,14 @@ def main(argv=None) -> None:
     )
     parser.add_argument("--practice", type=int, default=100_000, help="timesteps the agent explores, knowledge frozen")
     parser.add_argument("--every", type=int, default=20_000, help="evaluate every this many practice timesteps")
+    parser.add_argument("--run-dir", default=None, help="rung 2: the run directory (default runs/ladder/seed_K)")
+    parser.add_argument(
+        "--figures", default=None, metavar="DIR", help="rungs 0, 1: draw the two-variable CPTs at the end"
+    )
     parser.add_argument("overrides", nargs="*", help="Hydra overrides, e.g. agent.rl.epsilon=0.1 eval.trials=50")
     args = parser.parse_intermixed_args(argv)
+    if args.rung == 2:
+        return full_run(args)
     if args.fill <= 0 or args.practice < 0 or args.every <= 0:
         raise SystemExit("need --fill > 0, --practice >= 0 and --every > 0")
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
@@ -199,6 +233,10 @@ def main(argv=None) -> None:
         print(json.dumps(row), flush=True)
     bar.close()
     session.close()
+    if args.figures:
+        from devlearn.pictures import draw_knowledge
+
+        draw_knowledge(learner.abstraction, args.figures)
     problems = learner.knowledge.problems.problems.values()
     print(
         json.dumps(

@@ -1,4 +1,4 @@
-"""`python -m devlearn.inspect CHECKPOINT [--json] [--rules N] [--problems N]`: what an agent has learned.
+"""`python -m devlearn.inspect CHECKPOINT [--json] [--rules N] [--problems N] [--figures DIR]`: what an agent knows.
 
 Prints the landmarks per variable, the rules <C : E1 => E2> with their contexts, best
 reliabilities, activation counts and Good sets, and (for the autonomous agent) its RL
@@ -110,6 +110,12 @@ def main(argv=None) -> None:
     parser.add_argument("--json", action="store_true", help="machine-readable output")
     parser.add_argument("--rules", type=int, default=40, help="rules to list (0 = all)")
     parser.add_argument("--problems", type=int, default=10, help="RL problems to list, most practised first (0 = all)")
+    parser.add_argument(
+        "--figures",
+        default=None,
+        metavar="DIR",
+        help="also draw each two-variable CPT (the paper's Figure 2c) as a PNG in DIR",
+    )
     args = parser.parse_args(argv)
     try:
         abstraction, problems = load_knowledge(args.checkpoint)
@@ -117,6 +123,11 @@ def main(argv=None) -> None:
     except (ValueError, FileNotFoundError) as error:
         print(f"error: {error}", file=sys.stderr)
         sys.exit(2)
+    if args.figures:
+        from devlearn.pictures import draw_knowledge
+
+        for path in draw_knowledge(abstraction, args.figures):
+            print(path, file=sys.stderr)
     if args.json:
         print(json.dumps(knowledge))
     else:

@@ -185,3 +185,21 @@ def test_rung_0_knowledge_with_the_real_controller_hits_the_block_the_right_way(
         learner, project_config.trials(cfg, "hard"), project_config.world_config(cfg), project_config.task(cfg)
     )
     assert result.success_rate >= 0.9, result.summary()
+
+
+def test_figure_2c_draws_a_planted_rules_good_cells_where_they_were_planted(tmp_path):
+    """The rule planted to succeed exactly when cx > 0 and cy > 0: its one Good cell is drawn
+    as the rectangle from (0, 0) up, the others are not outlined, and the PNG is written."""
+    from devlearn.pictures import cells_in_good, cpt_cells, draw_cpt
+
+    model, _ = knowledge_with([CX, CY])
+    good = cells_in_good(model, 0)
+    assert len(good) == 1
+    (x_low, x_high), (y_low, y_high) = good[0].tolist()
+    assert x_low == 0.0 and y_low == 0.0 and x_high > 0 and y_high > 0
+    cells, names, _ = cpt_cells(model, 0)
+    assert names == ("cx", "cy")
+    assert sum(cell.count for cell in cells) == 100  # every planted activation is in a cell
+    assert all(cell.probability < 0.6 for cell in cells if not cell.good and cell.count >= 20)
+    path = draw_cpt(model, 0, tmp_path / "cpt.png")
+    assert path.stat().st_size > 1000
