@@ -297,3 +297,16 @@ def test_the_entropy_score_picks_the_variable_that_decides_success_everywhere():
             good = ContextTables(rules, spaces, settings).good(0)
     assert chosen == {"best_cell": [1], "entropy": [0]}, chosen
     assert good == [[2]]  # side in (0, inf)
+
+
+def test_the_relations_start_with_the_landmark_zero_when_asked():
+    from devlearn.model.abstraction import LandmarkSettings, default_ranges
+    from devlearn.world import perception
+    from devlearn.world.physics import Geometry, load_model
+
+    ranges = default_ranges(Geometry.from_model(load_model()))
+    cx, cy, hx = perception.indices(["cx", "cy", "hx"])
+    plain = Abstraction(AbstractionConfig(variable_ranges=ranges))
+    sided = Abstraction(AbstractionConfig(landmarks=LandmarkSettings(relation_zero=True), variable_ranges=ranges))
+    assert plain.spaces.values(cx) == [] and plain.spaces.values(cy) == []
+    assert sided.spaces.values(cx) == [0.0] and sided.spaces.values(cy) == [0.0] and sided.spaces.values(hx) == []

@@ -65,6 +65,7 @@ class LandmarkSettings:
     separation_fraction: float = 0.02
     max_per_variable: int = 16
     direction_landmarks: bool = False
+    relation_zero: bool = False
 
 
 @dataclass
@@ -134,6 +135,9 @@ _SECTIONS = {
 }
 
 
+RELATIONS = ("cx", "cy")  # the hand's position in the block's frame
+
+
 def default_ranges(geometry) -> dict[str, float]:
     """Span of each variable in the arm/block world, for tolerances and landmark spacing."""
     reach = max(high - low for low, high in zip(geometry.reach_low, geometry.reach_high))
@@ -177,6 +181,8 @@ class Abstraction:
                 self.spaces.insert(i, 0.0)
             elif kind == "boolean":
                 self.spaces.insert(i, 0.5)
+            elif landmarks.relation_zero and self.names[i] in RELATIONS:
+                self.spaces.insert(i, 0.0)  # which side of the block the hand is on
         self.table = ContingencyTable(EventIndex(self.spaces.n_values()), stream.window)
         self.rules = RuleSet(n, config.rules.memory, config.contexts.max_variables, config.rules.tau)
         self.motor = torch.tensor([k == "motor" for k in self.kinds])
