@@ -201,3 +201,24 @@ def _explore():
     from devlearn.control.explore import ExploreSettings
 
     return ExploreSettings()
+
+
+def test_a_landmark_renumbers_the_model_and_drops_what_crossed_the_split_cell():
+    """States (x, y) of 3 x 3 cells; a landmark splits x's value 1 into three. Transitions that
+    neither start nor end in x = 1 keep their counts under the new numbers; the others go."""
+    from devlearn.qualitative.quantity_space import QuantitySpaces
+
+    spaces = QuantitySpaces(1, torch.tensor([1e-6]))
+    spaces.insert(0, 0.0)  # x: codes 0 (< 0), 1 (= 0), 2 (> 0)
+    model = options.TransitionModel()
+    # (x, y) -> cell x * 3 + y; action 0; transitions (0,0)->(2,0), (0,0)->(1,0), (2,2)->(2,1), (0,1)->E1 success
+    states, following = torch.tensor([0, 0, 8, 1]), torch.tensor([6, 3, 7, 9 + 1])
+    model.add(states, torch.zeros(4, dtype=torch.long), following, 9, 1)
+    model.add(torch.tensor([0]), torch.tensor([0]), torch.tensor([6]), 9, 1)  # (0,0)->(2,0) twice
+    insertion = spaces.insert(0, 0.5)  # splits code 2, (0, inf): x now 0, 1, 2, 3, 4
+    assert insertion.split_code == 2
+    model.remap(insertion, 0, True, [3, 3], [1])
+    got = dict(zip(zip(*[t.tolist() for t in model.decode(15, 1)]), model.counts.tolist()))
+    # kept: (0,1) -> E1 success (now s' = 15 + 1); dropped: everything touching old x = 2
+    # and (0,0) -> (1,0) stays ((1,0) is x = 1: not the split value) -> new numbering (1,0) = 3
+    assert got == {(0, 0, 3): 1.0, (1, 0, 16): 1.0}, got

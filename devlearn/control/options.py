@@ -26,16 +26,17 @@ choice reads it as it reads Sarsa's.
 
 from __future__ import annotations
 
+import math
+
 import torch
 
 from devlearn.qualitative import cells
 from devlearn.qualitative.quantity_space import Insertion
 
-FAILED, SUCCEEDED = 0, 1  # terminal outcomes, stored as s' = n_states + outcome
-
 
 class TransitionModel:
-    """Counts n(s, a, s') as sorted unique flat keys ((s * A) + a) * (S + 2) + s'."""
+    """Counts n(s, a, s') as sorted unique flat keys ((s * A) + a) * (S + 2) + s'; s' = S is
+    "E1, then no E2", s' = S + 1 "E1, then E2" (reward e2)."""
 
     def __init__(self):
         self.keys = torch.zeros(0, dtype=torch.long)
@@ -63,7 +64,7 @@ class TransitionModel:
     ) -> None:
         """A landmark split one axis: transitions touching the split cell are dropped (what
         each of its three new cells does is not known yet), the rest are renumbered."""
-        n_states, n_actions = cells_count(state_sizes), cells_count(action_sizes)
+        n_states, n_actions = math.prod(state_sizes), math.prod(action_sizes)
         states, actions, following = self.decode(n_states, n_actions)
         sizes = state_sizes if on_states else action_sizes
         new_sizes = list(sizes)
@@ -81,14 +82,14 @@ class TransitionModel:
             terminal = following >= n_states
             states, lost = split(states)
             moved, lost_next = split(torch.where(terminal, torch.zeros_like(following), following))
-            new_n_states = cells_count(new_sizes)
+            new_n_states = math.prod(new_sizes)
             following = torch.where(terminal, following - n_states + new_n_states, moved)
             keep = ~lost & (terminal | ~lost_next)
             n_states = new_n_states
         else:
             actions, lost = split(actions)
             keep = ~lost
-            n_actions = cells_count(new_sizes)
+            n_actions = math.prod(new_sizes)
         keys = ((states * n_actions + actions) * (n_states + 2) + following)[keep]
         order = keys.argsort()
         self.keys, self.counts = keys[order], self.counts[keep][order]
@@ -98,13 +99,6 @@ class TransitionModel:
 
     def load_state_dict(self, state: dict) -> None:
         self.keys, self.counts = state["keys"].clone(), state["counts"].clone()
-
-
-def cells_count(sizes: list[int]) -> int:
-    count = 1
-    for size in sizes:
-        count *= int(size)
-    return count
 
 
 def observe(
