@@ -236,7 +236,9 @@ def main(argv=None) -> None:
     if args.figures:
         from devlearn.pictures import draw_knowledge
 
-        draw_knowledge(learner.abstraction, args.figures)
+        draw_knowledge(
+            learner.abstraction, args.figures, learner.knowledge.problems.problems.values(), learner.context.geometry
+        )
     problems = learner.knowledge.problems.problems.values()
     print(
         json.dumps(

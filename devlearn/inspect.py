@@ -125,8 +125,9 @@ def main(argv=None) -> None:
         sys.exit(2)
     if args.figures:
         from devlearn.pictures import draw_knowledge
+        from devlearn.world.physics import Geometry, load_model
 
-        for path in draw_knowledge(abstraction, args.figures):
+        for path in draw_knowledge(abstraction, args.figures, problems, Geometry.from_model(load_model())):
             print(path, file=sys.stderr)
     if args.json:
         print(json.dumps(knowledge))

@@ -4,8 +4,10 @@
 context, cut at the landmarks, with Pr(succeeds | cell), its activations and whether it is
 in Good(CPT(r)) — and `draw_cpt` draws it (colour = Pr, counts in the cells, Good outlined;
 where the axes are cx, cy, the block and the contact square are drawn). A landmark's own
-value is drawn as a thin band. `python -m devlearn.inspect CHECKPOINT --figures DIR` writes
-one PNG per rule with a two-variable context, the contact rules (E1 on d) first.
+value is drawn as a thin band. `policy_arrows` / `draw_policy` are the paper's Figure 3: an
+RL problem's greedy action per visited cell as the way it moves the hand, Good shaded.
+`python -m devlearn.inspect CHECKPOINT --figures DIR` writes both for every rule with a
+two-variable context, the contact rules (E1 on d) first.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from pathlib import Path
 import torch
 
 from devlearn.model.abstraction import Abstraction
+from devlearn.qualitative import cells
 
 
 @dataclass
@@ -59,7 +62,7 @@ def cpt_cells(abstraction: Abstraction, rule: int) -> tuple[list[Cell], tuple[st
     sizes = [int(spaces.n_values()[v]) for v in context]
     probability, counts = tables.probability, tables.counts
     good = tables.good_mask(0)
-    cells = []
+    found = []
     for a in range(sizes[0]):
         for b in range(sizes[1]):
             index = a * sizes[1] + b
@@ -67,11 +70,11 @@ def cpt_cells(abstraction: Abstraction, rule: int) -> tuple[list[Cell], tuple[st
                 _edges(spaces.values(v), code, *bounds[axis], 0.01 * (bounds[axis][1] - bounds[axis][0]))
                 for axis, (v, code) in enumerate(zip(context, (a, b)))
             ]
-            cells.append(
+            found.append(
                 Cell((a, b), extents[0], extents[1], float(probability[index]), int(counts[index]), bool(good[index]))
             )
     names = tuple(abstraction.names[v] for v in context)
-    return cells, names, tuple(bounds)
+    return found, names, tuple(bounds)
 
 
 def draw_cpt(abstraction: Abstraction, rule: int, path: str | Path) -> Path:
@@ -82,10 +85,10 @@ def draw_cpt(abstraction: Abstraction, rule: int, path: str | Path) -> Path:
     import matplotlib.pyplot as plt
     from matplotlib.patches import Rectangle
 
-    cells, names, bounds = cpt_cells(abstraction, rule)
+    drawn, names, bounds = cpt_cells(abstraction, rule)
     figure, axes = plt.subplots(figsize=(5.2, 4.6))
     colours = plt.get_cmap("RdYlGn")
-    for cell in cells:
+    for cell in drawn:
         known = not math.isnan(cell.probability)
         face = colours(cell.probability) if known else (0.85, 0.85, 0.85)
         width, height = cell.x[1] - cell.x[0], cell.y[1] - cell.y[0]
@@ -115,19 +118,121 @@ def draw_cpt(abstraction: Abstraction, rule: int, path: str | Path) -> Path:
     return path
 
 
-def draw_knowledge(abstraction: Abstraction, directory: str | Path) -> list[Path]:
-    """Figure 2(c) of every rule with a two-variable context, the contact rules (E1 on d) first."""
+def draw_knowledge(abstraction: Abstraction, directory: str | Path, problems=(), geometry=None) -> list[Path]:
+    """Figure 2(c) of every rule with a two-variable context, the contact rules (E1 on d)
+    first; with `problems` and the world's `geometry`, Figure 3 of each RL problem over a
+    two-variable context beside its rule's CPT."""
     rules = abstraction.rules
     two = [r for r in range(len(rules)) if len(rules.context_of(r)) == 2]
     contact = [r for r in two if abstraction.names[int(rules.e1[r, 0])] == "d"]
     order = contact + [r for r in two if r not in contact]
-    return [
-        draw_cpt(abstraction, r, Path(directory) / f"cpt_{i:03d}_rule{int(rules.uid[r])}.png")
-        for i, r in enumerate(order)
-    ]
+    problem_of = {p.rule_uid: p for p in problems if len(p.context) == 2}
+    paths = []
+    for i, r in enumerate(order):
+        uid = int(rules.uid[r])
+        paths.append(draw_cpt(abstraction, r, Path(directory) / f"cpt_{i:03d}_rule{uid}.png"))
+        problem = problem_of.get(uid)
+        if problem is not None and geometry is not None and problem.greedy_policy():
+            paths.append(draw_policy(abstraction, problem, geometry, Path(directory) / f"policy_{i:03d}_rule{uid}.png"))
+    return paths
 
 
 def cells_in_good(abstraction: Abstraction, rule: int) -> torch.Tensor:
     """[n, 2, 2] the drawn rectangles of the rule's Good cells (x low/high, y low/high)."""
-    cells, _, _ = cpt_cells(abstraction, rule)
-    return torch.tensor([[cell.x, cell.y] for cell in cells if cell.good], dtype=torch.float64)
+    drawn, _, _ = cpt_cells(abstraction, rule)
+    return torch.tensor([[cell.x, cell.y] for cell in drawn if cell.good], dtype=torch.float64)
+
+
+@dataclass
+class Arrow:
+    codes: tuple[int, int]  # the context cell
+    at: tuple[float, float]  # where it is drawn (the cell's centre)
+    direction: tuple[float, float]  # where the chosen action moves the hand (unit length, or 0)
+    good: bool
+
+
+def policy_arrows(abstraction: Abstraction, problem, geometry) -> tuple[list[Arrow], tuple[str, str], tuple]:
+    """The paper's Figure 3: an RL problem's greedy action in every visited cell of its
+    two-variable context, as the direction it moves the hand (each motor's qualitative value
+    at its middle, clipped to the motor's range; below the world's dead zone it moves nothing)."""
+    rule = {uid: r for r, uid in enumerate(abstraction.rules.uid.tolist())}.get(problem.rule_uid)
+    if rule is None or len(problem.context) != 2:
+        raise ValueError("Figure 3 needs a live rule with a two-variable context")
+    drawn, names, bounds = cpt_cells(abstraction, rule)
+    by_codes = {cell.codes: cell for cell in drawn}
+    spaces = abstraction.spaces
+    arrows = []
+    for state, action in problem.greedy_policy().items():
+        codes = tuple(cells.cell_codes(state, problem.state_sizes))
+        cell = by_codes[codes]
+        push = []
+        for motor, code in zip(problem.motors, problem.action_codes(action)):
+            low, high = spaces.value_range(motor, code)
+            low, high = max(low, geometry.motor_low), min(high, geometry.motor_high)
+            middle = (low + high) / 2
+            push.append(math.copysign(max(abs(middle) - geometry.dead_zone, 0.0), middle))
+        # the motors move the hand's x and y; the picture's axes are the context variables
+        hand = {"ux": push[0], "uy": push[1]}
+        along = [hand.get(_MOVED_BY.get(name, ""), 0.0) for name in names]
+        length = math.hypot(*along)
+        direction = (along[0] / length, along[1] / length) if length else (0.0, 0.0)
+        centre = ((cell.x[0] + cell.x[1]) / 2, (cell.y[0] + cell.y[1]) / 2)
+        arrows.append(Arrow(codes, centre, direction, cell.good))
+    return arrows, names, bounds
+
+
+_MOVED_BY = {"cx": "ux", "hx": "ux", "cy": "uy", "hy": "uy"}  # which motor moves the axis's variable
+
+
+def draw_policy(abstraction: Abstraction, problem, geometry, path: str | Path) -> Path:
+    """Figure 3 for one RL problem: Good shaded, an arrow per visited cell."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Rectangle
+
+    arrows, names, bounds = policy_arrows(abstraction, problem, geometry)
+    rule = {uid: r for r, uid in enumerate(abstraction.rules.uid.tolist())}[problem.rule_uid]
+    drawn, _, _ = cpt_cells(abstraction, rule)
+    figure, axes = plt.subplots(figsize=(5.0, 4.6))
+    for cell in drawn:
+        if cell.good:
+            axes.add_patch(
+                Rectangle(
+                    (cell.x[0], cell.y[0]),
+                    cell.x[1] - cell.x[0],
+                    cell.y[1] - cell.y[0],
+                    facecolor="palegreen",
+                    edgecolor="green",
+                    lw=1,
+                )
+            )
+    scale = 0.04 * max(bounds[0][1] - bounds[0][0], bounds[1][1] - bounds[1][0])
+    for arrow in arrows:
+        if arrow.direction == (0.0, 0.0):
+            axes.plot(*arrow.at, "o", color="grey", ms=3)  # an action that moves nothing
+        else:
+            axes.arrow(
+                arrow.at[0],
+                arrow.at[1],
+                scale * arrow.direction[0],
+                scale * arrow.direction[1],
+                head_width=0.4 * scale,
+                color="black",
+                length_includes_head=True,
+            )
+    if set(names) == {"cx", "cy"}:
+        axes.add_patch(Rectangle((-1, -1), 2, 2, facecolor="saddlebrown", alpha=0.35, lw=0))
+        axes.add_patch(Rectangle((-2, -2), 4, 4, fill=False, edgecolor="saddlebrown", ls="--", lw=1))
+    axes.set_xlim(*bounds[0])
+    axes.set_ylim(*bounds[1])
+    axes.set_xlabel(names[0])
+    axes.set_ylabel(names[1])
+    axes.set_title(f"policy of {abstraction.describe_rule(rule)}", fontsize=8)
+    figure.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+    return path

@@ -203,3 +203,25 @@ def test_figure_2c_draws_a_planted_rules_good_cells_where_they_were_planted(tmp_
     assert all(cell.probability < 0.6 for cell in cells if not cell.good and cell.count >= 20)
     path = draw_cpt(model, 0, tmp_path / "cpt.png")
     assert path.stat().st_size > 1000
+
+
+def test_figure_3_arrows_point_the_way_the_chosen_action_moves_the_hand(tmp_path):
+    """In the cell left of and below the planted Good cell, the policy's action ux -> (300,
+    inf) with uy at rest is drawn as an arrow along +cx; an action inside the dead zone as no
+    arrow; the PNG is written."""
+    from devlearn.pictures import draw_policy, policy_arrows
+
+    model, knowledge = knowledge_with([CX, CY])
+    problem = knowledge.problems.get(int(model.rules.uid[0]))
+    spaces = model.spaces
+    push_right = (2 * spaces.values(UX).index(300.0) + 2) * problem.action_sizes[1] + 3  # uy = 0: at rest
+    rest = 3 * problem.action_sizes[1] + 3  # ux = 0, uy = 0
+    left_low, right_low = problem.state(state(model, -1.0, -1.0)[0]), problem.state(state(model, 1.0, -1.0)[0])
+    for s, a in ((left_low, push_right), (right_low, rest)):
+        row = problem._row(s)
+        problem.q[row, a] = 1.0
+        problem.visits[row, a] = 1
+    arrows = {arrow.codes: arrow for arrow in policy_arrows(model, problem, GEOMETRY)[0]}
+    assert arrows[(0, 0)].direction == (1.0, 0.0) and not arrows[(0, 0)].good
+    assert arrows[(2, 0)].direction == (0.0, 0.0)
+    assert draw_policy(model, problem, GEOMETRY, tmp_path / "policy.png").stat().st_size > 1000
