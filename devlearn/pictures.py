@@ -77,6 +77,21 @@ def cpt_cells(abstraction: Abstraction, rule: int) -> tuple[list[Cell], tuple[st
     return found, names, tuple(bounds)
 
 
+def _draw_block(axes) -> None:
+    """On cx, cy axes: the block (its centre is their origin) and, dashed, where the hand's
+    centre touches it."""
+    from matplotlib.patches import Rectangle
+
+    axes.add_patch(Rectangle((-1, -1), 2, 2, facecolor="saddlebrown", alpha=0.35, lw=0, zorder=3))
+    axes.add_patch(Rectangle((-2, -2), 4, 4, fill=False, edgecolor="saddlebrown", ls="--", lw=1, zorder=3))
+
+
+def _rule_of(abstraction: Abstraction, problem) -> int | None:
+    """The rule an RL problem serves (None once it is gone)."""
+    matches = (abstraction.rules.uid == problem.rule_uid).nonzero().reshape(-1)
+    return int(matches[0]) if len(matches) else None
+
+
 def draw_cpt(abstraction: Abstraction, rule: int, path: str | Path) -> Path:
     """Figure 2(c) for one rule: its CPT over its two context variables, as a PNG."""
     import matplotlib
@@ -100,9 +115,7 @@ def draw_cpt(abstraction: Abstraction, rule: int, path: str | Path) -> Path:
                 cell.x[0] + width / 2, cell.y[0] + height / 2, str(cell.count), ha="center", va="center", fontsize=7
             )
     if names == ("cx", "cy") or names == ("cy", "cx"):
-        # the block (its centre is the origin of cx, cy) and, dashed, where the hand's centre touches it
-        axes.add_patch(Rectangle((-1, -1), 2, 2, facecolor="saddlebrown", alpha=0.35, lw=0, zorder=3))
-        axes.add_patch(Rectangle((-2, -2), 4, 4, fill=False, edgecolor="saddlebrown", ls="--", lw=1, zorder=3))
+        _draw_block(axes)
     axes.set_xlim(*bounds[0])
     axes.set_ylim(*bounds[1])
     axes.set_xlabel(names[0])
@@ -155,7 +168,7 @@ def policy_arrows(abstraction: Abstraction, problem, geometry) -> tuple[list[Arr
     """The paper's Figure 3: an RL problem's greedy action in every visited cell of its
     two-variable context, as the direction it moves the hand (each motor's qualitative value
     at its middle, clipped to the motor's range; below the world's dead zone it moves nothing)."""
-    rule = {uid: r for r, uid in enumerate(abstraction.rules.uid.tolist())}.get(problem.rule_uid)
+    rule = _rule_of(abstraction, problem)
     if rule is None or len(problem.context) != 2:
         raise ValueError("Figure 3 needs a live rule with a two-variable context")
     drawn, names, bounds = cpt_cells(abstraction, rule)
@@ -193,7 +206,7 @@ def draw_policy(abstraction: Abstraction, problem, geometry, path: str | Path) -
     from matplotlib.patches import Rectangle
 
     arrows, names, bounds = policy_arrows(abstraction, problem, geometry)
-    rule = {uid: r for r, uid in enumerate(abstraction.rules.uid.tolist())}[problem.rule_uid]
+    rule = _rule_of(abstraction, problem)
     drawn, _, _ = cpt_cells(abstraction, rule)
     figure, axes = plt.subplots(figsize=(5.0, 4.6))
     for cell in drawn:
@@ -223,8 +236,7 @@ def draw_policy(abstraction: Abstraction, problem, geometry, path: str | Path) -
                 length_includes_head=True,
             )
     if set(names) == {"cx", "cy"}:
-        axes.add_patch(Rectangle((-1, -1), 2, 2, facecolor="saddlebrown", alpha=0.35, lw=0))
-        axes.add_patch(Rectangle((-2, -2), 4, 4, fill=False, edgecolor="saddlebrown", ls="--", lw=1))
+        _draw_block(axes)
     axes.set_xlim(*bounds[0])
     axes.set_ylim(*bounds[1])
     axes.set_xlabel(names[0])
