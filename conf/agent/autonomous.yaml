@@ -42,6 +42,7 @@ abstraction:                   # the learned abstraction (devlearn/model), one s
     move_by_direction: true      # our choice: an event on a magnitude variable (d -> 0) counts as reachable, and is backchained, by moving the variable: through its direction variable (d'), when both signs of that are reliably predicted
     interval_consequents: true   # our choice: E2 may be a magnitude variable entering an interval (false: only reaching a landmark, e.g. d -> 0); false bounds rules (152 at 100k) but starves the chain to contact
     state_before_e1: false         # our choice (paper silent): true = an activation (and so the CPT, Good and landmarks) records the state E1 was brought about from: the row before a sensor event (d -> 0: the hand not yet touching), a motor event's own row; false = the row at which E1 is seen
+    state_from_command: false      # our choice (paper silent): true = an activation records the state the command that brought E1 about was issued on (the last row, at or before the one E1 followed, where a motor changed; a motor event's own row): where the approach began, so Good says where to start it from, not where the hand touched; overrides state_before_e1
     drop_reliability: 0.3        # design §5: drop a rule whose best reliability is < 0.3 ...
     drop_after: 200              # design §5: ... after >= 200 activations
     max_rules: 300               # our choice: a hard cap at the top of the paper's range (paper 6: 250-300 rules per run)
@@ -57,6 +58,7 @@ rl:                            # the RL problem of each rule with |C| > 1 and Go
   iterations: 30               # our choice: value-iteration sweeps after each learning pass (gamma 0.9: 0.9^30 = 0.04)
   step_gamma: 0.98             # our choice: model's discount per timestep (0.9 per 5 steps, the contingency window): a plan prefers the quicker way, long ones keep their value
   prior_stays: 0.0             # our choice: model's phantom timesteps each (state, action) stayed put before any data (0: the counts alone)
+  reach_unplanned: false       # our choice: true = in a state where no action has value (the plan knows no way on from there), backchain the context variable farthest from the nearest Good cell toward it, as a one-variable context is reached (paper 3); false = the plan's choice (all ties: at random)
 explore:                       # the activation loop (paper 4)
   babble_probability: 0.2      # paper 4: a random motor babbling action with probability 0.2
   min_weight: 0.001            # paper 4: w_r = max(epsilon, I_r P_r), epsilon = 0.001

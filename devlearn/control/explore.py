@@ -245,21 +245,49 @@ class Controller:
         state = problem.state(codes)
         action = problem.choose(state, explore, self.generator)
         self.mode = Mode.RL
-        self._take(problem, state, action, 0)
+        self._take(problem, state, action, 0, rule, codes)
 
     # ------------------------------------------------------------------ getting into Good with RL
-    def _take(self, problem, state: int, action: int, taken: int) -> None:
+    def _take(self, problem, state: int, action: int, taken: int, rule: int, codes: torch.Tensor) -> None:
         knowledge = self.knowledge
         spaces = knowledge.abstraction.spaces
-        self.command = torch.tensor(
-            [
-                sample_motor(spaces, m, c, c, knowledge.bounds, self.generator)
-                for m, c in zip(problem.motors, problem.action_codes(action))
-            ],
-            dtype=torch.float64,
-        )
+        toward = self._toward_good(problem, state, rule, codes) if problem.settings.reach_unplanned else None
+        if toward is not None:
+            self.command = toward
+        else:
+            self.command = torch.tensor(
+                [
+                    sample_motor(spaces, m, c, c, knowledge.bounds, self.generator)
+                    for m, c in zip(problem.motors, problem.action_codes(action))
+                ],
+                dtype=torch.float64,
+            )
         self.age = 0
         self.rl = RLStep(problem, state, action, taken, knowledge.landmarks_seen)
+
+    def _toward_good(self, problem, state: int, rule: int, codes: torch.Tensor) -> torch.Tensor | None:
+        """rl.reach_unplanned: where the plan knows no way on (no action of this state has value),
+        the command that moves the context variable farthest from the nearest Good cell toward
+        it, by backchaining (as a one-variable context is reached); None where the plan has a
+        way, Good is empty or no chain moves that variable."""
+        knowledge = self.knowledge
+        if float(problem.values(state).max()) > 0:
+            return None
+        good = knowledge.tables.good(rule)
+        if not good:
+            return None
+        now = codes[problem.context]
+        cells = torch.tensor(good, dtype=torch.long)
+        gaps = cells - now
+        nearest = int(gaps.abs().sum(1).argmin())
+        farthest = int(gaps[nearest].abs().argmax())
+        if int(gaps[nearest, farthest]) == 0:
+            return None  # in Good already: the plan's own choice
+        target = int(cells[nearest, farthest])
+        model = knowledge.abstraction
+        return knowledge.backchainer.command(
+            (problem.context[farthest], target, target), model.rules, knowledge.tables, model.spaces, codes, self.generator
+        )
 
     def _rl_step(self, rule: int, codes: torch.Tensor, values: torch.Tensor, explore: bool) -> None:
         knowledge, step = self.knowledge, self.rl
@@ -283,7 +311,7 @@ class Controller:
         if new_state == state and step.still < settings.still_steps and self.age < settings.max_action_steps:
             return  # the action continues
         taken = step.taken + 1
-        if bool(knowledge.tables.in_good(codes)[rule]):
+        if bool(knowledge.tables.in_good(codes)[rule]) and not knowledge.plans_to_e2(problem):
             if explore:
                 problem.update(state, action, 1.0, None, None)
             return self._fire(rule, codes)
@@ -292,7 +320,7 @@ class Controller:
             problem.update(state, action, 0.0, new_state, next_action)
         if taken >= problem.settings.max_actions:
             return self.idle()  # the episode ends without reaching Good
-        self._take(problem, new_state, next_action, taken)
+        self._take(problem, new_state, next_action, taken, rule, codes)
 
     # ------------------------------------------------------------------ bringing about E1
     def _fire(self, rule: int, codes: torch.Tensor) -> None:

@@ -43,6 +43,7 @@ class RLSettings:
     iterations: int = 30  # model: value-iteration sweeps after each learning pass
     step_gamma: float = 0.98  # model: the discount per timestep
     prior_stays: float = 0.0  # model: phantom timesteps each (s, a) stayed in s, before any data
+    reach_unplanned: bool = False  # where no action has value (the plan knows no way on), backchain toward Good
 
     def __post_init__(self) -> None:
         if self.learner not in ("sarsa", "model"):

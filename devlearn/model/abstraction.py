@@ -80,6 +80,7 @@ class RuleSettings:
     move_by_direction: bool = True
     interval_consequents: bool = True
     state_before_e1: bool = False
+    state_from_command: bool = False
     drop_reliability: float = 0.3
     drop_after: int = 200
     max_rules: int = 300
@@ -192,6 +193,8 @@ class Abstraction:
         self.rates = perception.rates_of(self.variables) if config.rules.move_by_direction else {}
         self.motor_columns = self.motor.nonzero().reshape(-1).numpy()
         self.carry = torch.zeros(0, n, dtype=torch.float64)  # last window + 1 rows, unresolved
+        # rules.state_from_command: the row at which the command in force at carry[0] was issued
+        self.command_origin: torch.Tensor | None = None
         self.buffer = np.zeros((stream.chunk, n), dtype=np.float64)  # rows not yet processed
         self.buffered = 0
         self.timestep = 0
@@ -239,6 +242,7 @@ class Abstraction:
         window span the jump (the last `window` rows' activations are not resolved)."""
         self.flush()
         self.carry = self.carry[:0]
+        self.command_origin = None
 
     def _update(self, rows: torch.Tensor) -> None:
         window = self.config.stream.window
@@ -249,6 +253,7 @@ class Abstraction:
             return
         codes = self.spaces.code(values)
         occurrences = self.table.index.occurrences(codes)  # rows 1.. of values
+        origins = self._command_origins(values) if self.config.rules.state_from_command else None
         # rows whose window [t, t + window] is complete; the rest wait in the carry
         resolvable = max(0, len(occurrences) - window)
         self.table.add(occurrences, resolvable)
@@ -258,7 +263,14 @@ class Abstraction:
             cumulative = torch.cat([torch.zeros(1, consequent.shape[1], dtype=torch.float64), consequent.cumsum(0)])
             steps = torch.arange(resolvable)
             succeeded = (cumulative[steps + window + 1] - cumulative[steps]) > 0
-            if self.config.rules.state_before_e1:
+            if self.config.rules.state_from_command:
+                # the state the command that brought E1 about was issued on: for E1 seen at row
+                # t + 1, the last row <= t at which the motors changed (a motor event's own row)
+                from_before = ~self.motor[self.rules.e1[:, 0]]
+                self.rules.record(
+                    activated[:resolvable], succeeded, values[1:][:resolvable], origins[:-1][:resolvable], from_before
+                )
+            elif self.config.rules.state_before_e1:
                 # the state E1 was brought about from: a sensor event's previous row (its cause,
                 # the command, was issued there), a motor event's own row
                 from_before = ~self.motor[self.rules.e1[:, 0]]
@@ -272,7 +284,23 @@ class Abstraction:
                 activated = succeeded = torch.zeros(resolvable, 0, dtype=torch.bool)
             for callback in self.on_stream:
                 callback(codes[: resolvable + 1], activated[:resolvable], succeeded)
+        if origins is not None:
+            self.command_origin = origins[resolvable].clone()
         self.carry = values[resolvable:]
+
+    def _command_origins(self, values: torch.Tensor) -> torch.Tensor:
+        """[T, V] for each row of `values`, the row at which its command was issued (the last
+        row at or before it where a motor changed; the stream's first row starts a command)."""
+        steps = torch.arange(len(values))
+        motors = values[:, self.motor_columns]
+        changed = torch.zeros(len(values), dtype=torch.bool)
+        changed[1:] = (motors[1:] != motors[:-1]).any(1)
+        changed[0] = self.command_origin is None
+        latest = torch.where(changed, steps, torch.full_like(steps, -1)).cummax(0).values
+        origins = values[latest.clamp(min=0)]
+        if self.command_origin is not None:
+            origins[latest < 0] = self.command_origin
+        return origins
 
     # ------------------------------------------------------------------ learning
     def learn(self) -> None:
@@ -564,6 +592,7 @@ class Abstraction:
             "table": self.table.state_dict(),
             "rules": self.rules.state_dict(),
             "carry": self.carry.clone(),
+            "command_origin": self.command_origin,
             "timestep": self.timestep,
             "rejected": sorted(self.rejected),
             "history": list(self.history),
@@ -576,6 +605,8 @@ class Abstraction:
         self.table.load_state_dict(state["table"])
         self.rules.load_state_dict(state["rules"])
         self.carry = state["carry"].clone()
+        origin = state.get("command_origin")
+        self.command_origin = None if origin is None else origin.clone()
         self.timestep = state["timestep"]
         self.rejected = {tuple(tuple(e) for e in pair) for pair in state["rejected"]}
         self.history = list(state["history"])
