@@ -18,7 +18,9 @@ UX, UY, CX, CY, HX_DOT = perception.indices(["ux", "uy", "cx", "cy", "hx_dot"])
 GEOMETRY = Geometry.from_model(load_model())
 
 
-def knowledge_with(context: list[int], explore: ExploreSettings | None = None, movable: bool = False):
+def knowledge_with(
+    context: list[int], explore: ExploreSettings | None = None, movable: bool = False, rl: RLSettings | None = None
+):
     """One rule <C : ux -> (300, inf) => hx' -> (0, inf)> that succeeds exactly when every
     context variable is > 0 (landmarks at 0 on cx, cy and +-300 on the motors), 100
     activations planted over the four quadrants of (cx, cy). movable: a second rule, for
@@ -47,7 +49,7 @@ def knowledge_with(context: list[int], explore: ExploreSettings | None = None, m
         model,
         [UX, UY],
         (GEOMETRY.motor_low, GEOMETRY.motor_high),
-        RLSettings(),
+        rl or RLSettings(),
         explore or ExploreSettings(babble_probability=0.0),
     )
     return model, knowledge
@@ -113,6 +115,38 @@ def test_several_context_variables_take_rl_actions_into_good_and_learn_from_reac
     controller.act(*state(model, 1.0, 1.0), None, explore=True)  # now in Good
     assert controller.mode is Mode.FIRE and problem.reached == 1
     assert float(problem.values(first_state)[first_action]) == 1.0  # alpha = 1 / n = 1: Q <- reward
+
+
+def test_a_plan_aimed_at_e2_keeps_control_on_entering_good():
+    """rl.learner = model, rl.reward = e2: the plan brings E1 about itself, so entering Good
+    does not hand over to backchaining (the hand would be steered by the chain's best rule,
+    not the plan: rung 0 with the babbled landmarks lost every forward push to it)."""
+    model, knowledge = knowledge_with([CX, CY], rl=RLSettings(learner="model", reward="e2"))
+    controller = Controller(knowledge, torch.Generator().manual_seed(0))
+    controller.act(*state(model, -1.0, -1.0), goal(model), explore=False)
+    assert controller.mode is Mode.RL
+    controller.act(*state(model, 1.0, 1.0), goal(model), explore=False)  # Good, E1 not yet happened
+    assert controller.mode is Mode.RL
+
+
+def test_where_the_plan_knows_no_way_on_the_controller_backchains_toward_good():
+    """rl.reach_unplanned: the plan has no data (every Q is 0), so from (cx < 0, cy < 0) the
+    command moves cx toward the Good cell (cx > 0, cy > 0) through the cx' rule: ux > 300.
+    Once an action has value there, the plan's action is taken instead."""
+    settings = RLSettings(learner="model", reward="e2", reach_unplanned=True)
+    model, knowledge = knowledge_with([CX, CY], movable=True, rl=settings)
+    problem = knowledge.problems.get(int(model.rules.uid[0]))
+    start = state(model, -1.0, -1.0)
+    for seed in range(5):
+        command = Controller(knowledge, torch.Generator().manual_seed(seed)).act(*start, goal(model), explore=False)
+        assert float(command[0]) > 300 and float(command[1]) == 0.0
+    spaces = model.spaces
+    down = 3 * problem.action_sizes[1] + 0  # ux = 0 (at rest), uy -> (-inf, -300)
+    row = problem._row(problem.state(start[0]))
+    problem.q[row, down], problem.visits[row, down] = 0.5, 1
+    command = Controller(knowledge, torch.Generator().manual_seed(0)).act(*start, goal(model), explore=False)
+    assert float(command[0]) == 0.0 and float(command[1]) < -300
+    assert spaces.values(UX)[1] == 0.0  # code 3 is the landmark 0 (between -300 and 300)
 
 
 def test_an_rl_episode_ends_after_its_last_action_without_reaching_good():
