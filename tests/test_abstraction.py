@@ -228,6 +228,39 @@ def test_a_position_is_reachable_once_its_direction_is_predicted_both_ways():
     assert off.rates == {}
 
 
+def test_the_chain_gate_admits_an_antecedent_only_through_rules_grounded_in_the_motors():
+    """rules.chain_gate: x' -> (-inf, 0) is reliably predicted from y' -> (0, inf), which nothing
+    brings about: reachable under the paper's gate (some rule predicts it), not under the
+    chain gate, until a rule x' -> (0, inf) => y' -> (0, inf) grounds y' in the motor through
+    m -> (0, inf) => x' -> (0, inf) (two rounds to the fixed point)."""
+
+    def event(model, variable, sign):
+        low, _ = model.spaces.codes_with_sign(variable, sign)
+        return int(model.table.index.offsets[variable]) + low
+
+    def with_rules(chain: bool, grounded: bool):
+        model = Abstraction(
+            settings({"m": 2000.0, "x_dot": 2.0, "y_dot": 2.0, "c": 10.0}, chain_gate=chain),
+            [MOTOR, RESPONSE, NOISE, CONTEXT],
+        )
+        spaces = model.spaces
+        planted = [((0, 1), (1, 1)), ((2, 1), (1, -1))] + ([((1, 1), (2, 1))] if grounded else [])
+        for (v1, s1), (v2, s2) in planted:
+            model.rules.add(
+                torch.tensor([[v1, *spaces.codes_with_sign(v1, s1)]]),
+                torch.tensor([[v2, *spaces.codes_with_sign(v2, s2)]]),
+                0,
+            )
+        model.rules.best_reliability[:] = 0.9
+        return model, model.reachable()
+
+    for chain, grounded, expected in ((False, False, True), (True, False, False), (True, True, True)):
+        model, reachable = with_rules(chain, grounded)
+        assert bool(reachable[event(model, 1, 1)])  # one rule from the motor: reachable either way
+        assert bool(reachable[event(model, 1, -1)]) == expected, (chain, grounded)
+        assert bool(reachable[event(model, 2, 1)]) == grounded  # only rule 3 predicts it
+
+
 def test_babbling_in_the_real_world_finds_contact_rules_with_the_hand_block_context():
     """Within 100,000 babbling timesteps (issue 4's horizon) the abstraction learns that touching
     the block moves it (rules d -> 0 => bx' / by' -> ...), with the hand's position relative to

@@ -38,6 +38,7 @@ abstraction:                   # the learned abstraction (devlearn/model), one s
     search_every: 20             # design §5: landmark (and context) search every 20 activations, over the last 200
     tau: 20                      # design §5: I_r = brel_t - brel_{t - tau} over tau = 20 activations (paper eq. 2)
     antecedent_gate: true        # paper 4 / design §5: E1 must be a motor event or reliably predicted (false: any E1, a diagnostic)
+    chain_gate: false            # our choice (issue 15, mechanism 4): true = a rule's reliable prediction makes its E2 reachable only if its own E1 is reachable, grown from the motors to a fixed point (a chain of rules brings E1 about); false = any rule's (paper 4)
     predicted_reliability: 0.6   # design §5: E1 "reliably predicted" = a rule for it with best reliability >= theta_sr
     move_by_direction: true      # our choice: an event on a magnitude variable (d -> 0) counts as reachable, and is backchained, by moving the variable: through its direction variable (d'), when both signs of that are reliably predicted
     interval_consequents: true   # our choice: E2 may be a magnitude variable entering an interval (false: only reaching a landmark, e.g. d -> 0); false bounds rules (152 at 100k) but starves the chain to contact

@@ -76,6 +76,7 @@ class RuleSettings:
     search_every: int = 20
     tau: int = 20
     antecedent_gate: bool = True
+    chain_gate: bool = False
     predicted_reliability: float = 0.6
     move_by_direction: bool = True
     interval_consequents: bool = True
@@ -409,10 +410,13 @@ class Abstraction:
                 self.rejected.add((tuple(rules.e1[r].tolist()), tuple(rules.e2[r].tolist())))
             rules.keep(~drop)
 
-    def predicted(self) -> torch.Tensor:
-        """[E] bool: events some rule reliably predicts (best reliability >= threshold)."""
+    def predicted(self, usable: torch.Tensor | None = None) -> torch.Tensor:
+        """[E] bool: events some rule reliably predicts (best reliability >= threshold); usable
+        [R] bool: only those rules count."""
         index, rules = self.table.index, self.rules
         reliable = rules.best_reliability >= self.config.rules.predicted_reliability  # [R]
+        if usable is not None:
+            reliable = reliable & usable
         variable, low, high = rules.e2[:, 0:1], rules.e2[:, 1:2], rules.e2[:, 2:3]  # [R, 1]
         covers = (
             (variable == index.variable_of[None, :])
@@ -425,16 +429,40 @@ class Abstraction:
         """[E] bool: events the agent can bring about, the antecedents a new rule may have
         (paper 4: learning spreads outward from the motors): motor events, events a rule
         reliably predicts, and (move_by_direction) every event on a magnitude variable whose
-        direction of change is reliably predicted both ways (d -> 0 by making d' < 0)."""
-        index, predicted = self.table.index, self.predicted()
-        reachable = self.motor[index.variable_of] | predicted
+        direction of change is reliably predicted both ways (d -> 0 by making d' < 0).
+
+        rules.chain_gate: a rule's prediction counts only if its own antecedent is reachable,
+        grown outward from the motors to a fixed point, so an event is admitted when a chain
+        of reliable rules brings it about from the motors, not when some rule with an
+        unreachable antecedent happens to predict it."""
+        index = self.table.index
+        motor = self.motor[index.variable_of]
+        if not self.config.rules.chain_gate:
+            return self._with_magnitudes(motor | self.predicted())
+        reachable = motor
+        for _ in range(len(self.rules) + 1):  # each round adds at least one event, or stops
+            usable = self._events_reachable(self.rules.e1, reachable)
+            grown = self._with_magnitudes(motor | self.predicted(usable))
+            if torch.equal(grown, reachable):
+                break
+            reachable = grown
+        return reachable
+
+    def _events_reachable(self, events: torch.Tensor, reachable: torch.Tensor) -> torch.Tensor:
+        """[R] bool: whether some code of each event (variable, low, high) is reachable."""
+        offsets = self.table.index.offsets[events[:, 0]]
+        before = torch.cat([torch.zeros(1, dtype=torch.long), reachable.long().cumsum(0)])
+        return (before[offsets + events[:, 2] + 1] - before[offsets + events[:, 1]]) > 0
+
+    def _with_magnitudes(self, reachable: torch.Tensor) -> torch.Tensor:
+        index = self.table.index
         for magnitude, direction in self.rates.items():
             signs = [self.spaces.codes_with_sign(direction, sign) for sign in (-1, 1)]
             if all(
-                bool(predicted[index.offsets[direction] + low : index.offsets[direction] + high + 1].any())
+                bool(reachable[index.offsets[direction] + low : index.offsets[direction] + high + 1].any())
                 for low, high in signs
             ):
-                reachable |= index.variable_of == magnitude
+                reachable = reachable | (index.variable_of == magnitude)
         return reachable
 
     def _new_rules(self) -> None:
