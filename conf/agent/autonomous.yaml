@@ -33,6 +33,7 @@ abstraction:                   # the learned abstraction (devlearn/model), one s
     max_variables: 3             # design §5: at most 3 context variables
     score: best_cell             # paper 2: a variable joins the context if it raises the best cell's reliability; entropy = if it removes >= min_information bits of H(succeeds | C) over all cells (cells under min_count pooled): a context good in every cell, not in one
     min_information: 0.05        # our choice: bits a variable must remove from H(succeeds | C) (score: entropy), as min_gain is for best_cell
+    positions_only: false        # our choice: true = context variables are magnitudes and booleans only, never a direction of change (the plan's held command sets the motion; a context "while the hand moves left" says when E2 follows, not where to go); false = any sensor (paper 2)
   rules:                       # which contingencies become rules, their memory, which rules go
     memory: 200                  # paper 2: real values of all variables for the last 200 activations
     search_every: 20             # design §5: landmark (and context) search every 20 activations, over the last 200

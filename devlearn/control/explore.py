@@ -273,6 +273,8 @@ class Controller:
         knowledge = self.knowledge
         if float(problem.values(state).max()) > 0:
             return None
+        if knowledge.abstraction.rules.context_of(rule) != problem.context:
+            return None  # a learning pass changed the rule's context under this episode
         good = knowledge.tables.good(rule)
         if not good:
             return None

@@ -306,7 +306,11 @@ class Abstraction:
     # ------------------------------------------------------------------ learning
     def learn(self) -> None:
         config = self.config
-        sensors = [i for i in range(len(self.variables)) if not self.motor[i]]
+        sensors = [
+            i
+            for i, kind in enumerate(self.kinds)
+            if not self.motor[i] and not (config.contexts.positions_only and kind == "direction")
+        ]
         due = (
             (
                 (self.rules.since_search >= config.rules.search_every)

@@ -35,6 +35,7 @@ class ContextSettings:
     max_variables: int = 3
     score: str = "best_cell"  # "best_cell": the best cell's reliability (paper 2); "entropy": H(succeeds | C)
     min_information: float = 0.05  # entropy: bits a new variable must remove from H(succeeds | C)
+    positions_only: bool = False  # contexts over magnitude and boolean variables only, no direction of change
 
     def __post_init__(self) -> None:
         if self.score not in ("best_cell", "entropy"):
