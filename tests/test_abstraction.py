@@ -343,3 +343,63 @@ def test_the_relations_start_with_the_landmark_zero_when_asked():
     sided = Abstraction(AbstractionConfig(landmarks=LandmarkSettings(relation_zero=True), variable_ranges=ranges))
     assert plain.spaces.values(cx) == [] and plain.spaces.values(cy) == []
     assert sided.spaces.values(cx) == [0.0] and sided.spaces.values(cy) == [0.0] and sided.spaces.values(hx) == []
+
+
+def test_an_activation_records_the_state_its_command_was_issued_on_when_asked():
+    """E1 = c -> (0, inf), brought about by a command issued at c = -3 and held while c rises
+    -3, -2, -1, +1: the activation stores c = +1 (the row E1 is seen, the paper's reading),
+    -1 (state_before_e1: the row before) or -3 (state_from_command: the command's row), also
+    when the command began in an earlier chunk of the stream."""
+    position = Variable("c", "c", "continuous", "a position")
+    rate = Variable("c_dot", "c'", "direction", "its change")
+
+    def stored(chunk: int, **rules) -> float:
+        config = AbstractionConfig(
+            stream=StreamSettings(chunk=chunk),
+            rules=RuleSettings(**rules),
+            variable_ranges={"m": 2000.0, "c": 10.0, "c_dot": 2.0},
+        )
+        model = Abstraction(config, [MOTOR, position, rate])
+        model.insert_landmark(1, 0.0)
+        above = model.spaces.codes_with_sign(1, 1)[1]  # c in (0, inf)
+        model.rules.add(torch.tensor([[1, above, above]]), torch.tensor([[2, *model.spaces.codes_with_sign(2, 1)]]), 0)
+        path = [(-500.0, -3.0), (-500.0, -3.0), (500.0, -3.0), (500.0, -2.0), (500.0, -1.0), (500.0, 1.0)]
+        path += [(500.0, 1.5)] * 8
+        rows = torch.tensor([[m, c, 0.0] for m, c in path], dtype=torch.float64)
+        model.observe(rows, rows[:, :1])
+        model.flush()
+        values, _ = model.rules.samples(0)
+        assert len(values) == 1
+        return float(values[0, 1])
+
+    for chunk in (100, 4):  # one pass, or the command's row in an earlier chunk than E1
+        assert stored(chunk) == 1.0
+        assert stored(chunk, state_before_e1=True) == -1.0
+        assert stored(chunk, state_from_command=True) == -3.0
+
+
+def test_positions_only_keeps_directions_of_change_out_of_contexts():
+    """The planted stream gated by c > 0, with the gate moved into a direction of change (y'
+    = +1 where c > 0, -1 elsewhere; c itself shuffled): the rule m -> (0, inf) => x' -> ...
+    takes y' as its context, unless contexts.positions_only keeps every direction out."""
+    from devlearn.model.context import ContextSettings
+
+    rows = planted_stream(20_000, seed=3, gate=True)
+    rows[:, 2] = torch.where(rows[:, 3] > 0, 1.0, -1.0)
+    rows[:, 3] = rows[torch.randperm(len(rows), generator=torch.Generator().manual_seed(0)), 3]
+
+    def contexts(positions_only: bool) -> list[set[int]]:
+        config = AbstractionConfig(
+            stream=StreamSettings(chunk=100),
+            contexts=ContextSettings(positions_only=positions_only),
+            variable_ranges={"m": 2000.0, "x_dot": 2.0, "y_dot": 2.0, "c": 10.0},
+        )
+        model = Abstraction(config, [MOTOR, RESPONSE, NOISE, CONTEXT])
+        feed(model, rows)
+        model.flush()
+        found = model.find_rules(e1=("m", None), e2=("x_dot", None))
+        assert found
+        return [set(model.rules.context_of(r)) for r in found]
+
+    assert any(2 in context for context in contexts(False))
+    assert not any(2 in context for context in contexts(True))

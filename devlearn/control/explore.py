@@ -288,7 +288,12 @@ class Controller:
         target = int(cells[nearest, farthest])
         model = knowledge.abstraction
         return knowledge.backchainer.command(
-            (problem.context[farthest], target, target), model.rules, knowledge.tables, model.spaces, codes, self.generator
+            (problem.context[farthest], target, target),
+            model.rules,
+            knowledge.tables,
+            model.spaces,
+            codes,
+            self.generator,
         )
 
     def _rl_step(self, rule: int, codes: torch.Tensor, values: torch.Tensor, explore: bool) -> None:
