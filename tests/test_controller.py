@@ -259,3 +259,30 @@ def test_figure_3_arrows_point_the_way_the_chosen_action_moves_the_hand(tmp_path
     assert arrows[(0, 0)].direction == (1.0, 0.0) and not arrows[(0, 0)].good
     assert arrows[(2, 0)].direction == (0.0, 0.0)
     assert draw_policy(model, problem, GEOMETRY, tmp_path / "policy.png").stat().st_size > 1000
+
+
+def test_a_one_variable_context_gets_a_plan_widened_by_its_siblings_contexts():
+    """rl.plan_variables = 2 (model, reward e2): the rule <{cx} : ux -> (300, inf) => hx' ...>
+    shares its antecedent with a rule whose context is {cy, cx}; its plan is posed over
+    [cx, cy] and the controller takes RL actions for it instead of reaching a cx value. Off
+    (0), no problem is posed for the one-variable context."""
+
+    def posed(plan_variables: int):
+        settings = RLSettings(learner="model", reward="e2", plan_variables=plan_variables)
+        model, knowledge = knowledge_with([CX], rl=settings)
+        spaces = model.spaces
+        cx_dot = perception.index("cx_dot")
+        push = 2 * spaces.values(UX).index(300.0) + 2
+        model.rules.add(
+            torch.tensor([[UX, push, push]]), torch.tensor([[cx_dot, *spaces.codes_with_sign(cx_dot, 1)]]), 0
+        )
+        model.rules.context[1, :2] = torch.tensor([CY, CX])
+        knowledge.refresh()
+        return model, knowledge, knowledge.problems.get(int(model.rules.uid[0]))
+
+    model, knowledge, problem = posed(2)
+    assert problem is not None and problem.context == [CX, CY]
+    controller = Controller(knowledge, torch.Generator().manual_seed(0))
+    controller.act(*state(model, -1.0, -1.0), goal(model), explore=False)
+    assert controller.mode is Mode.RL and controller.rl.problem is problem
+    assert posed(0)[2] is None

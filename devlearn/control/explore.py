@@ -218,10 +218,10 @@ class Controller:
         self.activations += 1
         self.rule_uid = int(rules.uid[rule])
         context = rules.context_of(rule)
-        problem = knowledge.problems.get(self.rule_uid) if len(context) > 1 else None
+        problem = knowledge.problems.get(self.rule_uid) if context else None  # |C| = 1: a widened plan's
         if not context or (bool(knowledge.tables.in_good(codes)[rule]) and not knowledge.plans_to_e2(problem)):
             return self._fire(rule, codes)
-        if len(context) == 1:
+        if len(context) == 1 and problem is None:
             good = knowledge.tables.good(rule)
             if not good:
                 return self._fire(rule, codes)  # nowhere better known: activate here
@@ -273,12 +273,13 @@ class Controller:
         knowledge = self.knowledge
         if float(problem.values(state).max()) > 0:
             return None
-        if knowledge.abstraction.rules.context_of(rule) != problem.context:
+        context = knowledge.abstraction.rules.context_of(rule)  # Good's variables: the plan's first ones
+        if problem.context[: len(context)] != context:
             return None  # a learning pass changed the rule's context under this episode
         good = knowledge.tables.good(rule)
         if not good:
             return None
-        now = codes[problem.context]
+        now = codes[context]
         cells = torch.tensor(good, dtype=torch.long)
         gaps = cells - now
         nearest = int(gaps.abs().sum(1).argmin())
@@ -288,7 +289,7 @@ class Controller:
         target = int(cells[nearest, farthest])
         model = knowledge.abstraction
         return knowledge.backchainer.command(
-            (problem.context[farthest], target, target),
+            (context[farthest], target, target),
             model.rules,
             knowledge.tables,
             model.spaces,

@@ -21,6 +21,7 @@ its values exactly.
 from __future__ import annotations
 
 import math
+from collections import Counter
 from dataclasses import dataclass
 
 import torch
@@ -44,6 +45,7 @@ class RLSettings:
     step_gamma: float = 0.98  # model: the discount per timestep
     prior_stays: float = 0.0  # model: phantom timesteps each (s, a) stayed in s, before any data
     reach_unplanned: bool = False  # where no action has value (the plan knows no way on), backchain toward Good
+    plan_variables: int = 0  # model + e2: a plan's state has at least this many variables (0: the context's)
 
     def __post_init__(self) -> None:
         if self.learner not in ("sarsa", "model"):
@@ -268,11 +270,38 @@ class RLProblems:
     def get(self, rule_uid: int) -> RLProblem | None:
         return self.problems.get(rule_uid)
 
+    def plan_contexts(self, rules) -> list[list[int]]:
+        """The state variables of each rule's plan: its context, or (rl.plan_variables, with a plan
+        aimed at E2) a context of 1 <= |C| < plan_variables widened by the variables most used in
+        the contexts of the rules with the same E1 (ties: the lower variable index). A plan over
+        {cx} alone can reach "right of the block" but not line the hand up; the rules that share
+        the antecedent d -> 0 say together what decides where a touch lands ({cx, cy})."""
+        contexts = [rules.context_of(r) for r in range(len(rules))]
+        want = self.settings.plan_variables
+        if not want or self.settings.learner != "model" or self.settings.reward != "e2":
+            return contexts
+        by_antecedent: dict[tuple, list[int]] = {}
+        for r, e1 in enumerate(rules.e1.tolist()):
+            by_antecedent.setdefault(tuple(e1), []).append(r)
+        widened = []
+        for r, context in enumerate(contexts):
+            if not context or len(context) >= want:
+                widened.append(context)
+                continue
+            own = {int(rules.e1[r, 0]), int(rules.e2[r, 0]), *context}
+            uses = Counter(
+                v for s in by_antecedent[tuple(rules.e1[r].tolist())] if s != r for v in contexts[s] if v not in own
+            )
+            extra = sorted(uses, key=lambda v: (-uses[v], v))[: want - len(context)]
+            widened.append(context + extra)
+        return widened
+
     def sync(self, rules, tables, spaces) -> None:
         alive = {}
         sizes = spaces.n_values()
+        plans = self.plan_contexts(rules)
         for r, uid in enumerate(rules.uid.tolist()):
-            context = rules.context_of(r)
+            context = plans[r]
             existing = self.problems.get(uid)
             if existing is not None and existing.context == context:
                 alive[uid] = existing
