@@ -12,6 +12,9 @@ A failing rung says where the fault is.
           counted from a scripted stream of the world (straight strokes beside the block), never
           typed in. Then the abstraction is frozen (no new landmark, context or rule; the CPTs
           keep counting) and the agent explores as in training, learning its RL problems.
+          Where rung 1 loses, one difference at a time: `--experience babble` counts the CPTs
+          and plans from babbling instead of strokes; `--babbled-landmarks` adds the landmarks
+          on cx, cy that `--fill` babbling steps learn (rung 0's rules on rung 1's cells).
   rung 1  knowledge learned by random motor babbling (`--fill` timesteps, as
           benchmarks.abstraction does), then frozen the same way; the agent explores and
           learns its RL problems.
@@ -54,9 +57,19 @@ DEAD_ZONE = 300.0
 REST = 3  # steps at rest before each stroke
 
 
-def perfect_knowledge(learner: AutonomousLearner, fill_steps: int, seed: int) -> list[str]:
+def perfect_knowledge(
+    learner: AutonomousLearner,
+    fill_steps: int,
+    seed: int,
+    experience: str = "strokes",
+    relation_landmarks: dict[int, list[float]] | None = None,
+) -> list[str]:
     """Write rung 0's landmarks and rules into the learner's abstraction, count their CPTs from
-    `fill_steps` timesteps of scripted strokes, freeze the abstraction; returns the rules."""
+    `fill_steps` timesteps of experience, freeze the abstraction; returns the rules.
+
+    experience: "strokes" (scripted strokes beside the block) or "babble" (random motor
+    babbling, rung 1's experience); relation_landmarks: more landmarks on cx, cy (those a
+    babbling run learned: rung 0's rules on rung 1's quantity spaces)."""
     model = learner.abstraction
     model.learning = False
     spaces = model.spaces
@@ -66,6 +79,10 @@ def perfect_knowledge(learner: AutonomousLearner, fill_steps: int, seed: int) ->
     for relation in (CX, CY):
         for value in FACES:
             model.insert_landmark(relation, value)
+    for relation, values in (relation_landmarks or {}).items():
+        for value in values:
+            if all(abs(value - mark) > 0.05 for mark in spaces.values(relation)):
+                model.insert_landmark(relation, value)
 
     def push(motor: int, sign: int) -> tuple[int, int, int]:
         """motor -> (300, inf) or (-inf, -300): beyond the dead zone."""
@@ -87,9 +104,21 @@ def perfect_knowledge(learner: AutonomousLearner, fill_steps: int, seed: int) ->
     model.rules.add(torch.tensor([r[0] for r in rules]), torch.tensor([r[1] for r in rules]), 0)
     for r, (_, _, context) in enumerate(rules):
         model.rules.context[r, : len(context)] = torch.tensor(context, dtype=torch.long)
-    scripted_strokes(model, fill_steps, seed)
+    if experience == "strokes":
+        scripted_strokes(model, fill_steps, seed)
+    else:
+        explore = learner.knowledge.explore
+        babble(model, fill_steps, seed=seed, hold_min=explore.babble_hold_min, hold_max=explore.babble_hold_max)
     learner.knowledge.refresh()
     return [model.describe_rule(r) for r in range(len(model.rules))]
+
+
+def babbled_relation_landmarks(cfg, steps: int, seed: int) -> dict[int, list[float]]:
+    """The landmarks on cx, cy that `steps` babbling timesteps give a fresh learner (rung 1's)."""
+    learner = make_learner(cfg.agent, project_config.learner_context(cfg))
+    explore = learner.knowledge.explore
+    babble(learner.abstraction, steps, seed=seed, hold_min=explore.babble_hold_min, hold_max=explore.babble_hold_max)
+    return {relation: list(learner.abstraction.spaces.values(relation)) for relation in (CX, CY)}
 
 
 def babbled_knowledge(learner: AutonomousLearner, steps: int, seed: int) -> list[str]:
@@ -191,6 +220,17 @@ def main(argv=None) -> None:
         default=100_000,
         help="timesteps of experience before practice: scripted strokes (rung 0), babbling (rung 1)",
     )
+    parser.add_argument(
+        "--experience",
+        choices=["strokes", "babble"],
+        default="strokes",
+        help="rung 0: the experience its CPTs and plans are counted from",
+    )
+    parser.add_argument(
+        "--babbled-landmarks",
+        action="store_true",
+        help="rung 0: add the landmarks on cx, cy that --fill babbling steps learn (rung 1's quantity spaces)",
+    )
     parser.add_argument("--practice", type=int, default=100_000, help="timesteps the agent explores, knowledge frozen")
     parser.add_argument("--every", type=int, default=20_000, help="evaluate every this many practice timesteps")
     parser.add_argument("--run-dir", default=None, help="rung 2: the run directory (default runs/ladder/seed_K)")
@@ -208,8 +248,11 @@ def main(argv=None) -> None:
     project_config.apply_threads(cfg)
     learner = make_learner(cfg.agent, project_config.learner_context(cfg))
     start = time.perf_counter()
-    build = perfect_knowledge if args.rung == 0 else babbled_knowledge
-    rules = build(learner, args.fill, args.seed)
+    if args.rung == 0:
+        landmarks = babbled_relation_landmarks(cfg, args.fill, args.seed) if args.babbled_landmarks else None
+        rules = perfect_knowledge(learner, args.fill, args.seed, args.experience, landmarks)
+    else:
+        rules = babbled_knowledge(learner, args.fill, args.seed)
     print(
         json.dumps(
             {"rung": args.rung, "seed": args.seed, "rules": rules, "rl_problems": len(learner.knowledge.problems)}

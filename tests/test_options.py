@@ -222,3 +222,51 @@ def test_a_landmark_renumbers_the_model_and_drops_what_crossed_the_split_cell():
     # kept: (0,1) -> E1 success (now s' = 15 + 1); dropped: everything touching old x = 2
     # and (0,0) -> (1,0) stays ((1,0) is x = 1: not the split value) -> new numbering (1,0) = 3
     assert got == {(0, 0, 3): 1.0, (1, 0, 16): 1.0}, got
+
+
+def test_a_problem_counted_from_the_kept_stream_has_the_model_of_one_that_lived_it():
+    """stream.replay: 20,000 babbling timesteps (with a break in the stream) feed one problem's
+    model as they happen; a second problem over the same cells, counted afterwards from the
+    abstraction's kept stream, holds the same transitions, count for count. With a shorter
+    replay it holds only the later part of them."""
+    from devlearn.model.abstraction import StreamSettings
+
+    geometry = Geometry.from_model(load_model())
+
+    def run(replay: int):
+        model = Abstraction(
+            AbstractionConfig(stream=StreamSettings(replay=replay), variable_ranges=default_ranges(geometry))
+        )
+        model.learning = False
+        hx, hy, ux, uy = perception.indices(["hx", "hy", "ux", "uy"])
+        for motor in (ux, uy):
+            for value in (-300.0, 300.0):
+                model.insert_landmark(motor, value)
+        for variable in (hx, hy):
+            model.insert_landmark(variable, 0.0)
+        sizes = model.spaces.n_values()
+
+        def problem():
+            return RLProblem(
+                0,
+                [hx, hy],
+                [int(sizes[hx]), int(sizes[hy])],
+                [ux, uy],
+                [int(sizes[ux]), int(sizes[uy])],
+                RLSettings(learner="model"),
+            )
+
+        lived, replayed = problem(), problem()
+        no_rules = torch.zeros(0, dtype=torch.bool)
+        model.on_stream.append(lambda codes, a, s: options.observe([lived], {0: 0}, no_rules, codes, a, s, False))
+        babble(model, 12_000, seed=0)
+        model.restart_stream()
+        babble(model, 8_000, seed=1)
+        for codes, activated, succeeded in model.replay([]):
+            options.observe([replayed], {0: 0}, no_rules, codes, activated, succeeded, False)
+        return lived.model, replayed.model
+
+    lived, replayed = run(100_000)
+    assert len(lived) > 50 and torch.equal(lived.keys, replayed.keys) and torch.equal(lived.counts, replayed.counts)
+    lived, replayed = run(5_000)
+    assert 4_000 <= float(replayed.counts.sum()) < 0.5 * float(lived.counts.sum())

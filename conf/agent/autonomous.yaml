@@ -12,6 +12,7 @@ abstraction:                   # the learned abstraction (devlearn/model), one s
     tolerance_fraction: 0.001    # design §5: "at a landmark" within 1e-3 of the variable's range
     direction_dead_band: 0.01    # our choice: |change| <= 0.01 per step reads as 0 (above the 0.006 joint-limit rebound)
     break_at_resets: false       # our choice: true = a block reset in training (paper 5) breaks the stream, so no event, activation or RL transition spans the jump; false = the jump is perceived as motion
+    replay: 0                    # our choice (rl.learner model): rows of the stream kept (real values); a newly posed RL problem's transition model is counted from them at once, read with the landmarks of the day (0: a new problem starts from no experience)
   contingencies:               # when E1 => E2 is a contingency
     min_occurrences: 25          # design §5: a contingency needs >= 25 occurrences of E1
     min_cooccurrences: 5         # our choice: and >= 5 times E2 followed E1

@@ -98,6 +98,25 @@ class Knowledge:
                 with_outcomes=settings.reward == "e2",
             )
 
+    def _count_from_replay(self, posed) -> None:
+        """stream.replay: a newly posed problem's model counts the kept stream at once, so a rule
+        whose context changed does not start its plan from nothing (options learned from all
+        the experience kept, not only the experience since the problem was posed)."""
+        model = self.abstraction
+        rules = [self.index_of[problem.rule_uid] for problem in posed]
+        column_of = {problem.rule_uid: column for column, problem in enumerate(posed)}
+        motor_e1 = model.motor[model.rules.e1[rules, 0]]
+        for codes, activated, succeeded in model.replay(rules):
+            options.observe(
+                posed,
+                column_of,
+                motor_e1,
+                codes,
+                activated,
+                succeeded,
+                with_outcomes=self.problems.settings.reward == "e2",
+            )
+
     def plans_to_e2(self, problem) -> bool:
         """A problem whose plan aims at E2 itself (rl.learner = model, rl.reward = e2): its policy
         brings E1 about too, so reaching Good does not hand over to backchaining."""
@@ -107,10 +126,12 @@ class Knowledge:
     def refresh(self) -> None:
         model = self.abstraction
         self.tables = model.context_tables()
-        self.problems.sync(model.rules, self.tables, model.spaces)
+        posed = self.problems.sync(model.rules, self.tables, model.spaces)
         self.index_of = {uid: i for i, uid in enumerate(model.rules.uid.tolist())}
         self.improvement = model.rules.improvement()
         settings = self.problems.settings
+        if settings.learner == "model" and posed and model.config.stream.replay > 0:
+            self._count_from_replay(posed)
         if settings.learner == "model":  # the plans, from every problem's model at once
             options.plan(
                 self.problems.problems.values(),

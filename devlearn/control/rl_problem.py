@@ -296,8 +296,9 @@ class RLProblems:
             widened.append(context + extra)
         return widened
 
-    def sync(self, rules, tables, spaces) -> None:
-        alive = {}
+    def sync(self, rules, tables, spaces) -> list[RLProblem]:
+        """Pose and drop problems as the rules stand; returns the problems newly posed."""
+        alive, posed = {}, []
         sizes = spaces.n_values()
         plans = self.plan_contexts(rules)
         for r, uid in enumerate(rules.uid.tolist()):
@@ -314,8 +315,10 @@ class RLProblems:
                     [int(sizes[m]) for m in self.motors],
                     self.settings,
                 )
+                posed.append(alive[uid])
                 self.generated += 1
         self.problems = alive
+        return posed
 
     def remap(self, insertion: Insertion) -> None:
         for problem in self.problems.values():

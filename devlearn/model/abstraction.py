@@ -43,6 +43,7 @@ class StreamSettings:
     tolerance_fraction: float = 1e-3
     direction_dead_band: float = 0.01
     break_at_resets: bool = False
+    replay: int = 0
 
 
 @dataclass
@@ -194,6 +195,11 @@ class Abstraction:
         self.rates = perception.rates_of(self.variables) if config.rules.move_by_direction else {}
         self.motor_columns = self.motor.nonzero().reshape(-1).numpy()
         self.carry = torch.zeros(0, n, dtype=torch.float64)  # last window + 1 rows, unresolved
+        # stream.replay: the last rows of real values lived, as segments of an unbroken stream
+        # (a new problem's transition model is counted from them: Knowledge.refresh)
+        self.replay_segments: list[torch.Tensor] = []
+        self.replay_breaks: list[bool] = []  # whether each segment starts a new stream
+        self.replay_break_next = True
         # rules.state_from_command: the row at which the command in force at carry[0] was issued
         self.command_origin: torch.Tensor | None = None
         self.buffer = np.zeros((stream.chunk, n), dtype=np.float64)  # rows not yet processed
@@ -244,9 +250,58 @@ class Abstraction:
         self.flush()
         self.carry = self.carry[:0]
         self.command_origin = None
+        self.replay_break_next = True
+
+    def _keep_for_replay(self, rows: torch.Tensor) -> None:
+        limit = self.config.stream.replay
+        if limit <= 0:
+            return
+        self.replay_segments.append(rows.clone())
+        self.replay_breaks.append(self.replay_break_next)
+        self.replay_break_next = False
+        while sum(len(segment) for segment in self.replay_segments) - len(self.replay_segments[0]) >= limit:
+            self.replay_segments.pop(0)
+            self.replay_breaks.pop(0)
+            self.replay_breaks[0] = True  # what came before it is forgotten
+
+    def replay(self, rules: list[int]) -> list[tuple[torch.Tensor, torch.Tensor, torch.Tensor]]:
+        """The kept stream (stream.replay rows), read with today's landmarks: per unbroken stretch,
+        codes [T + 1, V] and, for the given rules, activated and succeeded [T, len(rules)] (E1
+        seen at row t + 1, E2 within the window after), as the stream callbacks give them."""
+        stretches, current = [], []
+        for segment, starts in zip(self.replay_segments, self.replay_breaks):
+            if starts and current:
+                stretches.append(torch.cat(current))
+                current = []
+            current.append(segment)
+        if current:
+            stretches.append(torch.cat(current))
+        window, picked = self.config.stream.window, torch.tensor(rules, dtype=torch.long)
+        out = []
+        for values in stretches:
+            resolvable = len(values) - 1 - window
+            if resolvable <= 0:
+                continue
+            codes = self.spaces.code(values)
+            activated, succeeded = self._outcomes(codes, resolvable, picked)
+            out.append((codes[: resolvable + 1], activated, succeeded))
+        return out
+
+    def _outcomes(self, codes: torch.Tensor, resolvable: int, rules: torch.Tensor | None = None):
+        """[resolvable, R] activated (E1 entered at row t + 1) and succeeded (E2 entered within
+        rows t + 1 .. t + 1 + window) of the rules (all, or those given)."""
+        e1, e2 = (self.rules.e1, self.rules.e2) if rules is None else (self.rules.e1[rules], self.rules.e2[rules])
+        window = self.config.stream.window
+        activated = RuleSet.entered(codes, e1)
+        consequent = RuleSet.entered(codes, e2).to(torch.float64)
+        cumulative = torch.cat([torch.zeros(1, consequent.shape[1], dtype=torch.float64), consequent.cumsum(0)])
+        steps = torch.arange(resolvable)
+        succeeded = (cumulative[steps + window + 1] - cumulative[steps]) > 0
+        return activated[:resolvable], succeeded
 
     def _update(self, rows: torch.Tensor) -> None:
         window = self.config.stream.window
+        self._keep_for_replay(rows)
         values = torch.cat([self.carry, rows])
         self.timestep += len(rows)
         if len(values) < 2:
@@ -259,32 +314,24 @@ class Abstraction:
         resolvable = max(0, len(occurrences) - window)
         self.table.add(occurrences, resolvable)
         if len(self.rules) and resolvable:
-            activated = RuleSet.entered(codes, self.rules.e1)
-            consequent = RuleSet.entered(codes, self.rules.e2).to(torch.float64)
-            cumulative = torch.cat([torch.zeros(1, consequent.shape[1], dtype=torch.float64), consequent.cumsum(0)])
-            steps = torch.arange(resolvable)
-            succeeded = (cumulative[steps + window + 1] - cumulative[steps]) > 0
+            activated, succeeded = self._outcomes(codes, resolvable)
             if self.config.rules.state_from_command:
                 # the state the command that brought E1 about was issued on: for E1 seen at row
                 # t + 1, the last row <= t at which the motors changed (a motor event's own row)
                 from_before = ~self.motor[self.rules.e1[:, 0]]
-                self.rules.record(
-                    activated[:resolvable], succeeded, values[1:][:resolvable], origins[:-1][:resolvable], from_before
-                )
+                self.rules.record(activated, succeeded, values[1:][:resolvable], origins[:-1][:resolvable], from_before)
             elif self.config.rules.state_before_e1:
                 # the state E1 was brought about from: a sensor event's previous row (its cause,
                 # the command, was issued there), a motor event's own row
                 from_before = ~self.motor[self.rules.e1[:, 0]]
-                self.rules.record(
-                    activated[:resolvable], succeeded, values[1:][:resolvable], values[:-1][:resolvable], from_before
-                )
+                self.rules.record(activated, succeeded, values[1:][:resolvable], values[:-1][:resolvable], from_before)
             else:
-                self.rules.record(activated[:resolvable], succeeded, values[1:][:resolvable])
+                self.rules.record(activated, succeeded, values[1:][:resolvable])
         if resolvable and self.on_stream:
             if not len(self.rules):
                 activated = succeeded = torch.zeros(resolvable, 0, dtype=torch.bool)
             for callback in self.on_stream:
-                callback(codes[: resolvable + 1], activated[:resolvable], succeeded)
+                callback(codes[: resolvable + 1], activated, succeeded)
         if origins is not None:
             self.command_origin = origins[resolvable].clone()
         self.carry = values[resolvable:]
@@ -625,6 +672,11 @@ class Abstraction:
             "rules": self.rules.state_dict(),
             "carry": self.carry.clone(),
             "command_origin": self.command_origin,
+            "replay": {
+                "segments": [segment.clone() for segment in self.replay_segments],
+                "breaks": list(self.replay_breaks),
+                "break_next": self.replay_break_next,
+            },
             "timestep": self.timestep,
             "rejected": sorted(self.rejected),
             "history": list(self.history),
@@ -637,6 +689,9 @@ class Abstraction:
         self.table.load_state_dict(state["table"])
         self.rules.load_state_dict(state["rules"])
         self.carry = state["carry"].clone()
+        replay = state.get("replay", {"segments": [], "breaks": [], "break_next": True})
+        self.replay_segments = [segment.clone() for segment in replay["segments"]]
+        self.replay_breaks, self.replay_break_next = list(replay["breaks"]), replay["break_next"]
         origin = state.get("command_origin")
         self.command_origin = None if origin is None else origin.clone()
         self.timestep = state["timestep"]
