@@ -280,6 +280,27 @@ def test_babbling_in_the_real_world_finds_contact_rules_with_the_hand_block_cont
         hand_block & set(model.rules.context_of(r)) and float(model.rules.best_reliability[r]) >= 0.6 for r in contact
     ), described
     assert any(abs(mark + 2.0) < 0.1 for mark in model.spaces.values(model.names.index("cx")))
+    # and each push's Good lies on the side of the block that pushes it that way: the hand
+    # right of it (cx > 0) for bx' < 0, left for bx' > 0, below (cy < 0) for by' > 0, above
+    tables = model.context_tables()
+    for name, axis in (("bx_dot", "cx"), ("by_dot", "cy")):
+        variable, along = model.names.index(name), model.names.index(axis)
+        for sign in (-1, 1):
+            low, high = model.spaces.codes_with_sign(variable, sign)
+            pushes = [
+                r
+                for r in contact
+                if int(model.rules.e2[r, 0]) == variable
+                and int(model.rules.e2[r, 1]) >= low
+                and int(model.rules.e2[r, 2]) <= high
+            ]
+            sided = [r for r in pushes if along in model.rules.context_of(r) and tables.good(r)]
+            assert sided, (name, sign, described)
+            for r in sided:
+                position = model.rules.context_of(r).index(along)
+                for cell in tables.good(r):
+                    lowest, highest = model.spaces.value_range(along, cell[position])
+                    assert (lowest >= 0.0) if sign < 0 else (highest <= 0.0), (model.describe_rule(r), cell)
 
 
 def test_inspect_names_a_checkpoint_from_another_version_in_one_line(tmp_path):

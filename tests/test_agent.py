@@ -321,8 +321,11 @@ def test_the_practice_diagnostic_runs_from_a_checkpoint(tmp_path):
 
 
 def test_a_goal_added_in_the_config_reaches_the_agent_as_an_event():
-    """A fifth goal ("back": the block moves toward the agent) is config data only: the agent
-    turns it into by' -> (-inf, 0) and the evaluator runs it, with no agent code touched."""
+    """A fourth goal ("back": the block moves toward the agent) is config data only: the agent
+    turns it into by' -> (-inf, 0) and the evaluator runs it, with no agent code touched; on
+    rung 0's knowledge (benchmarks.ladder: Figure 2's rules, 20,000 timesteps of strokes, the
+    plan aimed at E2) it pushes the block back in >= 0.8 of 20 trials of that goal alone
+    (random motors: about 0.05; measured 0.85)."""
     from devlearn import config as project_config
     from devlearn.registry import make_learner
     from devlearn.task.evaluator import evaluate
@@ -343,3 +346,22 @@ def test_a_goal_added_in_the_config_reaches_the_agent_as_an_event():
         learner, trials, project_config.world_config(cfg), dataclasses.replace(project_config.task(cfg), steps=50)
     )
     assert len(result.outcome) == 12
+
+    from benchmarks.ladder import perfect_knowledge
+
+    planned = [
+        "agent.rl.learner=model",
+        "agent.rl.reward=e2",
+        "agent.abstraction.rules.state_before_e1=true",
+        "seed=100",
+        "eval.trials=20",
+        "task.goal_names=[back]",
+    ]
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=["agent=autonomous", back, *planned])
+    learner = make_learner(cfg.agent, project_config.learner_context(cfg))
+    perfect_knowledge(learner, 20_000, seed=100)
+    trials = project_config.trials(cfg, "hard")
+    assert bool((trials.goal == [g.name for g in learner.context.goals].index("back")).all())
+    result = evaluate(learner, trials, project_config.world_config(cfg), project_config.task(cfg))
+    assert result.success_rate >= 0.8, result.summary()

@@ -345,3 +345,35 @@ def test_a_killed_sweep_restarts_without_redoing_finished_runs(tmp_path):
     reference = read_checkpoint(tmp_path / "alone" / "checkpoints" / "step_0004000.pt")
     assert torch.equal(resumed["learner"]["weights"], reference["learner"]["weights"])
     assert read_curve(sweep / "tile_sarsa" / "seed_1" / "curve.csv") == read_curve(tmp_path / "alone" / "curve.csv")
+
+
+def test_the_autonomous_agent_learns_the_same_whatever_goals_it_is_evaluated_on(tmp_path):
+    """Training never sees the task: 3,000 steps of the autonomous agent, evaluated at every
+    1,000 on the goal left alone or on right and forward (and a goal added only in the
+    config, the block pushed toward the agent), end with the same knowledge, tensor for
+    tensor, and the same stream of rules and landmarks."""
+    from benchmarks.same_knowledge import differences
+
+    toward = "+task.goals.toward={target: [by_dot, -1], wrong: [[by_dot, 1], [bx_dot, 1], [bx_dot, -1]]}"
+    runs = {"left": ["task.goal_names=[left]"], "others": ["task.goal_names=[right,forward,toward]", toward]}
+    learned = {}
+    for name, goals in runs.items():
+        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+            cfg = compose(
+                config_name="config",
+                overrides=[
+                    "agent=autonomous",
+                    "eval.trials=6",
+                    "train.steps=3000",
+                    "train.checkpoint_every=1000",
+                    "train.progress=false",
+                    "wandb.mode=disabled",
+                    f"train.run_dir={tmp_path / name}",
+                    *goals,
+                ],
+            )
+        run(cfg)
+        learned[name] = read_checkpoint(tmp_path / name / "checkpoints" / "step_0003000.pt")["learner"]
+    assert len(learned["left"]["abstraction"]["rules"]["uid"]) > 0  # it learned something
+    assert differences(learned["left"], learned["others"]) == []
+    assert (tmp_path / "left" / "knowledge.jsonl").read_text() == (tmp_path / "others" / "knowledge.jsonl").read_text()
