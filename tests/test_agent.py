@@ -365,3 +365,49 @@ def test_a_goal_added_in_the_config_reaches_the_agent_as_an_event():
     assert bool((trials.goal == [g.name for g in learner.context.goals].index("back")).all())
     result = evaluate(learner, trials, project_config.world_config(cfg), project_config.task(cfg))
     assert result.success_rate >= 0.8, result.summary()
+
+
+def test_a_block_reset_breaks_the_stream_when_asked():
+    """stream.break_at_resets: in 3,000 steps of autonomous training with the block reset after
+    40 idle steps (dozens of teleports), no resolved stretch of the stream the RL problems'
+    models read holds a step in which the block jumps (> 1.0 in one step); by default the
+    jumps are read as motion. (A teleport learned as motion made resting look like a way
+    into Good: rung 2 lost its plans to it, docs/interpretation.md.)"""
+    from devlearn import config as project_config
+    from devlearn.agent import AutonomousTraining
+    from devlearn.learner import TrainingSetup
+    from devlearn.registry import make_learner
+
+    bx, by = perception.indices(["bx", "by"])
+
+    def jumps(break_at_resets: bool) -> tuple[int, int]:
+        overrides = [
+            "agent=autonomous",
+            "env.idle_steps=40",
+            f"agent.abstraction.stream.break_at_resets={break_at_resets}",
+        ]
+        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+            cfg = compose(config_name="config", overrides=overrides)
+        learner = make_learner(cfg.agent, project_config.learner_context(cfg))
+        model = learner.abstraction
+        jumped = [0]
+        original = model._update
+
+        def update(rows):  # the rows processed together, and the carry they continue
+            values = torch.cat([model.carry, rows])
+            step = (values[1:, [bx, by]] - values[:-1, [bx, by]]).abs().max(dim=1).values
+            jumped[0] += int((step > 1.0).sum())
+            original(rows)
+
+        model._update = update
+        session = AutonomousTraining(
+            learner, TrainingSetup(project_config.world_config(cfg), project_config.task(cfg), seed=0)
+        )
+        stats = session.advance(3000)
+        session.close()
+        return jumped[0], stats["block_resets"]
+
+    broken, resets = jumps(True)
+    assert resets >= 20 and broken == 0
+    read_as_motion, resets = jumps(False)
+    assert resets >= 20 and read_as_motion >= resets // 2
