@@ -8,7 +8,8 @@ The agent keeps activating rules. To activate r = <C : E1 => E2>:
      (a random motor command, held);
   2. get into Good(CPT(r)): nothing to do if already there or the context is empty;
      backchaining to a Good value if |C| = 1; the policy of r's RL problem if |C| > 1
-     (learning it with Sarsa(lambda) as it goes);
+     (learning it with Sarsa(lambda) as it goes, or planned from a model: rl.learner; with
+     rl.plan_variables a one-variable context gets a plan too);
   3. bring about E1 by backchaining, and hold the command a few steps so E2 can follow.
 
 The abstraction sees the resulting stream and records the activation, so nothing here
