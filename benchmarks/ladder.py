@@ -107,25 +107,29 @@ def perfect_knowledge(
     if experience == "strokes":
         scripted_strokes(model, fill_steps, seed)
     else:
-        explore = learner.knowledge.explore
-        babble(model, fill_steps, seed=seed, hold_min=explore.babble_hold_min, hold_max=explore.babble_hold_max)
+        babble_with(learner, fill_steps, seed)
     learner.knowledge.refresh()
     return [model.describe_rule(r) for r in range(len(model.rules))]
+
+
+def babble_with(learner: AutonomousLearner, steps: int, seed: int) -> None:
+    """`steps` timesteps of random motor babbling into the learner's abstraction, held as its
+    exploration holds a babbled command."""
+    explore = learner.knowledge.explore
+    babble(learner.abstraction, steps, seed=seed, hold_min=explore.babble_hold_min, hold_max=explore.babble_hold_max)
 
 
 def babbled_relation_landmarks(cfg, steps: int, seed: int) -> dict[int, list[float]]:
     """The landmarks on cx, cy that `steps` babbling timesteps give a fresh learner (rung 1's)."""
     learner = make_learner(cfg.agent, project_config.learner_context(cfg))
-    explore = learner.knowledge.explore
-    babble(learner.abstraction, steps, seed=seed, hold_min=explore.babble_hold_min, hold_max=explore.babble_hold_max)
+    babble_with(learner, steps, seed)
     return {relation: list(learner.abstraction.spaces.values(relation)) for relation in (CX, CY)}
 
 
 def babbled_knowledge(learner: AutonomousLearner, steps: int, seed: int) -> list[str]:
     """Rung 1: the abstraction learns from `steps` timesteps of babbling, then is frozen;
     returns the contact rules (E1 on d)."""
-    explore = learner.knowledge.explore
-    babble(learner.abstraction, steps, seed=seed, hold_min=explore.babble_hold_min, hold_max=explore.babble_hold_max)
+    babble_with(learner, steps, seed)
     learner.abstraction.learning = False
     learner.knowledge.refresh()
     model = learner.abstraction

@@ -86,6 +86,18 @@ def _draw_block(axes) -> None:
     axes.add_patch(Rectangle((-2, -2), 4, 4, fill=False, edgecolor="saddlebrown", ls="--", lw=1, zorder=3))
 
 
+def _save(figure, path: str | Path) -> Path:
+    """Lay out, write (creating the folder) and close a figure; returns its path."""
+    import matplotlib.pyplot as plt
+
+    figure.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+    return path
+
+
 def _rule_of(abstraction: Abstraction, problem) -> int | None:
     """The rule an RL problem serves (None once it is gone)."""
     matches = (abstraction.rules.uid == problem.rule_uid).nonzero().reshape(-1)
@@ -123,12 +135,7 @@ def draw_cpt(abstraction: Abstraction, rule: int, path: str | Path) -> Path:
     axes.set_title(abstraction.describe_rule(rule), fontsize=8)
     mappable = plt.cm.ScalarMappable(cmap=colours, norm=matplotlib.colors.Normalize(0, 1))
     figure.colorbar(mappable, ax=axes, label="Pr(succeeds | cell); grey: too few activations; outlined: Good")
-    figure.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
-    return path
+    return _save(figure, path)
 
 
 def draw_knowledge(abstraction: Abstraction, directory: str | Path, problems=(), geometry=None) -> list[Path]:
@@ -242,9 +249,4 @@ def draw_policy(abstraction: Abstraction, problem, geometry, path: str | Path) -
     axes.set_xlabel(names[0])
     axes.set_ylabel(names[1])
     axes.set_title(f"policy of {abstraction.describe_rule(rule)}", fontsize=8)
-    figure.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
-    return path
+    return _save(figure, path)

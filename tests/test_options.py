@@ -100,6 +100,37 @@ def test_a_plan_aimed_at_e2_goes_round_a_failing_cell():
     assert rate >= 0.95, rate
 
 
+def _hand_cells(hand_landmarks, stream=None):
+    """A frozen abstraction with the motors' landmarks at +-300 and the hand's (hx, hy) at
+    `hand_landmarks`; returns it and a maker of model-learned problems over the hand's cells."""
+    from devlearn.model.abstraction import StreamSettings
+
+    geometry = Geometry.from_model(load_model())
+    config = AbstractionConfig(stream=stream or StreamSettings(), variable_ranges=default_ranges(geometry))
+    model = Abstraction(config)
+    model.learning = False
+    hx, hy, ux, uy = perception.indices(["hx", "hy", "ux", "uy"])
+    for motor in (ux, uy):
+        for value in (-300.0, 300.0):
+            model.insert_landmark(motor, value)
+    for variable in (hx, hy):
+        for value in hand_landmarks:
+            model.insert_landmark(variable, value)
+    sizes = model.spaces.n_values()
+
+    def problem():
+        return RLProblem(
+            0,
+            [hx, hy],
+            [int(sizes[hx]), int(sizes[hy])],
+            [ux, uy],
+            [int(sizes[ux]), int(sizes[uy])],
+            RLSettings(learner="model"),
+        )
+
+    return model, problem
+
+
 def test_a_transition_model_learned_from_babbling_predicts_the_hand_cells():
     """A problem over (hx, hy) with landmarks at -5, 0, 5, its model fed by 40,000 babbling
     timesteps. On 10,000 more, wherever the hand changed cell under a command the model has
@@ -109,25 +140,10 @@ def test_a_transition_model_learned_from_babbling_predicts_the_hand_cells():
     next cell in >= 75% (a guess among the 3-4 cells next to it: about 30%). Measured: 92%
     and 82%. The rest is real: the way out of a cell depends on where in it the hand is (a
     thin landmark cell is entered at one step's phase and jumped over at another)."""
-    geometry = Geometry.from_model(load_model())
-    model = Abstraction(AbstractionConfig(variable_ranges=default_ranges(geometry)))
-    model.learning = False
+    model, hand_problem = _hand_cells((-5.0, 0.0, 5.0))
     hx, hy, ux, uy = perception.indices(["hx", "hy", "ux", "uy"])
-    for motor in (ux, uy):
-        for value in (-300.0, 300.0):
-            model.insert_landmark(motor, value)
-    for variable in (hx, hy):
-        for value in (-5.0, 0.0, 5.0):
-            model.insert_landmark(variable, value)
     sizes = model.spaces.n_values()
-    problem = RLProblem(
-        0,
-        [hx, hy],
-        [int(sizes[hx]), int(sizes[hy])],
-        [ux, uy],
-        [int(sizes[ux]), int(sizes[uy])],
-        RLSettings(learner="model"),
-    )
+    problem = hand_problem()
     no_rules = torch.zeros(0, dtype=torch.bool)
     model.on_stream.append(lambda codes, a, s: options.observe([problem], {0: 0}, no_rules, codes, a, s, False))
     babble(model, 40_000, seed=0)
@@ -231,31 +247,8 @@ def test_a_problem_counted_from_the_kept_stream_has_the_model_of_one_that_lived_
     replay it holds only the later part of them."""
     from devlearn.model.abstraction import StreamSettings
 
-    geometry = Geometry.from_model(load_model())
-
     def run(replay: int):
-        model = Abstraction(
-            AbstractionConfig(stream=StreamSettings(replay=replay), variable_ranges=default_ranges(geometry))
-        )
-        model.learning = False
-        hx, hy, ux, uy = perception.indices(["hx", "hy", "ux", "uy"])
-        for motor in (ux, uy):
-            for value in (-300.0, 300.0):
-                model.insert_landmark(motor, value)
-        for variable in (hx, hy):
-            model.insert_landmark(variable, 0.0)
-        sizes = model.spaces.n_values()
-
-        def problem():
-            return RLProblem(
-                0,
-                [hx, hy],
-                [int(sizes[hx]), int(sizes[hy])],
-                [ux, uy],
-                [int(sizes[ux]), int(sizes[uy])],
-                RLSettings(learner="model"),
-            )
-
+        model, problem = _hand_cells((0.0,), StreamSettings(replay=replay))
         lived, replayed = problem(), problem()
         no_rules = torch.zeros(0, dtype=torch.bool)
         model.on_stream.append(lambda codes, a, s: options.observe([lived], {0: 0}, no_rules, codes, a, s, False))

@@ -259,7 +259,9 @@ class Abstraction:
         self.replay_segments.append(rows.clone())
         self.replay_breaks.append(self.replay_break_next)
         self.replay_break_next = False
-        while sum(len(segment) for segment in self.replay_segments) - len(self.replay_segments[0]) >= limit:
+        kept = sum(len(segment) for segment in self.replay_segments)
+        while kept - len(self.replay_segments[0]) >= limit:  # keep at least `limit` rows
+            kept -= len(self.replay_segments[0])
             self.replay_segments.pop(0)
             self.replay_breaks.pop(0)
             self.replay_breaks[0] = True  # what came before it is forgotten
