@@ -107,6 +107,25 @@ class AutonomousLearner(Learner):
             },
         }
 
+    def goal_rules(self) -> list[int]:
+        """For each goal, the rule the controller starts from: the most reliable predictor of its
+        event (devlearn/control/explore.py), where there is one."""
+        rules, found = self.abstraction.rules, []
+        for goal in range(len(self.context.goals)):
+            candidates = self.knowledge.backchainer.predictors(rules, self.goal_event(goal))
+            if len(candidates):
+                found.append(int(candidates[rules.best_reliability[candidates].argmax()]))
+        return found
+
+    def pictures(self, directory, limit: int | None = None) -> list:
+        """Figure 2(c) and Figure 3 (devlearn/pictures.py), the goals' rules first."""
+        from devlearn.pictures import draw_knowledge
+
+        problems = list(self.knowledge.problems.problems.values())
+        return draw_knowledge(
+            self.abstraction, directory, problems, self.context.geometry, first=self.goal_rules(), limit=limit
+        )
+
     def state_dict(self) -> dict[str, Any]:
         return {"abstraction": self.abstraction.state_dict(), "problems": self.knowledge.problems.state_dict()}
 
@@ -147,10 +166,12 @@ class AutonomousTraining(TrainingSession):
                 self.block_resets += 1
                 if model.config.stream.break_at_resets:  # the jump is nobody's doing: no event spans it
                     model.restart_stream()
+        names = model.names
         return {
             "activations": self.controller.activations,
             "babbles": self.controller.babbles,
             "block_resets": self.block_resets,
+            "explored": {names[v]: int(n) for v, n in enumerate(self.controller.explored) if n},
             **self.learner.statistics(),
         }
 
@@ -168,6 +189,7 @@ class AutonomousTraining(TrainingSession):
             "activations": self.controller.activations,
             "babbles": self.controller.babbles,
             "block_resets": self.block_resets,
+            "explored": self.controller.explored.clone(),
         }
 
     def load_state_dict(self, state: dict) -> None:
@@ -175,6 +197,8 @@ class AutonomousTraining(TrainingSession):
         self.generator.set_state(state["generator"])
         self.controller.activations, self.controller.babbles = state["activations"], state["babbles"]
         self.block_resets = state["block_resets"]
+        if "explored" in state:  # checkpoints before the developmental timeline have none
+            self.controller.explored = state["explored"].clone()
         self.needs_reset = True
         self.controller.idle()
 

@@ -122,3 +122,8 @@ class Learner(abc.ABC):
     def knowledge_summary(self) -> dict[str, Any]:
         """What the learner knows, as plain data logged at every checkpoint (knowledge.jsonl)."""
         return {}
+
+    def pictures(self, directory, limit: int | None = None) -> list:
+        """Pictures of what the learner knows, written under `directory` (logged to wandb at each
+        checkpoint); `limit` bounds how many. A learner with nothing to draw draws nothing."""
+        return []

@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Sequence
 
 import torch
 
@@ -86,7 +87,7 @@ def _draw_block(axes) -> None:
     axes.add_patch(Rectangle((-2, -2), 4, 4, fill=False, edgecolor="saddlebrown", ls="--", lw=1, zorder=3))
 
 
-def _save(figure, path: str | Path) -> Path:
+def save_figure(figure, path: str | Path) -> Path:
     """Lay out, write (creating the folder) and close a figure; returns its path."""
     import matplotlib.pyplot as plt
 
@@ -135,17 +136,25 @@ def draw_cpt(abstraction: Abstraction, rule: int, path: str | Path) -> Path:
     axes.set_title(abstraction.describe_rule(rule), fontsize=8)
     mappable = plt.cm.ScalarMappable(cmap=colours, norm=matplotlib.colors.Normalize(0, 1))
     figure.colorbar(mappable, ax=axes, label="Pr(succeeds | cell); grey: too few activations; outlined: Good")
-    return _save(figure, path)
+    return save_figure(figure, path)
 
 
-def draw_knowledge(abstraction: Abstraction, directory: str | Path, problems=(), geometry=None) -> list[Path]:
-    """Figure 2(c) of every rule with a two-variable context, the contact rules (E1 on d)
-    first; with `problems` and the world's `geometry`, Figure 3 of each RL problem over a
+def draw_knowledge(
+    abstraction: Abstraction,
+    directory: str | Path,
+    problems=(),
+    geometry=None,
+    first: Sequence[int] = (),
+    limit: int | None = None,
+) -> list[Path]:
+    """Figure 2(c) of every rule with a two-variable context: the rules in `first` (e.g. the
+    goals' rules), then the contact rules (E1 on d), then the rest, `limit` rules at most;
+    with `problems` and the world's `geometry`, Figure 3 of each RL problem over a
     two-variable context beside its rule's CPT."""
     rules = abstraction.rules
     two = [r for r in range(len(rules)) if len(rules.context_of(r)) == 2]
     contact = [r for r in two if abstraction.names[int(rules.e1[r, 0])] == "d"]
-    order = contact + [r for r in two if r not in contact]
+    order = list(dict.fromkeys([*(r for r in first if r in two), *contact, *two]))[:limit]
     problem_of = {p.rule_uid: p for p in problems if len(p.context) == 2}
     paths = []
     for i, r in enumerate(order):
@@ -249,4 +258,4 @@ def draw_policy(abstraction: Abstraction, problem, geometry, path: str | Path) -
     axes.set_xlabel(names[0])
     axes.set_ylabel(names[1])
     axes.set_title(f"policy of {abstraction.describe_rule(rule)}", fontsize=8)
-    return _save(figure, path)
+    return save_figure(figure, path)

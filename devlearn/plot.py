@@ -67,14 +67,63 @@ def aggregate(curves: dict[int, list[dict]], regime: str):
     return steps, means, errors
 
 
-def plot_sweep(sweep_dir: str | Path, out_dir: str | Path | None = None) -> list[Path]:
-    """Figures 5 and 6 (PNG and PDF) and a table of final success rates (markdown)."""
+# the reference levels drawn dashed in Figures 5 and 6: learners that need no training
+REFERENCES = {"random": "random motors (floor)", "scripted": "scripted controller (ceiling)"}
+
+
+def reference_levels(sweep_dir: str | Path) -> dict[str, dict[str, list[float]]]:
+    """{reference: {regime: [success rate per seed]}}: random motors and the scripted
+    controller on the very trials the sweep's runs were scored on (each seed's trial sets,
+    rebuilt from one of its finished runs' config.yaml)."""
+    import torch
+    from hydra import compose, initialize_config_dir
+    from omegaconf import OmegaConf
+
+    from devlearn import config as project_config
+    from devlearn.registry import make_learner
+    from devlearn.task.evaluator import evaluate
+
+    configs = {}
+    for config_path in sorted(Path(sweep_dir).rglob("config.yaml")):
+        if (config_path.parent / "summary.json").exists():
+            run_config = OmegaConf.load(config_path)
+            configs.setdefault(int(run_config.seed), run_config)
+    agents = {}
+    with initialize_config_dir(config_dir=str(project_config.CONF_DIR), version_base="1.3"):
+        for name in REFERENCES:
+            agents[name] = compose(config_name="config", overrides=[f"agent={name}"]).agent
+    levels: dict[str, dict[str, list[float]]] = {name: {} for name in REFERENCES}
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)  # every tensor here is small
+    try:
+        for _, run_config in sorted(configs.items()):
+            context = project_config.learner_context(run_config)
+            for regime in run_config.train.regimes:
+                trials = project_config.trials(run_config, regime)
+                for name, agent in agents.items():
+                    result = evaluate(
+                        make_learner(agent, context),
+                        trials,
+                        project_config.world_config(run_config),
+                        project_config.task(run_config),
+                    )
+                    levels[name].setdefault(regime, []).append(result.success_rate)
+    finally:
+        torch.set_num_threads(threads)
+    return levels
+
+
+def plot_sweep(sweep_dir: str | Path, out_dir: str | Path | None = None, references: bool = True) -> list[Path]:
+    """Figures 5 and 6 (PNG and PDF) and a table of final success rates (markdown); with
+    `references`, random motors' and the scripted controller's levels on the same trials as
+    dashed lines and rows."""
     import numpy as np
     from scipy import stats
 
     runs = collect(sweep_dir)
     if not runs:
         raise ValueError(f"no finished runs (curve.csv + summary.json) under {sweep_dir}")
+    levels = reference_levels(sweep_dir) if references else {}
     out_dir = Path(out_dir or sweep_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     written = []
@@ -86,9 +135,15 @@ def plot_sweep(sweep_dir: str | Path, out_dir: str | Path | None = None) -> list
                 axes.errorbar(
                     steps, means, yerr=errors, marker="o", markersize=3, capsize=3, label=f"{agent} (n={len(curves)})"
                 )
+        for (name, label), style in zip(REFERENCES.items(), ("--", ":")):
+            values = levels.get(name, {}).get(regime)
+            if values:
+                axes.axhline(
+                    float(np.mean(values)), color="grey", ls=style, lw=1.2, label=f"{label}: {np.mean(values):.2f}"
+                )
         axes.set_xlabel("timesteps")
         axes.set_ylabel("success rate")
-        axes.set_ylim(0, 1)
+        axes.set_ylim(0, 1.02)
         axes.set_title(f"{regime} goal selection (mean ± standard error over seeds)")
         axes.grid(alpha=0.3)
         axes.legend()
@@ -111,6 +166,13 @@ def plot_sweep(sweep_dir: str | Path, out_dir: str | Path | None = None) -> list
                 finals[(agent, regime)] = values
                 error = np.std(values, ddof=1) / np.sqrt(len(values)) if len(values) > 1 else 0.0
                 lines.append(f"| {agent} | {regime} | {len(values)} | {np.mean(values):.3f} ± {error:.3f} |")
+    for name, label in REFERENCES.items():
+        for regime in FIGURES:
+            values = levels.get(name, {}).get(regime)
+            if values:
+                error = np.std(values, ddof=1) / np.sqrt(len(values)) if len(values) > 1 else 0.0
+                row = f"| {label}, untrained, the same trials | {regime} | {len(values)} |"
+                lines.append(f"{row} {np.mean(values):.3f} ± {error:.3f} |")
     agents = sorted(runs)
     tests = []
     for regime in FIGURES:
@@ -143,9 +205,12 @@ def main() -> None:
     parser = argparse.ArgumentParser(description="Figures 5 and 6 from a directory of runs")
     parser.add_argument("sweep_dir")
     parser.add_argument("--out", default=None, help="where to write (default: the sweep directory)")
+    parser.add_argument(
+        "--no-references", action="store_true", help="leave out the random-motor and scripted reference levels"
+    )
     args = parser.parse_args()
     try:
-        for path in plot_sweep(args.sweep_dir, args.out):
+        for path in plot_sweep(args.sweep_dir, args.out, references=not args.no_references):
             print(path)
     except ValueError as error:
         raise SystemExit(f"error: {error}") from None

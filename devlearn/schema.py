@@ -28,6 +28,9 @@ from devlearn.world.world import WorldConfig
 class EvalConf:
     regime: str = "uniform"
     trials: int = 100
+    replay_dir: Optional[str] = None
+    replay_trials: int = 4
+    replay_grid: int = 12
 
 
 @dataclass
@@ -47,6 +50,8 @@ class WandbConf:
     mode: str = "offline"
     project: str = "devlearn"
     entity: Optional[str] = None
+    media: bool = True
+    media_rules: int = 4
 
 
 @dataclass

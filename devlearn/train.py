@@ -122,9 +122,16 @@ def run(cfg: DictConfig) -> dict:
         atomic_write_text(run_dir / "config.yaml", OmegaConf.to_yaml(cfg, resolve=True))
         atomic_write_text(run_dir / "provenance.json", json.dumps(provenance(), indent=2))
 
+    logger = start_wandb(cfg, run_dir, learner.name)
+    media = logger is not None and bool(cfg.wandb.media)
+    replayed = {}  # the first regime's evaluation at the last checkpoint, with its paths (media)
+
     def checkpoint_and_evaluate(at: int) -> None:
         for regime, trials in trial_sets.items():
-            result = evaluate(learner, trials, world_config, task)
+            record = media and regime == cfg.train.regimes[0]
+            result = evaluate(learner, trials, world_config, task, record=record)
+            if record:
+                replayed[regime] = result
             curve.append(
                 {
                     "timestep": at,
@@ -135,8 +142,10 @@ def run(cfg: DictConfig) -> dict:
                 }
             )
         # what the learner knows at this checkpoint (rules, landmarks, RL problems, activations
-        # per rule for the autonomous agent), one JSON line per checkpoint
-        knowledge.append({"timestep": at, **learner.knowledge_summary()})
+        # per rule for the autonomous agent) and its training's running counts (the rules the
+        # agent set out to activate, by E2 variable: devlearn.timeline), one JSON line each
+        training = {k: v for k, v in stats.items() if isinstance(v, (bool, int, float, str, dict))}
+        knowledge.append({"timestep": at, **learner.knowledge_summary(), "training": training})
         atomic_write_text(run_dir / "knowledge.jsonl", "".join(json.dumps(row) + "\n" for row in knowledge))
         extra = {
             "step": at,
@@ -151,8 +160,6 @@ def run(cfg: DictConfig) -> dict:
         atomic_write_text(latest, json.dumps({"file": name, "step": at}))
         write_curve(run_dir / "curve.csv", curve)
 
-    logger = start_wandb(cfg, run_dir, learner.name)
-
     def log(at: int) -> None:
         if logger is None:
             return
@@ -162,7 +169,24 @@ def run(cfg: DictConfig) -> dict:
         record.update(
             {f"knowledge/{k}": v for k, v in knowledge[-1].items() if isinstance(v, (int, float)) and k != "timestep"}
         )
+        if media:
+            record.update(media_record(at))
         logger.log(record, step=at)
+
+    def media_record(at: int) -> dict:
+        """Pictures of the learner's knowledge and one replayed trial (of the first regime),
+        kept under the run directory's media/ and logged to wandb."""
+        import wandb
+
+        from devlearn.replays import one_trial_gif
+
+        folder = run_dir / "media" / f"step_{at:07d}"
+        pictures = learner.pictures(folder, limit=int(cfg.wandb.media_rules))
+        record = {"knowledge/pictures": [wandb.Image(str(p), caption=p.stem) for p in pictures]} if pictures else {}
+        for regime, result in replayed.items():
+            gif = one_trial_gif(result, learner.context.geometry, folder / f"replay_{regime}.gif")
+            record[f"{regime}/replay"] = wandb.Video(str(gif), caption=f"{regime}, timestep {at}")
+        return record
 
     if step == 0 and not curve and cfg.train.evaluate_at_start:
         checkpoint_and_evaluate(0)

@@ -193,6 +193,37 @@ def test_wandb_logs_offline_by_default_and_the_curve_reads_back(tmp_path):
     assert len(history) == 3 and all("train/episodes" in row for row in history[1:])
 
 
+def test_wandb_logs_pictures_of_the_knowledge_and_a_replayed_trial_at_each_checkpoint(tmp_path):
+    from PIL import Image
+
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose(
+            config_name="config",
+            overrides=[
+                "agent=autonomous",
+                "eval.trials=6",
+                "train.steps=8000",
+                "train.checkpoint_every=4000",
+                "train.progress=false",
+                "wandb.media_rules=2",
+                f"train.run_dir={tmp_path}",
+            ],
+        )
+    run(cfg)
+    runs = list((tmp_path / "wandb").glob("offline-run-*"))
+    history = read_wandb_history(runs[0] / f"run-{runs[0].name.split('-')[-1]}.wandb")
+    assert [row["_step"] for row in history] == [0, 4000, 8000]
+    # one replay per checkpoint, of the first regime (hard), kept under media/ as logged
+    assert all(row["hard/replay/_type"] == "video-file" and "uniform/replay/_type" not in row for row in history)
+    for row in history:
+        with Image.open(tmp_path / "media" / f"step_{row['_step']:07d}" / "replay_hard.gif") as gif:
+            assert 2 <= gif.n_frames <= 301  # the start, then one frame per step of the trial
+    # the rules learned by 8,000 steps are drawn, at most media_rules of them (and their plans)
+    drawn = history[-1]["knowledge/pictures/captions"]
+    assert 1 <= len([c for c in drawn if c.startswith("cpt_")]) <= 2
+    assert "knowledge/pictures/_type" not in history[0]  # no rule yet at timestep 0: nothing drawn
+
+
 def test_smoke_experiment_runs_end_to_end_from_the_command_line(tmp_path):
     done = cli("devlearn.train", "+experiment=smoke", f"train.run_dir={tmp_path}/smoke", "train.progress=false")
     assert done.returncode == 0, done.stderr
@@ -227,6 +258,16 @@ def test_joblib_multirun_of_two_learners_and_two_seeds_gives_the_figures(tmp_pat
     assert (sweep / "figure5_hard.png").exists() and (sweep / "figure6_uniform.pdf").exists()
     table = (sweep / "final_success_rates.md").read_text()
     assert "| tile_sarsa | hard | 2 |" in table and "Welch" in table
+    # the dashed reference levels are random motors and the scripted controller scored on the
+    # runs' own trials: the same numbers devlearn.evaluate gives for those seeds and trials
+    from devlearn.plot import reference_levels
+
+    levels = reference_levels(sweep)
+    for seed in (0, 1):
+        evaluated = cli("devlearn.evaluate", "agent=random", f"seed={seed}", "eval.regime=hard", "eval.trials=10")
+        assert levels["random"]["hard"][seed] == json.loads(evaluated.stdout)["success_rate"]
+    assert min(levels["scripted"]["hard"]) >= 0.9 > max(levels["random"]["hard"]) + 0.5
+    assert "| scripted controller (ceiling), untrained, the same trials | hard | 2 |" in table
 
 
 def test_a_killed_run_resumes_from_its_last_checkpoint_and_ends_the_same(tmp_path):

@@ -177,6 +177,9 @@ class Controller:
         self.command = torch.zeros(len(knowledge.motors), dtype=torch.float64)
         self.idle()
         self.activations = 0  # rules this controller set out to activate
+        # ... counted by the variable of their E2 (how far from the motors it set out to go:
+        # devlearn.timeline reads it per checkpoint)
+        self.explored = torch.zeros(len(knowledge.abstraction.names), dtype=torch.long)
         self.babbles = 0
 
     def idle(self) -> None:
@@ -238,6 +241,7 @@ class Controller:
         knowledge = self.knowledge
         rules = knowledge.abstraction.rules
         self.activations += 1
+        self.explored[int(rules.e2[rule, 0])] += 1
         self.rule_uid = int(rules.uid[rule])
         context = rules.context_of(rule)
         problem = knowledge.problems.get(self.rule_uid) if context else None  # |C| = 1: a widened plan's

@@ -29,6 +29,14 @@ class EvaluationResult:
     steps: torch.Tensor  # [n] timestep of the outcome (the time limit for time-outs)
     block_motion: torch.Tensor  # [n, 2] block displacement from its start at the outcome (or the end)
     trials: Trials
+    path: torch.Tensor | None = None  # [steps + 1, n, 4] hx, hy, bx, by at the start and after each step (record=True)
+
+    def trial_path(self, trial: int) -> torch.Tensor:
+        """[outcome step + 1, 4]: one row at the start, then one per step until the trial's
+        outcome (the time limit for a time-out)."""
+        if self.path is None:
+            raise ValueError("this evaluation kept no paths; evaluate(..., record=True) keeps them")
+        return self.path[: int(self.steps[trial]) + 1, trial]
 
     @property
     def successes(self) -> int:
@@ -60,8 +68,10 @@ def evaluate(
     world_config: WorldConfig,
     task: TaskConfig | None = None,
     world: ArmBlockWorld | None = None,
+    record: bool = False,
 ) -> EvaluationResult:
-    """Run every trial side by side in one batched world; the learner acts greedily."""
+    """Run every trial side by side in one batched world; the learner acts greedily.
+    `record` keeps each trial's hand and block positions step by step (trial replays)."""
     task = task or TaskConfig()
     steps, motion_threshold = task.steps, task.motion_threshold
     n = len(trials)
@@ -76,6 +86,8 @@ def evaluate(
     block_columns = perception.indices(["bx", "by"])
     block_start = variables[:, block_columns].clone()
     block_motion = torch.zeros(n, 2, dtype=torch.float64)
+    positions = perception.indices(["hx", "hy", "bx", "by"])
+    path = [variables[:, positions].clone()] if record else None
     for t in range(1, steps + 1):
         motors = learner.act(variables.clone(), trials.goal, explore=False)
         motors = torch.where(done[:, None], torch.zeros_like(motors), motors)
@@ -86,6 +98,8 @@ def evaluate(
         live = ~done
         block_motion[live] = variables[live][:, block_columns] - block_start[live]
         done |= fresh
+        if record:
+            path.append(variables[:, positions].clone())
         if done.all():
             break
-    return EvaluationResult(outcome, when, block_motion, trials)
+    return EvaluationResult(outcome, when, block_motion, trials, torch.stack(path) if record else None)

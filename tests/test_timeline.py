@@ -1,0 +1,135 @@
+"""The developmental timeline (devlearn/timeline.py): rules and landmarks placed in their
+group at the timestep they appeared, and exploration's share per group per interval."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from devlearn.timeline import GROUP_OF, GROUPS, appearances, consequent_variable, exploration_shares, summarise
+from devlearn.world import perception
+
+
+def test_every_variable_has_one_group():
+    assert sorted(GROUP_OF) == sorted(perception.NAMES)
+    assert sum(len(names) for names in GROUPS.values()) == perception.N_VARIABLES
+
+
+def test_a_rule_is_grouped_by_its_consequent():
+    assert consequent_variable("<{cx, cy} : d -> 0 => bx' -> (-inf, 0)>") == "bx_dot"
+    assert consequent_variable("<{} : ux -> (300, inf) => hx' -> (0, inf)>") == "hx_dot"
+    assert consequent_variable("<{bx} : bx -> (11.5, inf) => ba -> 0>") == "ba"
+    with pytest.raises(ValueError, match="not a rule"):
+        consequent_variable("ux -> 0")
+
+
+def test_a_planted_history_is_laid_out_where_it_was_planted():
+    history = [
+        {"timestep": 1000, "kind": "rule", "rule": "<{} : ux -> (0, inf) => hx' -> (0, inf)>"},
+        {"timestep": 1500, "kind": "landmark", "variable": "ux", "value": 300.0, "from_rule": None},
+        {"timestep": 9000, "kind": "rule", "rule": "<{cx} : ux -> (0, inf) => d' -> (-inf, 0)>"},
+        {"timestep": 9000, "kind": "replaced", "rule": "<{} : uy -> (0, inf) => hy' -> (0, inf)>"},
+        {"timestep": 40000, "kind": "rule", "rule": "<{cx, cy} : d -> 0 => bx' -> (-inf, 0)>"},
+        {"timestep": 60000, "kind": "landmark", "variable": "bx", "value": 11.5, "from_rule": "..."},
+    ]
+    found = appearances(history)
+    assert [(a["timestep"], a["group"]) for a in found] == [
+        (1000, "hand motion"),
+        (1500, "motor"),
+        (9000, "hand-block relation"),
+        (40000, "block motion"),
+        (60000, "block motion"),
+    ]
+    # cumulative counts per checkpoint: the agent sets out for the hand first, the block later
+    rows = [
+        {"timestep": 0, "training": {}},
+        {"timestep": 20000, "training": {"explored": {"hx_dot": 90, "d_dot": 10}}},
+        {"timestep": 40000, "training": {"explored": {"hx_dot": 120, "d_dot": 40, "bx_dot": 40}}},
+    ]
+    shares = exploration_shares(rows)
+    assert [s["timestep"] for s in shares] == [20000, 40000]
+    assert shares[0]["activations"] == 100 and shares[0]["share"]["hand motion"] == pytest.approx(0.9)
+    assert shares[1]["activations"] == 100  # the interval's own, not the running total
+    assert shares[1]["share"]["hand motion"] == pytest.approx(0.3)
+    assert shares[1]["share"]["block motion"] == pytest.approx(0.4)
+    summary = summarise(found, shares)["groups"]
+    assert summary["hand motion"]["first_rule"] == 1000 and summary["block motion"]["first_rule"] == 40000
+    assert summary["block motion"]["first_landmark"] == 60000 and summary["block in view"]["first_rule"] is None
+    assert summary["hand motion"]["share_first"] == pytest.approx(0.9)
+
+
+def test_a_training_run_records_what_the_agent_set_out_to_do_and_draws_its_timeline(tmp_path):
+    from hydra import compose, initialize_config_dir
+
+    from devlearn.config import CONF_DIR
+    from devlearn.train import run
+
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose(
+            config_name="config",
+            overrides=[
+                "agent=autonomous",
+                "eval.trials=4",
+                "train.steps=6000",
+                "train.checkpoint_every=2000",
+                "train.progress=false",
+                "wandb.mode=disabled",
+                f"train.run_dir={tmp_path}",
+            ],
+        )
+    run(cfg)
+    rows = [json.loads(line) for line in (tmp_path / "knowledge.jsonl").read_text().splitlines()]
+    trained = [row for row in rows if row["timestep"] > 0]
+    for row in trained:  # every rule the controller set out to activate is counted by its E2
+        assert sum(row["training"]["explored"].values()) == row["training"]["activations"]
+    assert trained[-1]["training"]["activations"] > trained[0]["training"]["activations"] > 0
+    done = subprocess.run(
+        [sys.executable, "-m", "devlearn.timeline", str(tmp_path), "--out", str(tmp_path / "pictures")],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 0, done.stderr
+    summary = json.loads(done.stdout)
+    assert summary["intervals"] == 3 and (tmp_path / "pictures" / "timeline.png").exists()
+    assert summary["groups"]["hand motion"]["rules_made"] > 0
+
+
+def test_the_timeline_of_a_directory_that_is_no_run_is_one_clear_line(tmp_path):
+    done = subprocess.run([sys.executable, "-m", "devlearn.timeline", str(tmp_path)], capture_output=True, text=True)
+    assert done.returncode != 0 and "not an autonomous agent's run" in done.stderr
+
+
+def test_the_paper_claims_are_read_where_planted(geometry):
+    """benchmarks.paper_claims on an abstraction with the knowledge each claim asks for
+    planted: landmarks at the tray's edge, the reach limit and the dead zone, a rule for the
+    block leaving view and one for moving away from the block."""
+    import torch
+
+    from benchmarks.paper_claims import measure_seed
+    from devlearn.model.abstraction import Abstraction, AbstractionConfig, default_ranges
+
+    abstraction = Abstraction(AbstractionConfig.from_dict({"variable_ranges": default_ranges(geometry)}))
+    index = perception.index
+    for name, value in (("ux", 305.0), ("ux", -298.0), ("uy", 310.0), ("bx", 11.8), ("hy", -9.9), ("hx", 4.0)):
+        abstraction.insert_landmark(index(name), value)
+    spaces = abstraction.spaces
+
+    def event(name, code):
+        return [index(name), code, code]
+
+    bx_edge = spaces.values(index("bx")).index(11.8) * 2 + 1
+    away = int(spaces.n_values(index("d_dot"))) - 1  # d' -> (0, inf)
+    abstraction.rules.add(
+        torch.tensor([event("bx", bx_edge), event("ux", 0), event("ux", 0)]),
+        torch.tensor([event("ba", 0), event("d_dot", away), event("hx_dot", 0)]),
+        timestep=0,
+    )
+    abstraction.rules.context[2, 0] = index("hy")  # a hand-motion rule with the hand's position in its context
+    found = measure_seed(abstraction, geometry)
+    assert found["motor_landmarks"]["ux"] == [-298.0, 305.0] and found["motor_landmarks"]["uy"][1] == 310.0
+    assert found["tray_edge_landmarks"] == {"bx": [11.8], "by": []}
+    assert found["rules_block_leaves_view"] == [abstraction.describe_rule(0)]
+    assert found["reach_limit_landmarks"] == {"hx": [], "hy": [-9.9]}  # hx = 4.0 is no limit
+    assert found["hand_motion_rules"] == 1 and found["hand_motion_rules_with_hand_position"] == 1
+    assert found["rules_moving_away"] == 1 and found["rules"] == 3
