@@ -263,3 +263,40 @@ def test_a_problem_counted_from_the_kept_stream_has_the_model_of_one_that_lived_
     assert len(lived) > 50 and torch.equal(lived.keys, replayed.keys) and torch.equal(lived.counts, replayed.counts)
     lived, replayed = run(5_000)
     assert 4_000 <= float(replayed.counts.sum()) < 0.5 * float(lived.counts.sum())
+
+
+def test_a_rest_that_only_carries_the_last_commands_motion_is_worth_nothing_once_settled():
+    """A planted line of cells where a command moves the hand one cell with probability 0.3
+    a step, and in the step after a switch to rest the last command's motion carries it on
+    with probability 0.5; rest never moves it after that. Counted from every timestep, rest
+    seems a slow way between cells and gets half a real action's value; with settle_steps 1
+    the model is of holding rest, which goes nowhere."""
+    cells_on_line, good = 6, 5
+    generator = torch.Generator().manual_seed(3)
+    rows, cell, previous = [], 0, 1
+    for _ in range(400):  # babbling: a random command (0 = minus, 1 = rest, 2 = plus) held 6-12 steps
+        command = int(torch.randint(3, (), generator=generator))
+        for step in range(int(torch.randint(6, 13, (), generator=generator))):
+            rows.append([cell, command, 1])
+            if cell == good:  # seen in Good, then placed afresh
+                cell = int(torch.randint(good, (), generator=generator))
+                continue
+            moving = command if command != 1 else (previous if step == 0 else 1)
+            if moving != 1 and float(torch.rand((), generator=generator)) < (0.3 if command != 1 else 0.5):
+                cell = min(max(cell + moving - 1, 0), cells_on_line - 1)
+        previous = command
+    rows.append([cell, 1, 1])
+    codes = torch.tensor(rows)
+    values = {}
+    for settle in (0, 1):
+        settings = RLSettings(learner="model", settle_steps=settle)
+        problem = RLProblem(0, [0], [cells_on_line], [1, 2], [3, 3], settings)
+        nothing = torch.zeros(len(codes) - 1, 1, dtype=torch.bool)
+        options.observe([problem], {0: 0}, torch.tensor([False]), codes, nothing, nothing, False, settle)
+        good_mask = torch.zeros(cells_on_line, dtype=torch.bool)
+        good_mask[good] = True
+        options.plan([problem], GoodCells(good_mask), {0: 0}, 0.98, 30, "good")
+        values[settle] = problem.values(good - 1)
+    rest, plus = 1 * 3 + 1, 2 * 3 + 1  # (motor 0 code, motor 1 code) -> action index
+    assert values[0][rest] > 0.3 * values[0][plus]  # the carried motion made rest look useful
+    assert values[1][rest] == 0.0 and values[1][plus] > 0.9  # settled: rest goes nowhere

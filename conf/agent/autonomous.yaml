@@ -63,6 +63,7 @@ rl:                            # the RL problem of each rule with |C| > 1 and Go
   prior_stays: 0.0             # our choice: model's phantom timesteps each (state, action) stayed put before any data (0: the counts alone)
   reach_unplanned: false       # our choice: true = in a state where no action has value (the plan knows no way on from there), backchain the context variable farthest from the nearest Good cell toward it, as a one-variable context is reached (paper 3); false = the plan's choice (all ties: at random)
   plan_variables: 0            # our choice (learner model, reward e2): a plan's state has at least this many variables: a context of fewer is widened by the variables most used in the contexts of the rules with the same E1 (0: the context alone; paper 3 poses no RL problem for |C| = 1)
+  settle_steps: 0              # our choice (learner model): a timestep counts in the transition model only once its command's qualitative action has been held this many steps (1: not the step after a switch, when the hand still carries the last command's motion and a rest seems to lead between cells); 0 = every timestep
 explore:                       # the activation loop (paper 4)
   babble_probability: 0.2      # paper 4: a random motor babbling action with probability 0.2
   min_weight: 0.001            # paper 4: w_r = max(epsilon, I_r P_r), epsilon = 0.001

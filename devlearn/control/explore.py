@@ -97,6 +97,7 @@ class Knowledge:
                 activated,
                 succeeded,
                 with_outcomes=settings.reward == "e2",
+                settle_steps=settings.settle_steps,
             )
 
     def _count_from_replay(self, posed) -> None:
@@ -116,6 +117,7 @@ class Knowledge:
                 activated,
                 succeeded,
                 with_outcomes=self.problems.settings.reward == "e2",
+                settle_steps=self.problems.settings.settle_steps,
             )
 
     def plans_to_e2(self, problem) -> bool:

@@ -17,7 +17,11 @@ holding a in s until s is left, with a discount g per timestep (`rl.step_gamma`)
                = g * max_a Q(s', a)    otherwise
 
 An action that moves nothing (inside the dead zone) stays in s and is worth little; one
-that crosses the cell quickly is worth nearly its target. After each learning pass, value
+that crosses the cell quickly is worth nearly its target. But in the step after a switch the
+hand still carries the last command's motion (0.08 of a full 0.5 per step), so a rest seen
+there sometimes leaves s, and held "until s is left" it is worth half a real action; with
+`rl.settle_steps` k, a timestep counts only once its command's qualitative action has been
+held k steps, so the model is of holding a, not of what came before it. After each learning pass, value
 iteration over all problems at once (one flat tensor of every problem's transitions); a
 plan aims at Good (or at E2 itself: a touch from the wrong side is a failed outcome, not a
 way into Good). Q is written into each problem's table; the controller's epsilon-greedy
@@ -101,6 +105,19 @@ class TransitionModel:
         self.keys, self.counts = state["keys"].clone(), state["counts"].clone()
 
 
+def settled(commands: torch.Tensor, steps: int) -> torch.Tensor:
+    """[T] bool from the qualitative commands [T + 1, M] of rows 0..T: transition t counts when
+    row t's command had been held `steps` rows already (row 0's past is unknown: not held)."""
+    n = len(commands) - 1
+    if steps <= 0:
+        return torch.ones(n, dtype=torch.bool)
+    changed = torch.ones(n, dtype=torch.bool)
+    changed[1:] = (commands[1:n] != commands[: n - 1]).any(1)
+    rows = torch.arange(n)
+    held = rows - torch.cummax(torch.where(changed, rows, 0), 0).values
+    return held >= steps
+
+
 def observe(
     problems,
     rule_of: dict[int, int],
@@ -109,14 +126,17 @@ def observe(
     activated: torch.Tensor,
     succeeded: torch.Tensor,
     with_outcomes: bool,
+    settle_steps: int = 0,
 ) -> None:
     """Feed a resolved stretch of the stream to every problem's model.
 
     codes [T + 1, V]: rows 0..T (the command issued at row t in its motor columns);
     activated, succeeded [T, R]: rule r's E1 seen at row t + 1, and whether E2 followed.
-    Transition t goes from row t to row t + 1 under row t's command."""
+    Transition t goes from row t to row t + 1 under row t's command; with settle_steps k it
+    counts only once that command's qualitative action has been held k rows."""
     if len(codes) < 2:
         return
+    keep = None
     for problem in problems:
         rule = rule_of.get(problem.rule_uid)
         if rule is None:
@@ -132,6 +152,10 @@ def observe(
                 fired = torch.cat([torch.zeros(1, dtype=torch.bool), fired[:-1]])
                 outcome = torch.cat([torch.zeros(1, dtype=torch.long), outcome[:-1]])
             following = torch.where(fired, problem.n_states + outcome, following)
+        if settle_steps > 0:
+            if keep is None:  # every problem acts on the same motors
+                keep = settled(codes[:, problem.motors], settle_steps)
+            now, actions, following = now[keep], actions[keep], following[keep]
         problem.model.add(now, actions, following, problem.n_states, problem.n_actions)
 
 

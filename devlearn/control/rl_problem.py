@@ -46,6 +46,7 @@ class RLSettings:
     prior_stays: float = 0.0  # model: phantom timesteps each (s, a) stayed in s, before any data
     reach_unplanned: bool = False  # where no action has value (the plan knows no way on), backchain toward Good
     plan_variables: int = 0  # model + e2: a plan's state has at least this many variables (0: the context's)
+    settle_steps: int = 0  # model: a timestep counts once its command's qualitative action was held this long
 
     def __post_init__(self) -> None:
         if self.learner not in ("sarsa", "model"):
