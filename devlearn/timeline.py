@@ -11,7 +11,8 @@ measured, from a training run's directory:
   activate (devlearn/control/explore.py counts them by E2 variable) in each group.
 
 `python -m devlearn.timeline RUN_DIR [--out DIR]` prints the summary as one JSON line and
-draws both as timeline.png.
+draws both as timeline.png; given a checkpoint file instead (e.g. the babbling benchmark's
+`--out`), the appearances alone.
 """
 
 from __future__ import annotations
@@ -106,17 +107,23 @@ def summarise(found: list[dict], shares: list[dict]) -> dict:
     return {"groups": groups, "intervals": len(shares)}
 
 
-def load_run(run_dir: str | Path) -> tuple[list[dict], list[dict]]:
-    """knowledge.jsonl's rows and the last checkpoint's history of a training run."""
+def load_run(path: str | Path) -> tuple[list[dict], list[dict]]:
+    """knowledge.jsonl's rows and the last checkpoint's history of a training run; or, for a
+    checkpoint file (e.g. `benchmarks.abstraction --out`'s babbled knowledge), its history
+    alone (no rows: babbling sets out to activate nothing)."""
     from devlearn.inspect import load_knowledge
 
-    run_dir = Path(run_dir)
-    rows_path = run_dir / "knowledge.jsonl"
-    latest = run_dir / "checkpoints" / "latest.json"
+    path = Path(path)
+    if path.is_file():
+        return [], load_knowledge(path)[0].history
+    rows_path = path / "knowledge.jsonl"
+    latest = path / "checkpoints" / "latest.json"
     if not rows_path.exists() or not latest.exists():
-        raise FileNotFoundError(f"{run_dir} is not an autonomous agent's run (knowledge.jsonl, checkpoints/)")
+        raise FileNotFoundError(
+            f"{path} is not an autonomous agent's run (knowledge.jsonl, checkpoints/) nor a checkpoint"
+        )
     rows = [json.loads(line) for line in rows_path.read_text().splitlines() if line.strip()]
-    abstraction, _ = load_knowledge(run_dir / "checkpoints" / json.loads(latest.read_text())["file"])
+    abstraction, _ = load_knowledge(path / "checkpoints" / json.loads(latest.read_text())["file"])
     return rows, abstraction.history
 
 
@@ -162,7 +169,7 @@ def main(argv=None) -> None:
     import argparse
 
     parser = argparse.ArgumentParser(description="the developmental timeline of an autonomous agent's run")
-    parser.add_argument("run_dir")
+    parser.add_argument("run_dir", help="a training run's directory, or a checkpoint file")
     parser.add_argument("--out", default=None, help="where timeline.png goes (default: the run directory)")
     args = parser.parse_args(argv)
     try:
@@ -170,7 +177,8 @@ def main(argv=None) -> None:
     except (FileNotFoundError, ValueError) as error:
         raise SystemExit(f"error: {error}") from None
     found, shares = appearances(history), exploration_shares(rows)
-    out = Path(args.out or args.run_dir)
+    source = Path(args.run_dir)
+    out = Path(args.out) if args.out else (source.parent if source.is_file() else source)
     figure = draw_timeline(found, shares, out / "timeline.png", title=f"{args.run_dir}")
     print(json.dumps({**summarise(found, shares), "figure": str(figure)}))
 

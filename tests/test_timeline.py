@@ -97,7 +97,7 @@ def test_a_training_run_records_what_the_agent_set_out_to_do_and_draws_its_timel
 
 def test_the_timeline_of_a_directory_that_is_no_run_is_one_clear_line(tmp_path):
     done = subprocess.run([sys.executable, "-m", "devlearn.timeline", str(tmp_path)], capture_output=True, text=True)
-    assert done.returncode != 0 and "not an autonomous agent's run" in done.stderr
+    assert done.returncode != 0 and "nor a checkpoint" in done.stderr
 
 
 def test_the_paper_claims_are_read_where_planted(geometry):
@@ -133,3 +133,19 @@ def test_the_paper_claims_are_read_where_planted(geometry):
     assert found["reach_limit_landmarks"] == {"hx": [], "hy": [-9.9]}  # hx = 4.0 is no limit
     assert found["hand_motion_rules"] == 1 and found["hand_motion_rules_with_hand_position"] == 1
     assert found["rules_moving_away"] == 1 and found["rules"] == 3
+
+
+def test_the_timeline_of_babbled_knowledge_has_its_appearances_and_no_exploration(tmp_path):
+    done = subprocess.run(
+        [sys.executable, "-m", "benchmarks.abstraction", "--steps", "4000", "--out", str(tmp_path / "babble.pt")],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 0, done.stderr
+    done = subprocess.run(
+        [sys.executable, "-m", "devlearn.timeline", str(tmp_path / "babble.pt")], capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr
+    summary = json.loads(done.stdout)
+    assert summary["intervals"] == 0 and summary["groups"]["hand motion"]["first_rule"] is not None
+    assert (tmp_path / "timeline.png").exists()
