@@ -424,3 +424,29 @@ def test_positions_only_keeps_directions_of_change_out_of_contexts():
 
     assert any(2 in context for context in contexts(False))
     assert not any(2 in context for context in contexts(True))
+
+
+def test_a_full_rule_set_replaces_only_an_outpredicted_rule_when_asked(geometry):
+    """A contact rule (0.67 reliable) whose consequent a young rule also predicts, beside two
+    motor rules for one consequent (0.90 and 0.95): counting predictors, the contact rule is
+    the least reliable "redundant" one and goes; with `replace_outpredicted` only the motor
+    rule that a better one outpredicts may."""
+    from collections import Counter
+
+    from devlearn.model.abstraction import default_ranges
+
+    victims = {}
+    for outpredicted in (False, True):
+        config = AbstractionConfig(
+            rules=RuleSettings(replace_outpredicted=outpredicted), variable_ranges=default_ranges(geometry)
+        )
+        model = Abstraction(config)
+        contact, hand = [7, 2, 2], [10, 2, 2]  # E2s: bx' -> (0, inf) (say), hx' -> (0, inf)
+        model.rules.add(
+            torch.tensor([[9, 1, 1], [0, 2, 2], [0, 2, 2], [2, 0, 0]]), torch.tensor([contact, hand, hand, contact]), 0
+        )
+        model.rules.best_reliability = torch.tensor([0.67, 0.90, 0.95, 0.10], dtype=torch.float64)
+        model.rules.activations = torch.tensor([250, 400, 400, 10])  # the last is young: not judged
+        predictors = Counter(tuple(b) for b in model.rules.e2.tolist())
+        victims[outpredicted] = model._redundant_rule(predictors, torch.zeros(4, dtype=torch.bool))
+    assert victims == {False: 0, True: 1}

@@ -88,6 +88,7 @@ class RuleSettings:
     max_rules: int = 300
     max_new_rules: int = 10
     replace_redundant: bool = True
+    replace_outpredicted: bool = False  # a replaced rule's consequent has a predictor at least as reliable
 
 
 @dataclass
@@ -598,9 +599,15 @@ class Abstraction:
 
     def _redundant_rule(self, predictors: Counter, evicted: torch.Tensor) -> int | None:
         """The least reliable rule that has been judged (>= drop_after activations) and whose
-        consequent at least one other rule also predicts; None if there is none."""
+        consequent at least one other rule also predicts (`rules.replace_outpredicted`: at
+        least as reliably); None if there is none."""
         rules = self.rules
-        shared = torch.tensor([predictors[tuple(b)] >= 2 for b in rules.e2.tolist()], dtype=torch.bool)
+        if self.config.rules.replace_outpredicted:
+            same = (rules.e2[:, None, :] == rules.e2[None, :, :]).all(-1) & ~evicted[None, :]
+            same.fill_diagonal_(False)
+            shared = (same & (rules.best_reliability[None, :] >= rules.best_reliability[:, None])).any(1)
+        else:
+            shared = torch.tensor([predictors[tuple(b)] >= 2 for b in rules.e2.tolist()], dtype=torch.bool)
         eligible = shared & ~evicted & (rules.activations >= self.config.rules.drop_after)
         if not eligible.any():
             return None
