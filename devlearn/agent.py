@@ -33,6 +33,7 @@ def _settings(cls, values: dict | None, section: str):
 
 class AutonomousLearner(Learner):
     name = "autonomous"
+    also_loads = ("abstraction",)  # the abstraction alone (benchmarks.abstraction --out): problems posed afresh
     config_sections = {"abstraction": AbstractionConfig, "rl": RLSettings, "explore": ExploreSettings}
 
     def __init__(
@@ -131,7 +132,7 @@ class AutonomousLearner(Learner):
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         self.abstraction.load_state_dict(state["abstraction"])
-        self.knowledge.problems.load_state_dict(state["problems"])
+        self.knowledge.problems.load_state_dict(state.get("problems", {"generated": 0, "problems": []}))
         self.knowledge.refresh()
 
     def training_session(self, setup: TrainingSetup) -> TrainingSession:

@@ -71,7 +71,7 @@ def read_checkpoint(path: str | Path) -> dict[str, Any]:
 def load_learner_state(learner: Learner, path: str | Path) -> dict[str, Any]:
     """Load a checkpoint into `learner`; returns its `extra` dict."""
     payload = read_checkpoint(path)
-    if payload["agent"] != learner.name:
+    if payload["agent"] != learner.name and payload["agent"] not in learner.also_loads:
         raise ValueError(f"checkpoint {path} holds a {payload['agent']!r} learner, not {learner.name!r}")
     learner.load_state_dict(payload["learner"])
     return payload["extra"]

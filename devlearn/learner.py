@@ -88,6 +88,7 @@ class HeldActions:
 class Learner(abc.ABC):
     name: ClassVar[str]
     evaluation_seed_offset: ClassVar[int] = 7  # the evaluation generator's seed: context.seed + this
+    also_loads: ClassVar[tuple[str, ...]] = ()  # checkpoints of these other kinds load into it too
 
     def __init__(self, context: LearnerContext):
         self.context = context

@@ -179,7 +179,8 @@ def main(argv=None) -> None:
     found, shares = appearances(history), exploration_shares(rows)
     source = Path(args.run_dir)
     out = Path(args.out) if args.out else (source.parent if source.is_file() else source)
-    figure = draw_timeline(found, shares, out / "timeline.png", title=f"{args.run_dir}")
+    title = f"{'/'.join(source.resolve().parts[-2:])}: when each rule (o) and landmark (|) appeared"
+    figure = draw_timeline(found, shares, out / "timeline.png", title=title)
     print(json.dumps({**summarise(found, shares), "figure": str(figure)}))
 
 

@@ -93,3 +93,34 @@ def test_the_cli_writes_replays_when_asked(tmp_path):
     assert sorted(p.rsplit("/", 1)[1] for p in record["replays"]) == ["trial_000_uniform.gif", "trials_uniform.png"]
     with Image.open(tmp_path / "replays" / "trial_000_uniform.gif") as gif:
         assert gif.n_frames >= 2
+
+
+def test_the_babbling_benchmarks_knowledge_is_evaluated_and_replayed_as_the_agent_would(tmp_path):
+    """benchmarks.abstraction --out writes the abstraction alone; devlearn.evaluate loads it into
+    the autonomous agent (its RL problems posed afresh) and draws its trials."""
+    made = subprocess.run(
+        [sys.executable, "-m", "benchmarks.abstraction", "--steps", "3000", "--out", str(tmp_path / "babble.pt")],
+        capture_output=True,
+        text=True,
+    )
+    assert made.returncode == 0, made.stderr
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "devlearn.evaluate",
+            "agent=autonomous",
+            f"checkpoint={tmp_path / 'babble.pt'}",
+            "eval.trials=3",
+            "eval.replay_trials=1",
+            "eval.replay_grid=3",
+            f"--replay={tmp_path / 'replays'}",
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 0, done.stderr
+    record = json.loads(done.stdout.strip().splitlines()[-1])
+    with Image.open(tmp_path / "replays" / "trial_000_uniform.gif") as gif:
+        first_trial_steps = gif.n_frames - 1
+    assert record["trials"] == 3 and 1 <= first_trial_steps <= 300
