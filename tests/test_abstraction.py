@@ -450,3 +450,24 @@ def test_a_full_rule_set_replaces_only_an_outpredicted_rule_when_asked(geometry)
         predictors = Counter(tuple(b) for b in model.rules.e2.tolist())
         victims[outpredicted] = model._redundant_rule(predictors, torch.zeros(4, dtype=torch.bool))
     assert victims == {False: 0, True: 1}
+
+
+def test_a_dropped_contingency_comes_back_only_after_reject_for():
+    """The planted contingency m -> (0, inf) => x' -> (0, inf), judged against a bar it cannot
+    pass (drop below 0.95 reliability after 60 activations), is dropped; by default it never
+    returns, with `reject_for` it is made a rule again that many timesteps later."""
+    ranges = {"m": 2000.0, "x_dot": 2.0, "y_dot": 2.0, "c": 10.0}
+    made = {}
+    for reject_for in (0, 3000):
+        model = Abstraction(
+            settings(ranges, drop_reliability=0.95, drop_after=60, reject_for=reject_for), [MOTOR, RESPONSE, CONTEXT]
+        )
+        feed(model, planted_stream(20_000, seed=2, probability=0.8)[:, [0, 1, 3]])
+        model.flush()
+        made[reject_for] = [
+            h["timestep"]
+            for h in model.history
+            if h["kind"] == "rule" and "m -> (0, inf) => x' -> (0, inf)" in h["rule"]
+        ]
+    assert len(made[0]) == 1 and len(model.rejected) >= 1
+    assert len(made[3000]) >= 2 and all(b - a >= 3000 for a, b in zip(made[3000], made[3000][1:]))

@@ -52,6 +52,7 @@ abstraction:                   # the learned abstraction (devlearn/model), one s
     max_new_rules: 10            # our choice: rules made per learning pass, strongest contingencies first
     replace_redundant: true      # our choice: with max_rules reached, a contingency for an event no rule predicts reliably replaces the least reliable judged rule of an event others predict too
     replace_outpredicted: false  # our choice: true = ... only a rule whose consequent another rule predicts at least as reliably (outpredicted) may be replaced; false = any rule whose consequent another rule predicts (the contact rules, less reliable than the motor rules, were replaced at their best: rung 2 seed 101, 144,000 steps)
+    reject_for: 0                # our choice: timesteps after which a dropped contingency may be made a rule again, judged with the landmarks of the day (0: never; rung 2 seed 100's push right, dropped at 0.12 before cx had a landmark near -2, never came back)
 rl:                            # the RL problem of each rule with |C| > 1 and Good non-empty (paper 3)
   lam: 0.9                     # paper 3: lambda = 0.9
   gamma: 0.9                   # paper 3: gamma = 0.9 (alpha = 1 / n(s, a), paper 3, is not a knob)

@@ -89,6 +89,7 @@ class RuleSettings:
     max_new_rules: int = 10
     replace_redundant: bool = True
     replace_outpredicted: bool = False  # a replaced rule's consequent has a predictor at least as reliable
+    reject_for: int = 0  # timesteps a dropped contingency stays out (0: for good)
 
 
 @dataclass
@@ -206,7 +207,7 @@ class Abstraction:
         self.buffer = np.zeros((stream.chunk, n), dtype=np.float64)  # rows not yet processed
         self.buffered = 0
         self.timestep = 0
-        self.rejected: set[tuple] = set()
+        self.rejected: dict[tuple, int] = {}  # contingencies dropped as rules: (e1, e2) -> the timestep
         self.history: list[dict] = []  # landmarks and rules as they appear, with their timestep
         self.on_landmark: list = []  # callbacks(insertion): tables outside the model (RL problems) remap too
         self.on_learning_pass: list = []  # callbacks(): a learning pass ran (the agent re-reads its knowledge)
@@ -436,8 +437,8 @@ class Abstraction:
         for remap in self.on_landmark:
             remap(insertion)
         self.rejected = {
-            (tuple(self._remap_event(e1, insertion)), tuple(self._remap_event(e2, insertion)))
-            for e1, e2 in self.rejected
+            (tuple(self._remap_event(e1, insertion)), tuple(self._remap_event(e2, insertion))): when
+            for (e1, e2), when in self.rejected.items()
         }
         self.history.append(
             {
@@ -461,7 +462,7 @@ class Abstraction:
         drop = (rules.activations >= config.drop_after) & (rules.best_reliability < config.drop_reliability)
         if drop.any():
             for r in drop.nonzero().reshape(-1).tolist():
-                self.rejected.add((tuple(rules.e1[r].tolist()), tuple(rules.e2[r].tolist())))
+                self.rejected[(tuple(rules.e1[r].tolist()), tuple(rules.e2[r].tolist()))] = self.timestep
             rules.keep(~drop)
 
     def predicted(self, usable: torch.Tensor | None = None) -> torch.Tensor:
@@ -552,6 +553,8 @@ class Abstraction:
         )
         if not candidate.any():
             return
+        if config.reject_for > 0:  # judged with the landmarks of then: after a while it may be judged again
+            self.rejected = {p: t for p, t in self.rejected.items() if self.timestep - t < config.reject_for}
         existing = {(tuple(a), tuple(b)) for a, b in zip(self.rules.e1.tolist(), self.rules.e2.tolist())}
         predictors = Counter(tuple(b) for b in self.rules.e2.tolist())  # consequent -> rules predicting it
         # consequents some rule predicts reliably, or may still (not judged yet): no room is made for them
@@ -688,6 +691,7 @@ class Abstraction:
             },
             "timestep": self.timestep,
             "rejected": sorted(self.rejected),
+            "rejected_at": [self.rejected[pair] for pair in sorted(self.rejected)],
             "history": list(self.history),
         }
 
@@ -704,7 +708,8 @@ class Abstraction:
         origin = state.get("command_origin")
         self.command_origin = None if origin is None else origin.clone()
         self.timestep = state["timestep"]
-        self.rejected = {tuple(tuple(e) for e in pair) for pair in state["rejected"]}
+        when = state.get("rejected_at", [0] * len(state["rejected"]))  # older checkpoints: no timesteps
+        self.rejected = {tuple(tuple(e) for e in pair): int(t) for pair, t in zip(state["rejected"], when)}
         self.history = list(state["history"])
         self.buffered = 0
 
