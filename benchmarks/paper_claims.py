@@ -81,6 +81,8 @@ def measure_seed(abstraction: Abstraction, geometry) -> dict:
     # moving away from the block: rules whose E2 is d' > 0 (the distance grows)
     away = [r for r in rules_with(abstraction, {D_DOT}) if int(rules.e2[r, 1]) > spaces.n_values(D_DOT) // 2]
     found["rules_moving_away"] = len(away)
+    reliable = abstraction.config.rules.predicted_reliability  # theta_sr: "reliable"
+    found["reliable_rules_moving_away"] = sum(1 for r in away if float(rules.best_reliability[r]) >= reliable)
     found["best_rule_moving_away"] = (
         None
         if not away
@@ -192,7 +194,7 @@ def main(argv=None) -> None:
     gone = sum(1 for s in per_seed.values() if s["rules_block_leaves_view"])
     reach = sum(1 for s in per_seed.values() if any(s["reach_limit_landmarks"].values()))
     reach_rules = [s["hand_motion_rules_with_hand_position"] for s in per_seed.values()]
-    away = sum(1 for s in per_seed.values() if s["rules_moving_away"])
+    away = sum(1 for s in per_seed.values() if s["reliable_rules_moving_away"])
     away_rel = [s["best_rule_moving_away"]["best_reliability"] for s in per_seed.values() if s["best_rule_moving_away"]]
     first = {
         group: [
@@ -252,8 +254,8 @@ def main(argv=None) -> None:
     row(
         "learns to move away from the block (6)",
         "yes" if away == n else ("partly" if away else "no"),
-        f"a rule whose E2 is d' > 0: {away}/{n} seeds"
-        + (f", best reliability {min(away_rel):.2f}–{max(away_rel):.2f}" if away_rel else ""),
+        f"a rule whose E2 is d' > 0 with best reliability >= 0.6: {away}/{n} seeds"
+        + (f" (each seed's best: {min(away_rel):.2f}–{max(away_rel):.2f})" if away_rel else ""),
     )
     problems = [s["rl_problems"] for s in per_seed.values()]
     row(
