@@ -38,3 +38,38 @@ def context(geometry, goals):
 
 def xy(*pairs):
     return torch.tensor(pairs, dtype=torch.float64)
+
+
+def autonomous_config(run_dir, *overrides, wandb: str = "disabled"):
+    """A short training run of the autonomous agent (devlearn.train's config), quiet."""
+    from hydra import compose, initialize_config_dir
+
+    from devlearn.config import CONF_DIR
+
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        return compose(
+            config_name="config",
+            overrides=[
+                "agent=autonomous",
+                "train.progress=false",
+                f"wandb.mode={wandb}",
+                f"train.run_dir={run_dir}",
+                *overrides,
+            ],
+        )
+
+
+@pytest.fixture(scope="session")
+def babbled_knowledge(tmp_path_factory):
+    """The babbling benchmark's knowledge alone (`benchmarks.abstraction --out`), 3,000 steps."""
+    import subprocess
+    import sys
+
+    path = tmp_path_factory.mktemp("babble") / "babble.pt"
+    done = subprocess.run(
+        [sys.executable, "-m", "benchmarks.abstraction", "--steps", "3000", "--out", str(path)],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 0, done.stderr
+    return path

@@ -95,22 +95,16 @@ def test_the_cli_writes_replays_when_asked(tmp_path):
         assert gif.n_frames >= 2
 
 
-def test_the_babbling_benchmarks_knowledge_is_evaluated_and_replayed_as_the_agent_would(tmp_path):
+def test_the_babbling_benchmarks_knowledge_is_evaluated_and_replayed_as_the_agent_would(babbled_knowledge, tmp_path):
     """benchmarks.abstraction --out writes the abstraction alone; devlearn.evaluate loads it into
     the autonomous agent (its RL problems posed afresh) and draws its trials."""
-    made = subprocess.run(
-        [sys.executable, "-m", "benchmarks.abstraction", "--steps", "3000", "--out", str(tmp_path / "babble.pt")],
-        capture_output=True,
-        text=True,
-    )
-    assert made.returncode == 0, made.stderr
     done = subprocess.run(
         [
             sys.executable,
             "-m",
             "devlearn.evaluate",
             "agent=autonomous",
-            f"checkpoint={tmp_path / 'babble.pt'}",
+            f"checkpoint={babbled_knowledge}",
             "eval.trials=3",
             "eval.replay_trials=1",
             "eval.replay_grid=3",

@@ -9,6 +9,7 @@ import pytest
 
 from devlearn.timeline import GROUP_OF, GROUPS, appearances, consequent_variable, exploration_shares, summarise
 from devlearn.world import perception
+from tests.conftest import autonomous_config
 
 
 def test_every_variable_has_one_group():
@@ -60,24 +61,9 @@ def test_a_planted_history_is_laid_out_where_it_was_planted():
 
 
 def test_a_training_run_records_what_the_agent_set_out_to_do_and_draws_its_timeline(tmp_path):
-    from hydra import compose, initialize_config_dir
-
-    from devlearn.config import CONF_DIR
     from devlearn.train import run
 
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(
-            config_name="config",
-            overrides=[
-                "agent=autonomous",
-                "eval.trials=4",
-                "train.steps=6000",
-                "train.checkpoint_every=2000",
-                "train.progress=false",
-                "wandb.mode=disabled",
-                f"train.run_dir={tmp_path}",
-            ],
-        )
+    cfg = autonomous_config(tmp_path, "eval.trials=4", "train.steps=6000", "train.checkpoint_every=2000")
     run(cfg)
     rows = [json.loads(line) for line in (tmp_path / "knowledge.jsonl").read_text().splitlines()]
     trained = [row for row in rows if row["timestep"] > 0]
@@ -135,15 +121,11 @@ def test_the_paper_claims_are_read_where_planted(geometry):
     assert found["rules_moving_away"] == 1 and found["rules"] == 3
 
 
-def test_the_timeline_of_babbled_knowledge_has_its_appearances_and_no_exploration(tmp_path):
+def test_the_timeline_of_babbled_knowledge_has_its_appearances_and_no_exploration(babbled_knowledge, tmp_path):
     done = subprocess.run(
-        [sys.executable, "-m", "benchmarks.abstraction", "--steps", "4000", "--out", str(tmp_path / "babble.pt")],
+        [sys.executable, "-m", "devlearn.timeline", str(babbled_knowledge), "--out", str(tmp_path)],
         capture_output=True,
         text=True,
-    )
-    assert done.returncode == 0, done.stderr
-    done = subprocess.run(
-        [sys.executable, "-m", "devlearn.timeline", str(tmp_path / "babble.pt")], capture_output=True, text=True
     )
     assert done.returncode == 0, done.stderr
     summary = json.loads(done.stdout)

@@ -12,6 +12,7 @@ from devlearn.checkpoints import read_checkpoint, save_checkpoint
 from devlearn.config import CONF_DIR
 from devlearn.results import read_curve, read_wandb_history
 from devlearn.train import run
+from tests.conftest import autonomous_config
 
 TINY = [
     "agent=tile_sarsa",
@@ -196,19 +197,14 @@ def test_wandb_logs_offline_by_default_and_the_curve_reads_back(tmp_path):
 def test_wandb_logs_pictures_of_the_knowledge_and_a_replayed_trial_at_each_checkpoint(tmp_path):
     from PIL import Image
 
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(
-            config_name="config",
-            overrides=[
-                "agent=autonomous",
-                "eval.trials=6",
-                "train.steps=8000",
-                "train.checkpoint_every=4000",
-                "train.progress=false",
-                "wandb.media_rules=2",
-                f"train.run_dir={tmp_path}",
-            ],
-        )
+    cfg = autonomous_config(
+        tmp_path,
+        "eval.trials=6",
+        "train.steps=8000",
+        "train.checkpoint_every=4000",
+        "wandb.media_rules=2",
+        wandb="offline",
+    )
     run(cfg)
     runs = list((tmp_path / "wandb").glob("offline-run-*"))
     history = read_wandb_history(runs[0] / f"run-{runs[0].name.split('-')[-1]}.wandb")
@@ -399,20 +395,9 @@ def test_the_autonomous_agent_learns_the_same_whatever_goals_it_is_evaluated_on(
     runs = {"left": ["task.goal_names=[left]"], "others": ["task.goal_names=[right,forward,toward]", toward]}
     learned = {}
     for name, goals in runs.items():
-        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-            cfg = compose(
-                config_name="config",
-                overrides=[
-                    "agent=autonomous",
-                    "eval.trials=6",
-                    "train.steps=3000",
-                    "train.checkpoint_every=1000",
-                    "train.progress=false",
-                    "wandb.mode=disabled",
-                    f"train.run_dir={tmp_path / name}",
-                    *goals,
-                ],
-            )
+        cfg = autonomous_config(
+            tmp_path / name, "eval.trials=6", "train.steps=3000", "train.checkpoint_every=1000", *goals
+        )
         run(cfg)
         learned[name] = read_checkpoint(tmp_path / name / "checkpoints" / "step_0003000.pt")["learner"]
     assert len(learned["left"]["abstraction"]["rules"]["uid"]) > 0  # it learned something
