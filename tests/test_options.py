@@ -300,3 +300,35 @@ def test_a_rest_that_only_carries_the_last_commands_motion_is_worth_nothing_once
     rest, plus = 1 * 3 + 1, 2 * 3 + 1  # (motor 0 code, motor 1 code) -> action index
     assert values[0][rest] > 0.3 * values[0][plus]  # the carried motion made rest look useful
     assert values[1][rest] == 0.0 and values[1][plus] > 0.9  # settled: rest goes nowhere
+
+
+def test_a_split_cells_transitions_are_counted_again_from_the_kept_stream():
+    """rl.restore_splits: a problem lives 12,000 babbling steps; then landmarks split one of its
+    state variables (hx at 3.0) and a motor (ux at 700). The remap drops every transition
+    through a split cell; counting just those again from the kept stream gives the model of a
+    problem counted from the whole stream at the new landmarks, count for count."""
+    from devlearn.model.abstraction import StreamSettings
+
+    model, problem = _hand_cells((0.0,), StreamSettings(replay=100_000))
+    lived = problem()
+    no_rules = torch.zeros(0, dtype=torch.bool)
+    model.on_stream.append(lambda codes, a, s: options.observe([lived], {0: 0}, no_rules, codes, a, s, False))
+    model.on_landmark.append(lived.remap)
+    babble(model, 12_000, seed=0)
+    hx, ux = perception.indices(["hx", "ux"])
+    model.insert_landmark(hx, 3.0)
+    model.insert_landmark(ux, 700.0)
+    assert [cell[:2] for cell in lived.split_cells] == [(True, 0), (False, 0)]
+    dropped = float(lived.model.counts.sum())
+    for codes, activated, succeeded in model.replay([]):
+        options.observe([lived], {0: 0}, no_rules, codes, activated, succeeded, False, split_cells_only=True)
+    sizes = model.spaces.n_values()
+    hy, uy = perception.indices(["hy", "uy"])
+    fresh = RLProblem(  # posed now: over the new landmarks' cells
+        0, [hx, hy], [int(sizes[hx]), int(sizes[hy])], [ux, uy], [int(sizes[ux]), int(sizes[uy])], lived.settings
+    )
+    for codes, activated, succeeded in model.replay([]):
+        options.observe([fresh], {0: 0}, no_rules, codes, activated, succeeded, False)
+    assert fresh.state_sizes == lived.state_sizes and fresh.action_sizes == lived.action_sizes
+    assert dropped < 0.95 * float(fresh.model.counts.sum())  # the split lost transitions ...
+    assert torch.equal(lived.model.keys, fresh.model.keys) and torch.equal(lived.model.counts, fresh.model.counts)

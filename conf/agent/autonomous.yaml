@@ -66,6 +66,7 @@ rl:                            # the RL problem of each rule with |C| > 1 and Go
   reach_unplanned: false       # our choice: true = in a state where no action has value (the plan knows no way on from there), backchain the context variable farthest from the nearest Good cell toward it, as a one-variable context is reached (paper 3); false = the plan's choice (all ties: at random)
   plan_variables: 0            # our choice (learner model, reward e2): a plan's state has at least this many variables: a context of fewer is widened by the variables most used in the contexts of the rules with the same E1 (0: the context alone; paper 3 poses no RL problem for |C| = 1)
   settle_steps: 0              # our choice (learner model): a timestep counts in the transition model only once its command's qualitative action has been held this many steps (1: not the step after a switch, when the hand still carries the last command's motion and a rest seems to lead between cells); 0 = every timestep
+  restore_splits: false        # our choice (learner model, stream.replay > 0): true = when a landmark splits a plan's cells, the transitions the split dropped are counted again from the kept stream at the new landmarks; false = they are lost (the plan forgets each cell a landmark cuts: late landmarks fragment it)
 explore:                       # the activation loop (paper 4)
   babble_probability: 0.2      # paper 4: a random motor babbling action with probability 0.2
   min_weight: 0.001            # paper 4: w_r = max(epsilon, I_r P_r), epsilon = 0.001

@@ -100,10 +100,12 @@ class Knowledge:
                 settle_steps=settings.settle_steps,
             )
 
-    def _count_from_replay(self, posed) -> None:
+    def _count_from_replay(self, posed, split_cells_only: bool = False) -> None:
         """stream.replay: a newly posed problem's model counts the kept stream at once, so a rule
         whose context changed does not start its plan from nothing (options learned from all
-        the experience kept, not only the experience since the problem was posed)."""
+        the experience kept, not only the experience since the problem was posed); with
+        split_cells_only (rl.restore_splits), a problem whose cells a landmark split this pass
+        counts again just the transitions the split dropped."""
         model = self.abstraction
         rules = [self.index_of[problem.rule_uid] for problem in posed]
         column_of = {problem.rule_uid: column for column, problem in enumerate(posed)}
@@ -118,6 +120,7 @@ class Knowledge:
                 succeeded,
                 with_outcomes=self.problems.settings.reward == "e2",
                 settle_steps=self.problems.settings.settle_steps,
+                split_cells_only=split_cells_only,
             )
 
     def plans_to_e2(self, problem) -> bool:
@@ -135,6 +138,11 @@ class Knowledge:
         settings = self.problems.settings
         if settings.learner == "model" and posed and model.config.stream.replay > 0:
             self._count_from_replay(posed)
+        split = [p for p in self.problems.problems.values() if p.split_cells and p not in posed]
+        if settings.learner == "model" and settings.restore_splits and split and model.config.stream.replay > 0:
+            self._count_from_replay(split, split_cells_only=True)
+        for problem in self.problems.problems.values():
+            problem.split_cells = []
         if settings.learner == "model":  # the plans, from every problem's model at once
             options.plan(
                 self.problems.problems.values(),

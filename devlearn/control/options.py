@@ -127,13 +127,16 @@ def observe(
     succeeded: torch.Tensor,
     with_outcomes: bool,
     settle_steps: int = 0,
+    split_cells_only: bool = False,
 ) -> None:
     """Feed a resolved stretch of the stream to every problem's model.
 
     codes [T + 1, V]: rows 0..T (the command issued at row t in its motor columns);
     activated, succeeded [T, R]: rule r's E1 seen at row t + 1, and whether E2 followed.
     Transition t goes from row t to row t + 1 under row t's command; with settle_steps k it
-    counts only once that command's qualitative action has been held k rows."""
+    counts only once that command's qualitative action has been held k rows. With
+    split_cells_only, only the transitions a landmark's split dropped are counted (from a split
+    state or action, or into a split state: rl.restore_splits)."""
     if len(codes) < 2:
         return
     keep = None
@@ -152,11 +155,29 @@ def observe(
                 fired = torch.cat([torch.zeros(1, dtype=torch.bool), fired[:-1]])
                 outcome = torch.cat([torch.zeros(1, dtype=torch.long), outcome[:-1]])
             following = torch.where(fired, problem.n_states + outcome, following)
+        chosen = None
         if settle_steps > 0:
             if keep is None:  # every problem acts on the same motors
                 keep = settled(codes[:, problem.motors], settle_steps)
-            now, actions, following = now[keep], actions[keep], following[keep]
+            chosen = keep
+        if split_cells_only:
+            split = split_transitions(problem, codes, following >= problem.n_states)
+            chosen = split if chosen is None else chosen & split
+        if chosen is not None:
+            now, actions, following = now[chosen], actions[chosen], following[chosen]
         problem.model.add(now, actions, following, problem.n_states, problem.n_actions)
+
+
+def split_transitions(problem, codes: torch.Tensor, terminal: torch.Tensor) -> torch.Tensor:
+    """[T] the transitions of codes [T + 1, V] that touch the problem's split cells, as
+    TransitionModel.remap drops them: from a split state or action, or into a split state
+    (not an outcome)."""
+    touching = torch.zeros(len(codes) - 1, dtype=torch.bool)
+    for on_states, axis, low, high in problem.split_cells:
+        column = codes[:, problem.context[axis] if on_states else problem.motors[axis]]
+        inside = (column >= low) & (column <= high)
+        touching |= inside[:-1] | (inside[1:] & ~terminal) if on_states else inside[:-1]
+    return touching
 
 
 def plan(

@@ -47,6 +47,7 @@ class RLSettings:
     reach_unplanned: bool = False  # where no action has value (the plan knows no way on), backchain toward Good
     plan_variables: int = 0  # model + e2: a plan's state has at least this many variables (0: the context's)
     settle_steps: int = 0  # model: a timestep counts once its command's qualitative action was held this long
+    restore_splits: bool = False  # model + stream.replay: a landmark's split cells recount their transitions
 
     def __post_init__(self) -> None:
         if self.learner not in ("sarsa", "model"):
@@ -90,6 +91,9 @@ class RLProblem:
         self.episodes = 0
         self.reached = 0  # episodes that reached Good
         self.model = TransitionModel()  # rl.learner = model: n(s, a, s') from every timestep
+        # cells split by landmarks since the last learning pass, whose transitions the model
+        # dropped: (on_states, axis, low code, high code) in today's codes (rl.restore_splits)
+        self.split_cells: list[tuple[bool, int, int, int]] = []
 
     @property
     def n_states(self) -> int:
@@ -189,7 +193,18 @@ class RLProblem:
     def remap(self, insertion: Insertion) -> None:
         """Split the axis of the variable that got a landmark (context or motor): the split
         value's row (or action column) is copied into the three that replace it; the model's
-        transitions through the split value are dropped."""
+        transitions through the split value are dropped (and noted in `split_cells`)."""
+        axes = {True: self.context, False: self.motors}
+        self.split_cells = [
+            (on_states, axis, *insertion.new_range(low, high))
+            if axes[on_states][axis] == insertion.variable
+            else (on_states, axis, low, high)
+            for on_states, axis, low, high in self.split_cells
+        ]
+        for on_states, variables in axes.items():
+            if insertion.variable in variables:
+                split = insertion.split_code
+                self.split_cells.append((on_states, variables.index(insertion.variable), split, split + 2))
         if insertion.variable in self.motors:
             axis = self.motors.index(insertion.variable)
             self.model.remap(insertion, axis, False, self.state_sizes, self.action_sizes)
