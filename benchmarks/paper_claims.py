@@ -131,18 +131,12 @@ def evaluate_on_toward(run_dir: Path, trials: int, agent: str = "autonomous") ->
 
 
 def trained_on_toward(directory: Path) -> dict:
-    """Learners trained on the toward goal: final rates per agent, and the first checkpoint at
-    which each seed reached the autonomous agent's level is left to the reader's curve."""
-    from devlearn.plot import collect
+    """Learners trained on the toward goal: each agent's final rates per regime and its steps."""
+    from devlearn.plot import collect, final_rates
 
     finals = {}
     for agent, curves in collect(directory).items():
-        for regime in ("hard", "uniform"):
-            values = []
-            for rows in curves.values():
-                mine = [r for r in rows if r["regime"] == regime]
-                values.append(max(mine, key=lambda r: r["timestep"])["success_rate"])
-            finals.setdefault(agent, {})[regime] = values
+        finals[agent] = {regime: final_rates(curves, regime) for regime in ("hard", "uniform")}
         finals[agent]["steps"] = max(r["timestep"] for rows in curves.values() for r in rows)
     return finals
 

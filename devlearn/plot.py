@@ -50,6 +50,16 @@ def collect(sweep_dir: str | Path) -> dict[str, dict[int, list[dict]]]:
     return runs
 
 
+def final_rates(curves: dict[int, list[dict]], regime: str) -> list[float]:
+    """Each seed's success rate at its last checkpoint under `regime` (seeds without one left out)."""
+    values = []
+    for rows in curves.values():
+        mine = [r for r in rows if r["regime"] == regime]
+        if mine:
+            values.append(max(mine, key=lambda r: r["timestep"])["success_rate"])
+    return values
+
+
 def aggregate(curves: dict[int, list[dict]], regime: str):
     """timesteps, mean success rate, standard error over seeds (n - 1 in the deviation)."""
     import numpy as np
@@ -157,11 +167,7 @@ def plot_sweep(sweep_dir: str | Path, out_dir: str | Path | None = None, referen
     finals: dict[tuple[str, str], list[float]] = {}
     for agent, curves in sorted(runs.items()):
         for regime in FIGURES:
-            values = []
-            for rows in curves.values():
-                mine = [r for r in rows if r["regime"] == regime]
-                if mine:
-                    values.append(max(mine, key=lambda r: r["timestep"])["success_rate"])
+            values = final_rates(curves, regime)
             if values:
                 finals[(agent, regime)] = values
                 error = np.std(values, ddof=1) / np.sqrt(len(values)) if len(values) > 1 else 0.0

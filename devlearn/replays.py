@@ -34,6 +34,11 @@ def goal_arrow(result: EvaluationResult, trial: int) -> tuple[float, float] | No
         return None
 
 
+def _unit(colour: tuple[int, int, int]) -> tuple[float, ...]:
+    """A 0-255 colour as matplotlib takes it."""
+    return tuple(c / 255 for c in colour)
+
+
 class _View:
     """World (x right, y away from the agent) to pixels (y up), the tray filling the frame."""
 
@@ -124,17 +129,15 @@ def trial_grid(
         track = result.trial_path(trial)
         outcome = int(result.outcome[trial])
         tray = geometry.tray_half
-        axes.add_patch(Rectangle((-tray[0], -tray[1]), 2 * tray[0], 2 * tray[1], color=[c / 255 for c in TRAY]))
+        axes.add_patch(Rectangle((-tray[0], -tray[1]), 2 * tray[0], 2 * tray[1], color=_unit(TRAY)))
         for (x, y), filled in ((track[0, 2:].tolist(), False), (track[-1, 2:].tolist(), True)):
             side = geometry.block_half
-            axes.add_patch(
-                Rectangle((x - side, y - side), 2 * side, 2 * side, fill=filled, color=[c / 255 for c in BLOCK])
-            )
-        axes.plot(track[:, 0], track[:, 1], color=[c / 255 for c in PATH], lw=1)
-        axes.plot(track[0, 0], track[0, 1], "o", color=[c / 255 for c in HAND], ms=3)
+            axes.add_patch(Rectangle((x - side, y - side), 2 * side, 2 * side, fill=filled, color=_unit(BLOCK)))
+        axes.plot(track[:, 0], track[:, 1], color=_unit(PATH), lw=1)
+        axes.plot(track[0, 0], track[0, 1], "o", color=_unit(HAND), ms=3)
         x, y = track[-1, :2].tolist()
         side = geometry.hand_half
-        axes.add_patch(Rectangle((x - side, y - side), 2 * side, 2 * side, fill=False, color=[c / 255 for c in HAND]))
+        axes.add_patch(Rectangle((x - side, y - side), 2 * side, 2 * side, fill=False, color=_unit(HAND)))
         arrow = goal_arrow(result, trial)
         if arrow is not None:
             x, y = track[0, 2:].tolist()
@@ -142,7 +145,7 @@ def trial_grid(
                 "", (x + 4 * arrow[0], y + 4 * arrow[1]), (x, y), arrowprops={"arrowstyle": "->", "color": "darkorange"}
             )
         goal = result.trials.goals[int(result.trials.goal[trial])].name
-        colour = [c / 255 for c in OUTCOME_COLOURS[outcome]]
+        colour = _unit(OUTCOME_COLOURS[outcome])
         axes.set_title(f"{goal}: {OUTCOMES[outcome]} ({int(result.steps[trial])})", fontsize=7, color=colour)
         axes.set_xlim(-half, half)
         axes.set_ylim(-half, half)

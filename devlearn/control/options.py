@@ -21,8 +21,9 @@ that crosses the cell quickly is worth nearly its target. But in the step after 
 hand still carries the last command's motion (0.08 of a full 0.5 per step), so a rest seen
 there sometimes leaves s, and held "until s is left" it is worth half a real action; with
 `rl.settle_steps` k, a timestep counts only once its command's qualitative action has been
-held k steps, so the model is of holding a, not of what came before it. After each learning pass, value
-iteration over all problems at once (one flat tensor of every problem's transitions); a
+held k steps, so the model is of holding a, not of what came before it.
+
+After each learning pass, value iteration over all problems at once (one flat tensor of every problem's transitions); a
 plan aims at Good (or at E2 itself: a touch from the wrong side is a failed outcome, not a
 way into Good). Q is written into each problem's table; the controller's epsilon-greedy
 choice reads it as it reads Sarsa's.
