@@ -2,13 +2,15 @@
 
 Reads top to bottom:
   1. make_networks   -- a ProbabilisticActor (TanhNormal squashed onto the motor range,
-                        loc/scale from an MLP through NormalParamExtractor) and a
+                        loc/scale from an MLP through NormalParamExtractor; or, for discrete
+                        motor choices, a OneHotCategorical over the MLP's logits) and a
                         ValueOperator critic.
   2. PPOUpdate       -- torchrl's GAE and ClipPPOLoss with Adam; one call updates on one
                         batch (epochs x minibatches).
-  3. PPO             -- the learner behind the shared protocol: observation = the 15 sensor
-                        variables + the goal one-hot, normalised by torchrl's
-                        ObservationNorm statistics; deterministic actions at evaluation.
+  3. PPO             -- the learner behind the shared protocol (baselines/neural.py): observation
+                        = the 15 sensor variables + the goal one-hot, normalised by torchrl's
+                        ObservationNorm statistics; deterministic actions at evaluation (the
+                        squashed mean, or the most probable choice).
   4. PPOTraining     -- the session: a torchrl Collector over the batched HitBlockEnv
                         (the tile coder's rewards and episode ends, shared code).
 `train_on(env, ...)` runs the same networks and update on any torchrl env (the
@@ -22,36 +24,55 @@ from tensordict import TensorDict
 from tensordict.nn import NormalParamExtractor, TensorDictModule
 from torch import nn
 from torchrl.collectors import Collector
-from torchrl.envs import ObservationNorm, TransformedEnv
 from torchrl.envs.utils import ExplorationType, set_exploration_type
-from torchrl.modules import MLP, ProbabilisticActor, TanhNormal, ValueOperator
+from torchrl.modules import MLP, OneHotCategorical, ProbabilisticActor, TanhNormal, ValueOperator
 from torchrl.objectives import ClipPPOLoss
 from torchrl.objectives.value import GAE
 
-from devlearn.learner import HeldActions, Learner, LearnerContext, TrainingSession, TrainingSetup
-from devlearn.task.hit_block import observation_size, task_observation
+from baselines.neural import NeuralLearner, task_env
+from devlearn.learner import LearnerContext, TrainingSession, TrainingSetup
 
 
 # ---------------------------------------------------------------------------- 1. networks
-def make_networks(observation_size: int, action_low: torch.Tensor, action_high: torch.Tensor, hidden: int, layers: int):
-    action_size = action_low.numel()
-    policy_net = nn.Sequential(
-        MLP(
-            in_features=observation_size,
-            out_features=2 * action_size,
-            num_cells=[hidden] * layers,
-            activation_class=nn.Tanh,
-        ),
-        NormalParamExtractor(),
-    )
-    actor = ProbabilisticActor(
-        TensorDictModule(policy_net, in_keys=["observation"], out_keys=["loc", "scale"]),
-        in_keys=["loc", "scale"],
-        distribution_class=TanhNormal,
-        distribution_kwargs={"low": action_low, "high": action_high},
-        return_log_prob=True,
-        default_interaction_type=ExplorationType.RANDOM,
-    )
+def make_networks(
+    observation_size: int,
+    action_low: torch.Tensor,
+    action_high: torch.Tensor,
+    hidden: int,
+    layers: int,
+    n_choices: int | None = None,
+):
+    """Continuous forces in [low, high] (n_choices None), or one of n_choices discrete actions."""
+    if n_choices is None:
+        action_size = action_low.numel()
+        policy_net = nn.Sequential(
+            MLP(
+                in_features=observation_size,
+                out_features=2 * action_size,
+                num_cells=[hidden] * layers,
+                activation_class=nn.Tanh,
+            ),
+            NormalParamExtractor(),
+        )
+        actor = ProbabilisticActor(
+            TensorDictModule(policy_net, in_keys=["observation"], out_keys=["loc", "scale"]),
+            in_keys=["loc", "scale"],
+            distribution_class=TanhNormal,
+            distribution_kwargs={"low": action_low, "high": action_high},
+            return_log_prob=True,
+            default_interaction_type=ExplorationType.RANDOM,
+        )
+    else:
+        policy_net = MLP(
+            in_features=observation_size, out_features=n_choices, num_cells=[hidden] * layers, activation_class=nn.Tanh
+        )
+        actor = ProbabilisticActor(
+            TensorDictModule(policy_net, in_keys=["observation"], out_keys=["logits"]),
+            in_keys=["logits"],
+            distribution_class=OneHotCategorical,
+            return_log_prob=True,
+            default_interaction_type=ExplorationType.RANDOM,
+        )
     critic = ValueOperator(
         MLP(in_features=observation_size, out_features=1, num_cells=[hidden] * layers, activation_class=nn.Tanh),
         in_keys=["observation"],
@@ -162,7 +183,7 @@ def train_on(
 
 
 # ---------------------------------------------------------------------------- 3. the learner
-class PPO(Learner):
+class PPO(NeuralLearner):
     name = "ppo"
 
     def __init__(
@@ -180,18 +201,19 @@ class PPO(Learner):
         minibatch: int = 256,
         max_grad_norm: float = 0.5,
         action_hold: int = 10,
+        motors: str = "continuous",
+        motor_bins: int = 10,
         training_worlds: int = 20,
         timesteps_per_batch: int = 2000,
         normalisation_frames: int = 2000,
     ):
-        super().__init__(context)
+        super().__init__(context, action_hold, motors, motor_bins, normalisation_frames)
         geometry = context.geometry
-        self.n_goals = len(context.goals)
-        self.observation_size = observation_size(self.n_goals)
         low = torch.full((2,), geometry.motor_low)
         high = torch.full((2,), geometry.motor_high)
         torch.manual_seed(context.seed)
-        self.actor, self.critic = make_networks(self.observation_size, low, high, hidden, layers)
+        n_choices = None if self.motor_table is None else len(self.motor_table)
+        self.actor, self.critic = make_networks(self.observation_size, low, high, hidden, layers, n_choices)
         self.hyper = dict(
             gamma=gamma,
             lmbda=lmbda,
@@ -203,47 +225,28 @@ class PPO(Learner):
             minibatch=minibatch,
             max_grad_norm=max_grad_norm,
         )
-        self.action_hold, self.training_worlds = action_hold, training_worlds
+        self.training_worlds = training_worlds
         # one env step = action_hold timesteps: a batch holds timesteps_per_batch timesteps
         self.frames_per_batch = timesteps_per_batch // action_hold
-        self.normalisation_frames = normalisation_frames
         if timesteps_per_batch % action_hold or self.frames_per_batch % training_worlds:
             raise ValueError("ppo: timesteps_per_batch / action_hold must be a whole multiple of training_worlds")
-        # ObservationNorm statistics (set from random rollouts when training starts)
-        self.observation_loc = torch.zeros(self.observation_size)
-        self.observation_scale = torch.ones(self.observation_size)
         self.generator = torch.Generator().manual_seed(context.seed)
         self.optimizer_state = None
-        self._held = None
 
-    def normalise(self, observation: torch.Tensor) -> torch.Tensor:
-        # ObservationNorm(standard_normal=True): (x - loc) / scale
-        return (observation - self.observation_loc) / self.observation_scale
+    def decide(self, observation: torch.Tensor, explore: bool) -> torch.Tensor:
+        kind = ExplorationType.RANDOM if explore else ExplorationType.DETERMINISTIC
+        with set_exploration_type(kind):
+            return self.actor(TensorDict({"observation": observation}, batch_size=[len(observation)]))["action"]
 
-    def reset(self, worlds: torch.Tensor) -> None:
-        if self._held is None or len(self._held) != len(worlds):
-            self._held = HeldActions(len(worlds), self.action_hold, (2,), torch.float64)
-        self._held.restart(worlds)
-
-    def act(self, variables: torch.Tensor, goals: torch.Tensor, explore: bool = False) -> torch.Tensor:
-        if self._held is None or len(self._held) != len(variables):
-            self.reset(torch.ones(len(variables), dtype=torch.bool))
-        due = self._held.due()
-        if due.any():
-            observation = self.normalise(task_observation(variables[due], goals[due], self.n_goals).to(torch.float32))
-            kind = ExplorationType.RANDOM if explore else ExplorationType.DETERMINISTIC
-            with torch.no_grad(), set_exploration_type(kind):
-                action = self.actor(TensorDict({"observation": observation}, batch_size=[int(due.sum())]))["action"]
-            self._held.set(due, action.to(torch.float64))
-        self._held.tick()
-        return self._held.action.clone()
+    def state_value(self, observation: torch.Tensor) -> torch.Tensor:
+        """The critic's V(s) of [k, observation_size] normalised observations."""
+        return self.critic(TensorDict({"observation": observation}, batch_size=[len(observation)]))["state_value"][:, 0]
 
     def state_dict(self) -> dict:
         return {
             "actor": self.actor.state_dict(),
             "critic": self.critic.state_dict(),
-            "observation_loc": self.observation_loc.clone(),
-            "observation_scale": self.observation_scale.clone(),
+            **self.normalisation_state(),
             "optimizer": self.optimizer_state,
             "generator": self.generator.get_state(),
         }
@@ -256,8 +259,7 @@ class PPO(Learner):
             raise ValueError(
                 f"ppo checkpoint does not match this network configuration ({type(error).__name__})"
             ) from None
-        self.observation_loc.copy_(state["observation_loc"])
-        self.observation_scale.copy_(state["observation_scale"])
+        self.load_normalisation_state(state)
         self.optimizer_state = state["optimizer"]
         self.generator.set_state(state["generator"])
 
@@ -271,25 +273,11 @@ class PPOTraining(TrainingSession):
     One env step = `action_hold` timesteps of every world; the budget counts timesteps."""
 
     def __init__(self, learner: PPO, setup: TrainingSetup):
-        from devlearn.task.envs import HitBlockEnv
-
         self.learner, self.setup = learner, setup
-        base = HitBlockEnv(
-            learner.training_worlds, setup.world_config, setup.task_config, learner.action_hold, seed=setup.seed
-        )
-        self.norm = ObservationNorm(in_keys=["observation"], standard_normal=True)
-        self.env = TransformedEnv(base, self.norm)
-        if bool((learner.observation_scale == 1).all() and (learner.observation_loc == 0).all()):
-            # statistics from a random-motor rollout (cat over batch and time)
-            torch.manual_seed(setup.seed)
-            self.norm.init_stats(
-                num_iter=max(1, learner.normalisation_frames // learner.training_worlds), reduce_dim=(0, 1), cat_dim=1
-            )
-            learner.observation_loc.copy_(self.norm.loc.reshape(-1))
-            learner.observation_scale.copy_(self.norm.scale.reshape(-1).clamp(min=1e-3))
+        self.env, self.norm = task_env(learner, setup, learner.training_worlds)
         self.update = PPOUpdate(learner.actor, learner.critic, **learner.hyper, generator=learner.generator)
         self.collector = None
-        self.timesteps = self.episodes = self.successes = 0
+        self.timesteps = self.episodes = self.successes = self.wrong = 0
         self.collect_seconds = self.update_seconds = 0.0
 
     def advance(self, steps: int) -> dict:
@@ -327,11 +315,13 @@ class PPOTraining(TrainingSession):
             done = batch["next", "done"]
             self.episodes += int(done.sum())
             self.successes += int((batch["next", "reward"] > 0).sum())
+            self.wrong += int((batch["next", "reward"] < 0).sum())
             self.timesteps += per_batch
         learner.optimizer_state = self.update.optimizer.state_dict()
         return {
             "episodes": self.episodes,
             "training_successes": self.successes,
+            "training_wrong": self.wrong,
             "loss": stats["loss"],
             "collect_seconds": round(self.collect_seconds, 2),
             "update_seconds": round(self.update_seconds, 2),
@@ -347,11 +337,13 @@ class PPOTraining(TrainingSession):
             "timesteps": self.timesteps,
             "episodes": self.episodes,
             "successes": self.successes,
+            "wrong": self.wrong,
             "task": self.env.base_env.task.state_dict(),
         }
 
     def load_state_dict(self, state: dict) -> None:
         self.timesteps, self.episodes, self.successes = state["timesteps"], state["episodes"], state["successes"]
+        self.wrong = state.get("wrong", 0)  # counted since issue 16
         self.env.base_env.task.load_state_dict(state["task"])
 
     def close(self) -> None:

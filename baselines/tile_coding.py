@@ -29,6 +29,7 @@ from typing import Sequence
 import torch
 
 from devlearn.learner import HeldActions, Learner, LearnerContext, TrainingSession, TrainingSetup
+from devlearn.task.envs import motor_choices
 from devlearn.world import perception
 
 _HASH_PRIME = 2_147_483_647  # 2^31 - 1: every product below stays inside int64
@@ -189,9 +190,7 @@ class TileSarsa(Learner):
         self.n_active = n_tilings * len(self.groups)
         # Motors: 10 equal-width bins over [low, high]; an action is one bin's centre per motor.
         self.motor_low, self.motor_high, self.motor_bins = geometry.motor_low, geometry.motor_high, motor_bins
-        width = (geometry.motor_high - geometry.motor_low) / motor_bins
-        centres = geometry.motor_low + width * (torch.arange(motor_bins, dtype=torch.float64) + 0.5)
-        self.actions = torch.cartesian_prod(centres, centres)  # [100, 2]: (ux, uy)
+        self.actions = motor_choices(geometry, "bins", motor_bins)  # [100, 2]: (ux, uy)
         self.direction_threshold = direction_threshold
         self.generator = torch.Generator().manual_seed(context.seed)
         self.held = HeldActions(1, action_hold)

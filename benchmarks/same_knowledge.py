@@ -12,6 +12,7 @@ Prints `IDENTICAL` or the first differences, and exits 1 when they differ.
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 
@@ -65,9 +66,11 @@ def compare(a: Path, b: Path, ignored: frozenset = frozenset(IGNORED)) -> list[s
     if a.is_file():
         return differences(load(a), load(b), ignored=ignored)
     found = []
-    for name in ("curve.csv", "knowledge.jsonl"):
-        if (a / name).read_text() != (b / name).read_text():
-            found.append(f"{name} differs")
+    if (a / "curve.csv").read_text() != (b / "curve.csv").read_text():
+        found.append("curve.csv differs")
+    # knowledge.jsonl line by line, its timings left out like the checkpoints'
+    rows = [[json.loads(line) for line in (run / "knowledge.jsonl").read_text().splitlines()] for run in (a, b)]
+    found += [f"knowledge.jsonl: {d}" for d in differences(rows[0], rows[1], ignored=ignored)]
     names = sorted(p.name for p in (a / "checkpoints").glob("step_*.pt"))
     if names != sorted(p.name for p in (b / "checkpoints").glob("step_*.pt")):
         found.append("the checkpoints differ in number")

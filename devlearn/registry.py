@@ -13,6 +13,7 @@ REGISTRY: dict[str, str] = {
     "tile_sarsa": "baselines.tile_coding:TileSarsa",
     "tile_sarsa_paper": "baselines.tile_coding:TileSarsa",
     "ppo": "baselines.ppo:PPO",
+    "dqn": "baselines.dqn:DQN",
     "autonomous": "devlearn.agent:AutonomousLearner",
 }
 

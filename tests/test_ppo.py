@@ -97,7 +97,7 @@ def test_hit_block_gymnasium_env_passes_env_checker_and_takes_trials():
     assert info["goal"] == "left" and observation.shape == (18,)
     total, terminated = 0.0, False
     for _ in range(60):
-        observation, reward, terminated, truncated, _ = env.step([-1000.0, 0.0])
+        observation, reward, terminated, truncated, _ = env.step([-1.0, 0.0])  # full force left
         total += reward
         if terminated:
             break

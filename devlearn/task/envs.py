@@ -5,6 +5,8 @@ Both wrap `devlearn.task.hit_block.HitBlockTask`, so rewards, episode ends and t
 the ones the tile coder trains on. Observation: the 15 sensor variables and the goal
 one-hot ("observation", float32). One environment step holds the action for
 `action_hold` timesteps (rewards summed; a world whose episode ends mid-hold stops there).
+`DiscreteMotors` turns the force pair into a choice among a few (`motor_choices`), for
+learners with discrete actions; `HitBlock-v0` takes actions in [-1, 1] (forces / 1000).
 """
 
 from __future__ import annotations
@@ -13,12 +15,48 @@ import gymnasium as gym
 import numpy as np
 import torch
 from tensordict import TensorDict, TensorDictBase
-from torchrl.data import Bounded, Composite, Unbounded
-from torchrl.envs import EnvBase
+from torchrl.data import Bounded, Composite, OneHot, Unbounded
+from torchrl.envs import EnvBase, Transform
 
 from devlearn.task.config import TaskConfig
-from devlearn.task.hit_block import HitBlockTask, observation_size, task_observation
+from devlearn.task.hit_block import HitBlockTask, observation_bounds, observation_size, task_observation
 from devlearn.world.world import WorldConfig
+
+
+def motor_choices(geometry, kind: str = "bins", bins: int = 10) -> torch.Tensor:
+    """A discrete set of motor commands, [n, 2] forces (ux, uy), for learners that choose:
+
+    bins   the centres of `bins` equal-width bins per motor, every pair (paper 5.1: the tile
+           coder's 10 x 10 = 100 actions; with 10 bins the centres at +-100 lie in the dead zone)
+    signs  each motor at -full, 0 or +full force: 9 actions, every non-zero one past the dead zone
+    """
+    if kind == "bins":
+        if bins < 1:
+            raise ValueError(f"motor bins must be >= 1, got {bins}")
+        width = (geometry.motor_high - geometry.motor_low) / bins
+        levels = geometry.motor_low + width * (torch.arange(bins, dtype=torch.float64) + 0.5)
+    elif kind == "signs":
+        levels = torch.tensor([geometry.motor_low, 0.0, geometry.motor_high], dtype=torch.float64)
+    else:
+        raise ValueError(f"motor choices are 'bins' or 'signs', got {kind!r}")
+    return torch.cartesian_prod(levels, levels)
+
+
+class DiscreteMotors(Transform):
+    """The env's action becomes a one-hot choice among the rows of `table` ([n, 2] forces)."""
+
+    def __init__(self, table: torch.Tensor):
+        super().__init__(in_keys_inv=["action"], out_keys_inv=["action"])
+        self.register_buffer("table", table.to(torch.float32))
+
+    def _inv_apply_transform(self, action: torch.Tensor) -> torch.Tensor:
+        return self.table[action.argmax(-1)]
+
+    def transform_input_spec(self, input_spec: Composite) -> Composite:
+        forces = input_spec["full_action_spec", "action"]
+        n = len(self.table)
+        input_spec["full_action_spec", "action"] = OneHot(n, shape=(*forces.shape[:-1], n), dtype=torch.long)
+        return input_spec
 
 
 class HitBlockEnv(EnvBase):
@@ -94,7 +132,11 @@ class HitBlockEnv(EnvBase):
 
 class HitBlockGymEnv(gym.Env):
     """The task for any gymnasium RL library: one world, a regime drawn per episode;
-    `reset(options={"hand": (x, y), "block": (x, y), "goal": "left"})` sets a trial."""
+    `reset(options={"hand": (x, y), "block": (x, y), "goal": "left"})` sets a trial.
+
+    Gymnasium's conventions, so that an off-the-shelf library starts outside the dead zone:
+    the action is in [-1, 1]^2 (forces = 1000 x action; |action| < 0.3 moves nothing) and the
+    observation box is finite (`observation_bounds`; values outside it are clipped)."""
 
     metadata = {"render_modes": []}
 
@@ -104,8 +146,14 @@ class HitBlockGymEnv(gym.Env):
         self.env = HitBlockEnv(1, world_config or WorldConfig(), task_config or TaskConfig(), action_hold)
         self.goals = self.env.task.goals
         geometry = self.env.task.geometry
-        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (observation_size(len(self.goals)),), np.float32)
-        self.action_space = gym.spaces.Box(geometry.motor_low, geometry.motor_high, (2,), np.float32)
+        low, high = observation_bounds(geometry, len(self.goals))
+        self.observation_space = gym.spaces.Box(low.numpy().astype(np.float32), high.numpy().astype(np.float32))
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
+        self.force_scale = geometry.motor_high  # action 1 = full force
+
+    def _observation(self) -> np.ndarray:
+        observation = self.env._observation()[0].numpy()
+        return np.clip(observation, self.observation_space.low, self.observation_space.high)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
@@ -125,16 +173,14 @@ class HitBlockGymEnv(gym.Env):
             self.env.task.reset(trial=trial)
         else:
             self.env.task.reset()
-        observation = self.env._observation()[0].numpy()
-        return observation, {"goal": self.goals[int(self.env.task.goal[0])].name}
+        return self._observation(), {"goal": self.goals[int(self.env.task.goal[0])].name}
 
     def step(self, action):
-        td = TensorDict(
-            {"action": torch.as_tensor(np.asarray(action), dtype=torch.float32).reshape(1, 2)}, batch_size=[1]
-        )
+        forces = np.clip(np.asarray(action, dtype=np.float32), -1.0, 1.0) * self.force_scale
+        td = TensorDict({"action": torch.as_tensor(forces).reshape(1, 2)}, batch_size=[1])
         out = self.env._step(td)
         return (
-            out["observation"][0].numpy(),
+            self._observation(),
             float(out["reward"][0, 0]),
             bool(out["terminated"][0, 0]),
             bool(out["truncated"][0, 0]),

@@ -37,6 +37,31 @@ def task_observation(variables: torch.Tensor, goals: torch.Tensor, n_goals: int)
     return torch.cat([variables[:, _SENSORS], one_hot], dim=1)
 
 
+def observation_bounds(geometry: Geometry, n_goals: int) -> tuple[torch.Tensor, torch.Tensor]:
+    """Finite (low, high) of `task_observation`, for libraries that want a bounded box: the hand
+    in its reach, the block on the tray (an episode ends at its first motion), the relation
+    their difference, a per-step change no larger than its variable's span, goal slots in [0, 1]."""
+    slack = geometry.hand_half  # the joint limits are soft: the hand can press a little past them
+    low, high = {}, {}
+    for axis, (h, b) in enumerate((("hx", "bx"), ("hy", "by"))):
+        low[h], high[h] = geometry.reach_low[axis] - slack, geometry.reach_high[axis] + slack
+        low[b], high[b] = (
+            -geometry.tray_half[axis] - geometry.block_half,
+            geometry.tray_half[axis] + geometry.block_half,
+        )
+        c = "cx" if axis == 0 else "cy"
+        low[c], high[c] = low[h] - high[b], high[h] - low[b]
+    low["d"], high["d"] = 0.0, float(torch.tensor([high["cx"] - low["cx"], high["cy"] - low["cy"]]).norm())
+    low["ba"], high["ba"] = 0.0, 1.0
+    for name in ("hx", "hy", "bx", "by", "cx", "cy", "d"):
+        span = high[name] - low[name]
+        low[f"{name}_dot"], high[f"{name}_dot"] = -span, span
+    names = [perception.VARIABLES[i].name for i in _SENSORS]
+    lows = torch.tensor([low[n] for n in names] + [0.0] * n_goals, dtype=torch.float64)
+    highs = torch.tensor([high[n] for n in names] + [1.0] * n_goals, dtype=torch.float64)
+    return lows, highs
+
+
 @dataclass
 class TaskStep:
     variables: torch.Tensor  # [N, 17] after the step
