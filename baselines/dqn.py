@@ -11,8 +11,8 @@ Reads top to bottom:
                        timesteps; greedy at evaluation.
   4. DQNTraining    -- the session: a torchrl Collector over the batched HitBlockEnv with an
                        EGreedyModule (epsilon annealed from eps_init to eps_end), a replay
-                       buffer of every decision (LazyTensorStorage), `updates_per_batch`
-                       gradient steps after each batch once `learning_starts` decisions are in.
+                       buffer of every decision (LazyTensorStorage), `updates_per_decision`
+                       gradient steps per decision collected, once `learning_starts` are in.
 
 One transition is one decision: R is the reward gathered while the choice was held and gamma
 is per decision, as in the tile coder's semi-MDP. A success or a wrong direction ends the
@@ -79,7 +79,7 @@ class DQN(NeuralLearner):
         batch_size: int = 128,
         buffer_size: int = 100_000,
         learning_starts: int = 1_000,
-        updates_per_batch: int = 80,
+        updates_per_decision: float = 1.0,
         eps_init: float = 1.0,
         eps_end: float = 0.05,
         eps_timesteps: int = 100_000,
@@ -105,7 +105,8 @@ class DQN(NeuralLearner):
             batch_size=batch_size,
             buffer_size=buffer_size,
             learning_starts=learning_starts,
-            updates_per_batch=updates_per_batch,
+            # gradient steps after each batch: updates_per_decision per decision collected
+            updates_per_batch=max(1, round(updates_per_decision * timesteps_per_batch / action_hold)),
             eps_init=eps_init,
             eps_end=eps_end,
             # EGreedyModule anneals per env step (a decision of every world)
@@ -150,7 +151,7 @@ class DQN(NeuralLearner):
 # ---------------------------------------------------------------------------- 4. training
 class DQNTraining(TrainingSession):
     """Collect `frames_per_batch` decisions over `training_worlds` worlds epsilon-greedily, store
-    them, take `updates_per_batch` gradient steps on replayed samples, repeat. The budget counts
+    them, take `updates_per_decision` gradient steps per decision on replayed samples, repeat. The budget counts
     timesteps (one decision = `action_hold` timesteps of a world)."""
 
     def __init__(self, learner: DQN, setup: TrainingSetup):

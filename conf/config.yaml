@@ -8,6 +8,7 @@ defaults:
   - task: hit_block
   - train: default
   - wandb: default
+  - tune: default
   - agent: autonomous   # the paper's learner; agent=tile_sarsa | tile_sarsa_paper | ppo | scripted | random
   - _self_
 

@@ -55,12 +55,18 @@ class WandbConf:
 
 
 @dataclass
+class TuneConf:
+    seeds: List[int] = field(default_factory=lambda: [100, 101, 102])
+
+
+@dataclass
 class Config:
     env: WorldConfig = field(default_factory=WorldConfig)
     eval: EvalConf = field(default_factory=EvalConf)
     task: Any = None  # typed by TaskConfig's own schema (task_schema, registered below)
     train: TrainConf = field(default_factory=TrainConf)
     wandb: WandbConf = field(default_factory=WandbConf)
+    tune: TuneConf = field(default_factory=TuneConf)
     agent: Any = None  # typed by conf/agent/<name>.yaml's own schema (agent_schema)
     seed: int = 0
     checkpoint: Optional[str] = None

@@ -14,7 +14,7 @@ max_grad_norm: 10.0       # our choice: gradient clipping
 batch_size: 128           # our choice: decisions per gradient step
 buffer_size: 100000       # our choice: holds every decision of a 340,000-timestep run (34,000 at action_hold 10)
 learning_starts: 1000     # our choice: decisions stored before the first gradient step
-updates_per_batch: 80     # our choice: one gradient step per decision collected
+updates_per_decision: 1.0 # our choice: one gradient step per decision collected (whatever action_hold is)
 eps_init: 1.0             # our choice: epsilon-greedy, annealed linearly ...
 eps_end: 0.05             # paper 5.1: the tile coder's epsilon, held after the annealing
 eps_timesteps: 100000     # our choice: ... over the first 100,000 timesteps
