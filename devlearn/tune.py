@@ -60,46 +60,48 @@ def main(cfg: DictConfig) -> float:
     return float(result["score"])
 
 
+def _cell(value: str) -> str:
+    try:
+        number = float(value)
+    except ValueError:
+        return value
+    return value if number.is_integer() else f"{number:.3g}"
+
+
 def report(sweep_dir: Path) -> str:
-    """The study in one markdown table: every trial's parameters, per-seed finals and score."""
+    """The study in one markdown table: each trial's swept parameters, per-seed finals, score."""
     trials = sorted(
         (json.loads(p.read_text()) | {"dir": p.parent.name} for p in sweep_dir.glob("*/trial.json")),
         key=lambda t: int(t["dir"]) if t["dir"].isdigit() else t["dir"],
     )
     if not trials:
         raise FileNotFoundError(f"no trial.json under {sweep_dir}")
-    swept = sorted({o.split("=")[0] for t in trials for o in t["overrides"] if not o.startswith("+experiment")})
+    values = [dict(o.split("=", 1) for o in t["overrides"] if "=" in o) for t in trials]
+    keys = sorted({k for v in values for k in v})
+    swept = [k for k in keys if len({v.get(k) for v in values}) > 1]
+    fixed = [f"{k}={values[0][k]}" for k in keys if k not in swept and k in values[0]]
     seeds = sorted({int(s) for t in trials for s in t["finals"]})
     regimes = sorted({r for t in trials for f in t["finals"].values() for r in f})
+    header = [f"seed {s} ({' / '.join(regimes)})" for s in seeds]
     lines = [
-        "| trial | "
-        + " | ".join(swept)
-        + " | "
-        + " | ".join(f"seed {s} ({' / '.join(regimes)})" for s in seeds)
-        + " | score |",
+        "| trial | " + " | ".join(k.removeprefix("agent.") for k in swept + header) + " | score |",
         "|---" * (2 + len(swept) + len(seeds)) + "|",
     ]
     best = max(t["score"] for t in trials)
-    for t in trials:
-        values = dict(o.split("=", 1) for o in t["overrides"] if "=" in o)
+    for t, v in zip(trials, values):
         finals = [t["finals"].get(str(s), {}) for s in seeds]
-        cells = [" / ".join(f"{f.get(r, float('nan')):.2f}" for r in regimes) for f in finals]
+        cells = [_cell(v.get(k, "")) for k in swept]
+        cells += [" / ".join(f"{f.get(r, float('nan')):.2f}" for r in regimes) for f in finals]
         score = f"**{t['score']:.3f}**" if t["score"] == best else f"{t['score']:.3f}"
-        lines.append(
-            f"| {t['dir']} | "
-            + " | ".join(values.get(k, "") for k in swept)
-            + " | "
-            + " | ".join(cells)
-            + f" | {score} |"
-        )
+        lines.append(f"| {t['dir']} | " + " | ".join(cells) + f" | {score} |")
+    lines += ["", f"Every trial: {' '.join(fixed)}; score = mean final success over the seeds and regimes."]
     results = sweep_dir / "optimization_results.yaml"
     if results.exists():
         best_found = yaml.safe_load(results.read_text())
-        lines += [
-            "",
+        lines.append(
             f"Best (the sweeper's optimization_results.yaml): {best_found.get('best_params')} "
-            f"-> {best_found.get('best_value')}",
-        ]
+            f"-> {best_found.get('best_value')}"
+        )
     return "\n".join(lines) + "\n"
 
 
