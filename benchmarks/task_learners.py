@@ -1,9 +1,9 @@
 """`python -m benchmarks.task_learners [--agent NAME]`: training speed of a learner trained on
-the task (tile_sarsa by default; `--agent ppo` for the PPO reference).
+the task (tile_sarsa by default; `--agent ppo`, `--agent dqn` for the neural references).
 
 Reports environment timesteps per second (summed over the training worlds) for training
 alone and for one evaluation of 100 trials, and where the training time goes (`--profile`;
-PPO also reports its collection and optimisation seconds).
+PPO and DQN also report their collection and optimisation seconds).
 """
 
 from __future__ import annotations
@@ -35,7 +35,12 @@ def main() -> None:
         cfg = compose(config_name="config", overrides=[f"agent={args.agent}", *args.overrides])
     learner = make_learner(cfg.agent, project_config.learner_context(cfg))
     session = learner.training_session(TrainingSetup(project_config.world_config(cfg), project_config.task(cfg), 0))
-    session.advance(int(cfg.train.checkpoint_every) // 10 if args.agent == "ppo" else 1_600)  # warm up
+    # warm up past one PPO batch, past the DQN's first gradient step (learning_starts decisions)
+    warm_up = {"ppo": int(cfg.train.checkpoint_every) // 10}.get(args.agent, 1_600)
+    if args.agent == "dqn":
+        per_batch = int(cfg.agent.timesteps_per_batch)
+        warm_up = -(-int(cfg.agent.learning_starts) * int(cfg.agent.action_hold) // per_batch) * per_batch + per_batch
+    session.advance(warm_up)
     profiler = cProfile.Profile() if args.profile else None
     start = time.perf_counter()
     if profiler:
