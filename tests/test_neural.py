@@ -3,6 +3,7 @@ task's rewards and episode ends as they train on them, DQN learning a small plan
 resuming bit for bit, and HitBlock-v0 usable by an off-the-shelf library."""
 
 import pytest
+from omegaconf import open_dict
 import torch
 from tensordict import TensorDict
 from torchrl.data import Bounded, Composite, Unbounded
@@ -244,3 +245,29 @@ def test_hit_block_v0_is_normalised_so_stable_baselines3_leaves_the_dead_zone():
         if terminated or truncated:
             observation, _ = env.reset()
     assert sum(moved) / len(moved) > 0.5
+
+
+def test_dqn_learns_the_task_beyond_random(tmp_path):
+    """A short seeded training (conf/agent/dqn.yaml's defaults, 160,000 timesteps, tuning seed
+    100) lifts the DQN clearly above random motors on the same 100 hard trials, from all 15
+    sensors + the goal (the 5-seed curves are in results/dqn)."""
+    from baselines.scripted import RandomMotors
+    from devlearn import config as project_config
+    from devlearn.checkpoints import load_learner_state
+    from devlearn.registry import make_learner
+    from devlearn.task.evaluator import evaluate
+    from devlearn.train import run
+
+    steps = 160_000
+    cfg = _dqn_config(tmp_path, steps, "seed=100", "train.evaluate_at_start=false", f"train.checkpoint_every={steps}")
+    with open_dict(cfg):
+        cfg.agent.learning_starts, cfg.agent.normalisation_frames = 1_000, 2_000  # the defaults again
+        cfg.eval.trials = 100
+    run(cfg)
+    learner = make_learner(cfg.agent, project_config.learner_context(cfg))
+    load_learner_state(learner, tmp_path / "checkpoints" / f"step_{steps:07d}.pt")
+    trials = project_config.trials(cfg, "hard")
+    world_config = project_config.world_config(cfg)
+    trained = evaluate(learner, trials, world_config).success_rate
+    floor = evaluate(RandomMotors(project_config.learner_context(cfg)), trials, world_config).success_rate
+    assert trained >= floor + 0.1, (trained, floor)
