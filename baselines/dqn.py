@@ -21,19 +21,27 @@ episode as terminal (no bootstrap); the 300-step limit is a truncation (bootstra
 
 from __future__ import annotations
 
-import time
-
 import torch
 from tensordict import TensorDict
 from tensordict.nn import TensorDictSequential
 from torch import nn
-from torchrl.collectors import Collector
 from torchrl.data import LazyTensorStorage, OneHot, ReplayBuffer
 from torchrl.modules import MLP, EGreedyModule, QValueActor
 from torchrl.objectives import DQNLoss, SoftUpdate
 
-from baselines.neural import NeuralLearner, task_env
+from baselines.neural import CollectorTraining, NeuralLearner
 from devlearn.learner import LearnerContext, TrainingSession, TrainingSetup
+
+# what a transition keeps in the replay buffer: what DQNLoss reads
+STORED = (
+    "observation",
+    "action",
+    ("next", "observation"),
+    ("next", "reward"),
+    ("next", "done"),
+    ("next", "terminated"),
+    ("next", "truncated"),
+)
 
 
 # ---------------------------------------------------------------------------- 1. network
@@ -149,15 +157,14 @@ class DQN(NeuralLearner):
 
 
 # ---------------------------------------------------------------------------- 4. training
-class DQNTraining(TrainingSession):
+class DQNTraining(CollectorTraining):
     """Collect `frames_per_batch` decisions over `training_worlds` worlds epsilon-greedily, store
-    them, take `updates_per_decision` gradient steps per decision on replayed samples, repeat. The budget counts
-    timesteps (one decision = `action_hold` timesteps of a world)."""
+    them, take `updates_per_decision` gradient steps per decision on replayed samples, repeat
+    (baselines/neural.py). The replay buffer and epsilon are checkpointed with the session."""
 
     def __init__(self, learner: DQN, setup: TrainingSetup):
-        self.learner, self.setup = learner, setup
+        super().__init__(learner, setup)
         hyper = learner.hyper
-        self.env, _ = task_env(learner, setup, learner.training_worlds)
         self.explore = EGreedyModule(
             self.env.action_spec,
             eps_init=hyper["eps_init"],
@@ -166,82 +173,36 @@ class DQNTraining(TrainingSession):
         )
         self.policy = TensorDictSequential(learner.q_network, self.explore)
         self.buffer = ReplayBuffer(storage=LazyTensorStorage(hyper["buffer_size"]), batch_size=hyper["batch_size"])
-        self.collector = None
-        self.timesteps = self.episodes = self.successes = self.wrong = self.updates = 0
-        self.loss = float("nan")
-        self.collect_seconds = self.update_seconds = 0.0
+        self.updates, self.loss = 0, float("nan")
 
-    def advance(self, steps: int) -> dict:
-        learner, hyper = self.learner, self.learner.hyper
-        per_batch = learner.frames_per_batch * learner.action_hold
-        if steps % per_batch:
-            raise ValueError(
-                f"dqn trains in batches of {per_batch} timesteps: train.checkpoint_every and "
-                f"train.steps must be multiples of agent.timesteps_per_batch"
-            )
-        if self.collector is None:
-            # (re)start: after a checkpoint, or after a resume loaded the learner and the buffer
-            torch.manual_seed(self.setup.seed + self.timesteps)
-            self.collector = Collector(
-                self.env,
-                self.policy,
-                frames_per_batch=learner.frames_per_batch,
-                total_frames=-1,
-                auto_register_policy_transforms=False,
-            )
-            self.batches = iter(self.collector)
-        for _ in range(steps // per_batch):
-            start = time.perf_counter()
-            batch = next(self.batches)
-            self.explore.step(batch.numel())
-            self.buffer.extend(batch.reshape(-1))
-            middle = time.perf_counter()
-            if len(self.buffer) >= hyper["learning_starts"]:
-                losses = [learner.update(self.buffer.sample()) for _ in range(hyper["updates_per_batch"])]
-                self.loss = sum(losses) / len(losses)
-                self.updates += len(losses)
-            self.update_seconds += time.perf_counter() - middle
-            self.collect_seconds += middle - start
-            reward = batch["next", "reward"]
-            self.episodes += int(batch["next", "done"].sum())
-            self.successes += int((reward > 0).sum())
-            self.wrong += int((reward < 0).sum())
-            self.timesteps += per_batch
-        return {
-            "episodes": self.episodes,
-            "training_successes": self.successes,
-            "training_wrong": self.wrong,
-            "updates": self.updates,
-            "epsilon": float(self.explore.eps),
-            "loss": self.loss,
-            "collect_seconds": round(self.collect_seconds, 2),
-            "update_seconds": round(self.update_seconds, 2),
-        }
-
-    def end_episodes(self) -> None:
-        if self.collector is not None:
-            self.collector.shutdown()
-        self.collector = None  # the next chunk starts fresh episodes (a resumed run does the same)
+    def learn(self, batch) -> dict:
+        hyper = self.learner.hyper
+        self.explore.step(batch.numel())
+        self.buffer.extend(batch.reshape(-1).select(*STORED))
+        if len(self.buffer) >= hyper["learning_starts"]:
+            losses = [self.learner.update(self.buffer.sample()) for _ in range(hyper["updates_per_batch"])]
+            self.loss = sum(losses) / len(losses)
+            self.updates += len(losses)
+        return {"updates": self.updates, "epsilon": float(self.explore.eps), "loss": self.loss}
 
     def state_dict(self) -> dict:
         return {
-            "timesteps": self.timesteps,
-            "episodes": self.episodes,
-            "successes": self.successes,
-            "wrong": self.wrong,
+            **super().state_dict(),
             "updates": self.updates,
             "loss": self.loss,
             "epsilon": self.explore.eps.clone(),
-            "buffer": self.buffer.state_dict(),
-            "task": self.env.base_env.task.state_dict(),
+            # the stored rows only (in storage order) and the writer's place, not the whole
+            # preallocated storage: a checkpoint grows with the decisions, not with buffer_size
+            "buffer": self.buffer.storage[: len(self.buffer)].clone().to_dict() if len(self.buffer) else {},
+            "buffer_cursor": self.buffer.writer._cursor,
+            "buffer_writes": self.buffer.writer._write_count,
         }
 
     def load_state_dict(self, state: dict) -> None:
-        self.timesteps, self.episodes, self.successes = state["timesteps"], state["episodes"], state["successes"]
-        self.wrong, self.updates, self.loss = state["wrong"], state["updates"], state["loss"]
+        super().load_state_dict(state)
+        self.updates, self.loss = state["updates"], state["loss"]
         self.explore.eps.copy_(state["epsilon"])
-        self.buffer.load_state_dict(state["buffer"])
-        self.env.base_env.task.load_state_dict(state["task"])
-
-    def close(self) -> None:
-        self.end_episodes()
+        if state["buffer"]:
+            rows = TensorDict(state["buffer"]).auto_batch_size_(batch_dims=1)
+            self.buffer.extend(rows)
+        self.buffer.writer._cursor, self.buffer.writer._write_count = state["buffer_cursor"], state["buffer_writes"]

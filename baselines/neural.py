@@ -12,11 +12,13 @@ task_env       -- the training side: the batched torchrl HitBlockEnv with torchr
 from __future__ import annotations
 
 import abc
+import time
 
 import torch
+from torchrl.collectors import Collector
 from torchrl.envs import ObservationNorm, TransformedEnv
 
-from devlearn.learner import HeldActions, Learner, LearnerContext, TrainingSetup
+from devlearn.learner import HeldActions, Learner, LearnerContext, TrainingSession, TrainingSetup
 from devlearn.task.envs import DiscreteMotors, HitBlockEnv, motor_choices
 from devlearn.task.hit_block import observation_size, task_observation
 
@@ -105,3 +107,90 @@ def task_env(learner: NeuralLearner, setup: TrainingSetup, worlds: int) -> tuple
     if learner.motor_table is not None:
         env.append_transform(DiscreteMotors(learner.motor_table))
     return env, norm
+
+
+class CollectorTraining(TrainingSession):
+    """A torchrl Collector over the task env: collect `frames_per_batch` env steps over the
+    learner's `training_worlds` worlds with `self.policy`, `learn` from the batch, repeat. One
+    env step = `action_hold` timesteps of every world; the budget counts timesteps. A checkpoint
+    ends the running episodes; the next chunk re-seeds torch from seed + timesteps, so a resumed
+    run continues exactly like an uninterrupted one."""
+
+    policy = None  # set by the subclass: the module the collector acts with
+
+    def __init__(self, learner: NeuralLearner, setup: TrainingSetup):
+        self.learner, self.setup = learner, setup
+        self.env, self.norm = task_env(learner, setup, learner.training_worlds)
+        self.collector = None
+        self.timesteps = self.episodes = self.successes = self.wrong = 0
+        self.collect_seconds = self.update_seconds = 0.0
+
+    @abc.abstractmethod
+    def learn(self, batch) -> dict:
+        """Learn from one collected batch; returns running statistics."""
+
+    def restart(self) -> None:
+        """Before the collector (re)starts: after a checkpoint, or after a resume loaded state."""
+
+    def advance(self, steps: int) -> dict:
+        learner = self.learner
+        per_batch = learner.frames_per_batch * learner.action_hold
+        if steps % per_batch:
+            raise ValueError(
+                f"{learner.name} trains in batches of {per_batch} timesteps: train.checkpoint_every and "
+                f"train.steps must be multiples of agent.timesteps_per_batch"
+            )
+        if self.collector is None:
+            self.restart()
+            torch.manual_seed(self.setup.seed + self.timesteps)
+            self.collector = Collector(
+                self.env,
+                self.policy,
+                frames_per_batch=learner.frames_per_batch,
+                total_frames=-1,
+                auto_register_policy_transforms=False,
+            )
+            self.batches = iter(self.collector)
+        stats = {}
+        for _ in range(steps // per_batch):
+            start = time.perf_counter()
+            batch = next(self.batches)
+            middle = time.perf_counter()
+            stats = self.learn(batch)
+            self.update_seconds += time.perf_counter() - middle
+            self.collect_seconds += middle - start
+            reward = batch["next", "reward"]
+            self.episodes += int(batch["next", "done"].sum())
+            self.successes += int((reward > 0).sum())
+            self.wrong += int((reward < 0).sum())
+            self.timesteps += per_batch
+        return {
+            "episodes": self.episodes,
+            "training_successes": self.successes,
+            "training_wrong": self.wrong,
+            **stats,
+            "collect_seconds": round(self.collect_seconds, 2),
+            "update_seconds": round(self.update_seconds, 2),
+        }
+
+    def end_episodes(self) -> None:
+        if self.collector is not None:
+            self.collector.shutdown()
+        self.collector = None  # the next chunk starts fresh episodes (a resumed run does the same)
+
+    def state_dict(self) -> dict:
+        return {
+            "timesteps": self.timesteps,
+            "episodes": self.episodes,
+            "successes": self.successes,
+            "wrong": self.wrong,
+            "task": self.env.base_env.task.state_dict(),
+        }
+
+    def load_state_dict(self, state: dict) -> None:
+        self.timesteps, self.episodes, self.successes = state["timesteps"], state["episodes"], state["successes"]
+        self.wrong = state.get("wrong", 0)  # counted since issue 16
+        self.env.base_env.task.load_state_dict(state["task"])
+
+    def close(self) -> None:
+        self.end_episodes()

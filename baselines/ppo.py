@@ -29,7 +29,7 @@ from torchrl.modules import MLP, OneHotCategorical, ProbabilisticActor, TanhNorm
 from torchrl.objectives import ClipPPOLoss
 from torchrl.objectives.value import GAE
 
-from baselines.neural import NeuralLearner, task_env
+from baselines.neural import CollectorTraining, NeuralLearner
 from devlearn.learner import LearnerContext, TrainingSession, TrainingSetup
 
 
@@ -268,83 +268,24 @@ class PPO(NeuralLearner):
 
 
 # ---------------------------------------------------------------------------- 4. training
-class PPOTraining(TrainingSession):
-    """Collect `frames_per_batch` env steps over `training_worlds` worlds, update, repeat.
-    One env step = `action_hold` timesteps of every world; the budget counts timesteps."""
+class PPOTraining(CollectorTraining):
+    """Collect `frames_per_batch` env steps over `training_worlds` worlds with the actor,
+    update on the batch (epochs x minibatches), repeat (baselines/neural.py)."""
 
     def __init__(self, learner: PPO, setup: TrainingSetup):
-        self.learner, self.setup = learner, setup
-        self.env, self.norm = task_env(learner, setup, learner.training_worlds)
+        super().__init__(learner, setup)
+        self.policy = learner.actor
         self.update = PPOUpdate(learner.actor, learner.critic, **learner.hyper, generator=learner.generator)
-        self.collector = None
-        self.timesteps = self.episodes = self.successes = self.wrong = 0
-        self.collect_seconds = self.update_seconds = 0.0
 
-    def advance(self, steps: int) -> dict:
-        import time
-
+    def restart(self) -> None:
+        # from the learner's state: after a checkpoint, or after a resume loaded it
         learner = self.learner
-        if self.collector is None:
-            # (re)start from the learner's state: after a checkpoint, or after a resume loaded it
-            self.norm.loc = learner.observation_loc.clone()
-            self.norm.scale = learner.observation_scale.clone()
-            if learner.optimizer_state is not None:
-                self.update.optimizer.load_state_dict(learner.optimizer_state)
-            torch.manual_seed(self.setup.seed + self.timesteps)
-            self.collector = Collector(
-                self.env,
-                learner.actor,
-                frames_per_batch=learner.frames_per_batch,
-                total_frames=-1,
-                auto_register_policy_transforms=False,
-            )
-            self.batches = iter(self.collector)
-        per_batch = learner.frames_per_batch * learner.action_hold
-        if steps % per_batch:
-            raise ValueError(
-                f"ppo trains in batches of {per_batch} timesteps: train.checkpoint_every and "
-                f"train.steps must be multiples of agent.timesteps_per_batch"
-            )
-        for _ in range(steps // per_batch):
-            start = time.perf_counter()
-            batch = next(self.batches)
-            middle = time.perf_counter()
-            stats = self.update(batch)
-            self.update_seconds += time.perf_counter() - middle
-            self.collect_seconds += middle - start
-            done = batch["next", "done"]
-            self.episodes += int(done.sum())
-            self.successes += int((batch["next", "reward"] > 0).sum())
-            self.wrong += int((batch["next", "reward"] < 0).sum())
-            self.timesteps += per_batch
-        learner.optimizer_state = self.update.optimizer.state_dict()
-        return {
-            "episodes": self.episodes,
-            "training_successes": self.successes,
-            "training_wrong": self.wrong,
-            "loss": stats["loss"],
-            "collect_seconds": round(self.collect_seconds, 2),
-            "update_seconds": round(self.update_seconds, 2),
-        }
+        self.norm.loc = learner.observation_loc.clone()
+        self.norm.scale = learner.observation_scale.clone()
+        if learner.optimizer_state is not None:
+            self.update.optimizer.load_state_dict(learner.optimizer_state)
 
-    def end_episodes(self) -> None:
-        if self.collector is not None:
-            self.collector.shutdown()
-        self.collector = None  # the next chunk starts fresh episodes (a resumed run does the same)
-
-    def state_dict(self) -> dict:
-        return {
-            "timesteps": self.timesteps,
-            "episodes": self.episodes,
-            "successes": self.successes,
-            "wrong": self.wrong,
-            "task": self.env.base_env.task.state_dict(),
-        }
-
-    def load_state_dict(self, state: dict) -> None:
-        self.timesteps, self.episodes, self.successes = state["timesteps"], state["episodes"], state["successes"]
-        self.wrong = state.get("wrong", 0)  # counted since issue 16
-        self.env.base_env.task.load_state_dict(state["task"])
-
-    def close(self) -> None:
-        self.end_episodes()
+    def learn(self, batch) -> dict:
+        stats = self.update(batch)
+        self.learner.optimizer_state = self.update.optimizer.state_dict()
+        return {"loss": stats["loss"]}
