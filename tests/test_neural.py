@@ -3,8 +3,8 @@ task's rewards and episode ends as they train on them, DQN learning a small plan
 resuming bit for bit, and HitBlock-v0 usable by an off-the-shelf library."""
 
 import pytest
-from omegaconf import open_dict
 import torch
+from omegaconf import open_dict
 from tensordict import TensorDict
 from torchrl.data import Bounded, Composite, Unbounded
 from torchrl.envs import EnvBase, TransformedEnv
