@@ -12,7 +12,7 @@ from omegaconf import OmegaConf
 
 from devlearn.config import CONF_DIR
 from devlearn.registry import REGISTRY, learner_class
-from devlearn.schema import EvalConf, TrainConf, WandbConf, agent_schema
+from devlearn.schema import EvalConf, TrainConf, TuneConf, WandbConf, agent_schema
 from devlearn.task import TaskConfig
 from devlearn.world.world import WorldConfig
 
@@ -47,7 +47,14 @@ def test_each_learner_defaults_equal_its_conf_file(name):
 
 @pytest.mark.parametrize(
     "group,cls",
-    [("env", WorldConfig), ("task", TaskConfig), ("train", TrainConf), ("eval", EvalConf), ("wandb", WandbConf)],
+    [
+        ("env", WorldConfig),
+        ("task", TaskConfig),
+        ("train", TrainConf),
+        ("eval", EvalConf),
+        ("wandb", WandbConf),
+        ("tune", TuneConf),
+    ],
 )
 def test_each_config_group_equals_its_dataclass(group, cls):
     conf = OmegaConf.to_container(composed()[group], resolve=False)
