@@ -147,7 +147,7 @@ class SarsaLambda:
 # ---------------------------------------------------------------------------- 3. the learner
 # tile widths of the continuous variables (paper silent): positions 4.0, the hand-block relation
 # 2.0, the squares' width (docs/interpretation.md)
-TILE_WIDTHS = {"hx": 4.0, "hy": 4.0, "bx": 4.0, "by": 4.0, "cx": 2.0, "cy": 2.0, "d": 2.0}
+TILE_WIDTHS = {"hx": 4.0, "hy": 4.0, "bx": 4.0, "by": 4.0, "cx": 4.0, "cy": 4.0, "d": 2.0}
 
 
 class TileSarsa(Learner):

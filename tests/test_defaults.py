@@ -16,7 +16,7 @@ from devlearn.schema import EvalConf, TrainConf, TuneConf, WandbConf, agent_sche
 from devlearn.task import TaskConfig
 from devlearn.world.world import WorldConfig
 
-VARIANTS = {"tile_sarsa_paper": {"state_variables"}}  # what the variant exists to change
+VARIANTS = {"tile_sarsa_paper": {"state_variables", "tile_widths.cx", "tile_widths.cy"}}  # what the variant changes
 
 
 def differences(conf, code, path=""):

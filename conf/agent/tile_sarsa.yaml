@@ -31,6 +31,6 @@ tile_widths:
   hy: 4.0
   bx: 4.0
   by: 4.0
-  cx: 2.0
-  cy: 2.0
+  cx: 4.0   # tuned (tune_tile_sarsa, results/tuning/tile_sarsa.md: 0.740 vs 0.647 at 2.0 on seeds 100-102)
+  cy: 4.0   # tuned (as cx)
   d: 2.0

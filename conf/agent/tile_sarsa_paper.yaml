@@ -8,3 +8,7 @@ defaults:
 
 name: tile_sarsa_paper
 state_variables: [ux, uy, hx, hy, bx, by, ba, cx, cy, d, hx_dot, hy_dot, bx_dot, by_dot, cx_dot, cy_dot, d_dot]
+# cx, cy at the widths its results/ runs used (tile_sarsa's were tuned to 4.0 later, on tile_sarsa only)
+tile_widths:
+  cx: 2.0
+  cy: 2.0
