@@ -9,10 +9,10 @@ env:
 eval:
   regime: uniform
   trials: 100
-  steps: 300
-  motion_threshold: 0.02
-  approach_margin: 0.5
-  goal_names: null
+  replay_dir: null
+  replay_trials: 4
+  replay_grid: 12
+task:
   goals:
     left:
       target:
@@ -47,7 +47,10 @@ eval:
         - 1
       - - bx_dot
         - -1
-task:
+  goal_names: null
+  steps: 300
+  motion_threshold: 0.02
+  approach_margin: 0.5
   success_reward: 1.0
   wrong_reward: -1.0
   step_reward: 0.0
@@ -69,6 +72,13 @@ wandb:
   mode: disabled
   project: devlearn
   entity: null
+  media: true
+  media_rules: 4
+tune:
+  seeds:
+  - 100
+  - 101
+  - 102
 agent:
   name: tile_sarsa
   n_tilings: 16
@@ -89,8 +99,8 @@ agent:
     hy: 4.0
     bx: 4.0
     by: 4.0
-    cx: 2.0
-    cy: 2.0
+    cx: 4.0
+    cy: 4.0
     d: 2.0
   alpha_per_feature: false
   traces: replacing
