@@ -141,6 +141,9 @@ class CollectorTraining(TrainingSession):
                 f"train.steps must be multiples of agent.timesteps_per_batch"
             )
         if self.collector is None:
+            # the learner's statistics, which a resume may have loaded after task_env made the env
+            self.norm.loc = learner.observation_loc.clone()
+            self.norm.scale = learner.observation_scale.clone()
             self.restart()
             torch.manual_seed(self.setup.seed + self.timesteps)
             self.collector = Collector(

@@ -278,12 +278,9 @@ class PPOTraining(CollectorTraining):
         self.update = PPOUpdate(learner.actor, learner.critic, **learner.hyper, generator=learner.generator)
 
     def restart(self) -> None:
-        # from the learner's state: after a checkpoint, or after a resume loaded it
-        learner = self.learner
-        self.norm.loc = learner.observation_loc.clone()
-        self.norm.scale = learner.observation_scale.clone()
-        if learner.optimizer_state is not None:
-            self.update.optimizer.load_state_dict(learner.optimizer_state)
+        # the optimiser from the learner's state: after a checkpoint, or after a resume loaded it
+        if self.learner.optimizer_state is not None:
+            self.update.optimizer.load_state_dict(self.learner.optimizer_state)
 
     def learn(self, batch) -> dict:
         stats = self.update(batch)
