@@ -31,15 +31,23 @@ def sample_motor(
     low_code: int,
     high_code: int,
     bounds: tuple[float, float],
-    generator: torch.Generator,
+    generator: torch.Generator | None,
 ) -> float:
     """A random real value of `motor` inside the qualitative values low_code..high_code,
-    within the motor's physical range (an open end of the quantity space stops there)."""
-    code = int(torch.randint(low_code, high_code + 1, (), generator=generator))
+    within the motor's physical range (an open end of the quantity space stops there);
+    with generator None and one code, the centre of that value's range (rl.command centre)."""
+    if generator is None:
+        if low_code != high_code:
+            raise ValueError("a centre command needs a single qualitative value")
+        code = low_code
+    else:
+        code = int(torch.randint(low_code, high_code + 1, (), generator=generator))
     low, high = spaces.value_range(motor, code)
     low, high = max(low, bounds[0]), min(high, bounds[1])
     if low >= high:  # a landmark value, or an interval outside the motor's range
         return float(min(low, bounds[1]))
+    if generator is None:
+        return 0.5 * (low + high)
     return low + (high - low) * float(torch.rand((), generator=generator, dtype=torch.float64))
 
 

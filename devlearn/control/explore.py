@@ -291,9 +291,11 @@ class Controller:
         if toward is not None:
             self.command = toward
         else:
+            # rl.command centre: one command per action, so the plan's own steps show what it does
+            generator = None if problem.settings.command == "centre" else self.generator
             self.command = torch.tensor(
                 [
-                    sample_motor(spaces, m, c, c, knowledge.bounds, self.generator)
+                    sample_motor(spaces, m, c, c, knowledge.bounds, generator)
                     for m, c in zip(problem.motors, problem.action_codes(action))
                 ],
                 dtype=torch.float64,

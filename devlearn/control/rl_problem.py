@@ -6,8 +6,9 @@ For a rule r = <C : E1 => E2> with |C| > 1 and Good(CPT(r)) non-empty the agent 
                                         (the same mixed-radix cells as CPT(r):
                                         devlearn/qualitative/cells.py)
   actions  A = Q(ux) x Q(uy)            a qualitative value per motor; the motor takes a
-                                        random real value inside it, held until the state
-                                        changes or the context's real values stop changing
+                                        random real value inside it (rl.command centre: the
+                                        cell's centre), held until the state changes or the
+                                        context's real values stop changing
   reward   1 on reaching Good(CPT(r)) (goal-reward representation), which ends the episode
   learner  tabular Sarsa(lambda), lambda = 0.9, gamma = 0.9, alpha = 1 / n(s, a),
            epsilon-greedy with epsilon = 0.25, episodes of at most 20 actions
@@ -48,12 +49,15 @@ class RLSettings:
     plan_variables: int = 0  # model + e2: a plan's state has at least this many variables (0: the context's)
     settle_steps: int = 0  # model: a timestep counts once its command's qualitative action was held this long
     restore_splits: bool = False  # model + stream.replay: a landmark's split cells recount their transitions
+    command: str = "uniform"  # a plan action's motor value: "uniform" in its cell (paper 3) or the cell's "centre"
 
     def __post_init__(self) -> None:
         if self.learner not in ("sarsa", "model"):
             raise ValueError(f"rl.learner must be sarsa or model, got {self.learner!r}")
         if self.reward not in ("good", "e2"):
             raise ValueError(f"rl.reward must be good or e2, got {self.reward!r}")
+        if self.command not in ("uniform", "centre"):
+            raise ValueError(f"rl.command must be uniform or centre, got {self.command!r}")
 
 
 def split_index(size: int, insertion: Insertion) -> torch.Tensor:
