@@ -1,6 +1,7 @@
-"""`python -m benchmarks.agent [--steps N]`: the autonomous learner's training speed (timesteps/s
-with everything on: world, activation loop, abstraction learning, RL problems) and where the
-time goes, measured by timing the session's own parts (nothing re-implemented here).
+"""`python -m benchmarks.agent [--steps N] [--agent autonomous|autonomous_2008]`: the autonomous
+learner's training speed (timesteps/s with everything on: world, activation loop, abstraction
+learning, RL problems) and where the time goes, measured by timing the session's own parts
+(nothing re-implemented here).
 
 Prints one line per report period and a breakdown at the end."""
 
@@ -30,14 +31,15 @@ def timed(seconds: dict, name: str, function):
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=" ".join(__doc__.split("\n\n")[0].split()))
     parser.add_argument("--steps", type=int, default=100_000)
     parser.add_argument("--report-every", type=int, default=20_000)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--agent", choices=["autonomous", "autonomous_2008"], default="autonomous")
     parser.add_argument("overrides", nargs="*", help="Hydra overrides, e.g. agent.abstraction.stream.chunk=100")
     args = parser.parse_args()
     with initialize_config_dir(config_dir=str(project_config.CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="config", overrides=["agent=autonomous", f"seed={args.seed}", *args.overrides])
+        cfg = compose(config_name="config", overrides=[f"agent={args.agent}", f"seed={args.seed}", *args.overrides])
     learner = make_learner(cfg.agent, project_config.learner_context(cfg))
     session = learner.training_session(
         TrainingSetup(project_config.world_config(cfg), project_config.task(cfg), args.seed)

@@ -24,7 +24,9 @@ A failing rung says where the fault is.
 
 Prints one JSON line per evaluation (timestep 0 = before any practice) with `rung`, `seed`,
 `practice_steps`, `hard`, `uniform` and their wrong-direction and time-out counts, and a
-last line with the final rates. Overrides are Hydra's (e.g. agent.rl.epsilon=0.1).
+last line with the final rates. Overrides are Hydra's (e.g. agent.rl.epsilon=0.1), on the
+paper's configuration (`--agent autonomous_2008`, which the tables' rows name their switches
+against) unless `--agent autonomous` (the default agent, issue 15's switches on).
 
 This is a benchmark fixture: nothing in training can reach the knowledge built here.
 """
@@ -196,7 +198,7 @@ def full_run(args) -> None:
 
     run_dir = args.run_dir or f"runs/ladder/seed_{args.seed}"
     overrides = [
-        "agent=autonomous",
+        f"agent={args.agent}",
         f"seed={args.seed}",
         f"train.run_dir={run_dir}",
         "wandb.mode=disabled",
@@ -218,6 +220,12 @@ def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--rung", type=int, choices=[0, 1, 2], required=True)
     parser.add_argument("--seed", type=int, default=0, help="trials, strokes, practice")
+    parser.add_argument(
+        "--agent",
+        choices=["autonomous_2008", "autonomous"],
+        default="autonomous_2008",
+        help="the configuration the overrides change: the paper's (the ladder's tables) or the default",
+    )
     parser.add_argument(
         "--fill",
         type=int,
@@ -248,7 +256,7 @@ def main(argv=None) -> None:
     if args.fill <= 0 or args.practice < 0 or args.every <= 0:
         raise SystemExit("need --fill > 0, --practice >= 0 and --every > 0")
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="config", overrides=["agent=autonomous", f"seed={args.seed}", *args.overrides])
+        cfg = compose(config_name="config", overrides=[f"agent={args.agent}", f"seed={args.seed}", *args.overrides])
     project_config.apply_threads(cfg)
     learner = make_learner(cfg.agent, project_config.learner_context(cfg))
     start = time.perf_counter()

@@ -49,7 +49,7 @@ def main() -> None:
     if args.steps < 0 or args.every <= 0:
         raise SystemExit("need --steps >= 0 and --every > 0")
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="config", overrides=["agent=autonomous", f"seed={args.seed}", *args.overrides])
+        cfg = compose(config_name="config", overrides=["agent=autonomous_2008", f"seed={args.seed}", *args.overrides])
     torch.set_num_threads(1)
     learner = make_learner(cfg.agent, project_config.learner_context(cfg))
     payload = read_checkpoint(args.checkpoint)

@@ -9,7 +9,7 @@ defaults:
   - train: default
   - wandb: default
   - tune: default
-  - agent: autonomous   # the paper's learner; agent=tile_sarsa | tile_sarsa_paper | ppo | dqn | scripted | random
+  - agent: autonomous   # the paper's learner with issue 15's measured switches; agent=autonomous_2008 (the paper read literally) | tile_sarsa | tile_sarsa_paper | ppo | dqn | scripted | random
   - _self_
 
 seed: 0              # one seed drives everything: trials, world resets, the learner

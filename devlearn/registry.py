@@ -15,6 +15,7 @@ REGISTRY: dict[str, str] = {
     "ppo": "baselines.ppo:PPO",
     "dqn": "baselines.dqn:DQN",
     "autonomous": "devlearn.agent:AutonomousLearner",
+    "autonomous_2008": "devlearn.agent:AutonomousLearner",
 }
 
 
@@ -33,5 +34,5 @@ def make_learner(agent: Mapping, context: LearnerContext) -> Learner:
         learner = cls(context, **arguments)
     except TypeError as error:
         raise ValueError(f"agent {agent['name']!r}: bad arguments ({error})") from None
-    learner.name = str(agent["name"])  # one class may serve several configs (tile_sarsa_paper)
+    learner.name = str(agent["name"])  # one class may serve several configs (tile_sarsa_paper, autonomous_2008)
     return learner

@@ -40,8 +40,9 @@ def xy(*pairs):
     return torch.tensor(pairs, dtype=torch.float64)
 
 
-def autonomous_config(run_dir, *overrides, wandb: str = "disabled"):
-    """A short training run of the autonomous agent (devlearn.train's config), quiet."""
+def autonomous_config(run_dir, *overrides, wandb: str = "disabled", agent: str = "autonomous_2008"):
+    """A short training run of the autonomous agent (devlearn.train's config), quiet; the
+    paper's configuration unless `agent` names the default (autonomous)."""
     from hydra import compose, initialize_config_dir
 
     from devlearn.config import CONF_DIR
@@ -50,7 +51,7 @@ def autonomous_config(run_dir, *overrides, wandb: str = "disabled"):
         return compose(
             config_name="config",
             overrides=[
-                "agent=autonomous",
+                f"agent={agent}",
                 "train.progress=false",
                 f"wandb.mode={wandb}",
                 f"train.run_dir={run_dir}",

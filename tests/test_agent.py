@@ -219,7 +219,7 @@ def test_exploration_weights_follow_the_formula_on_hand_built_rules():
 
 
 TINY = [
-    "agent=autonomous",
+    "agent=autonomous_2008",
     "eval.trials=10",
     "train.checkpoint_every=1000",
     "train.progress=false",
@@ -332,7 +332,7 @@ def test_a_goal_added_in_the_config_reaches_the_agent_as_an_event():
 
     back = "+task.goals.back={target: [by_dot, -1], wrong: [[by_dot, 1], [bx_dot, 1], [bx_dot, -1]]}"
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="config", overrides=["agent=autonomous", back, "eval.trials=12"])
+        cfg = compose(config_name="config", overrides=["agent=autonomous_2008", back, "eval.trials=12"])
     learner = make_learner(cfg.agent, project_config.learner_context(cfg))
     names = [goal.name for goal in learner.context.goals]
     assert names == ["left", "right", "forward", "back"]
@@ -358,7 +358,7 @@ def test_a_goal_added_in_the_config_reaches_the_agent_as_an_event():
         "task.goal_names=[back]",
     ]
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="config", overrides=["agent=autonomous", back, *planned])
+        cfg = compose(config_name="config", overrides=["agent=autonomous_2008", back, *planned])
     learner = make_learner(cfg.agent, project_config.learner_context(cfg))
     perfect_knowledge(learner, 20_000, seed=100)
     trials = project_config.trials(cfg, "hard")
@@ -382,7 +382,7 @@ def test_a_block_reset_breaks_the_stream_when_asked():
 
     def jumps(break_at_resets: bool) -> tuple[int, int]:
         overrides = [
-            "agent=autonomous",
+            "agent=autonomous_2008",
             "env.idle_steps=40",
             f"agent.abstraction.stream.break_at_resets={break_at_resets}",
         ]

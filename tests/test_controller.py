@@ -205,7 +205,7 @@ def test_rung_0_knowledge_with_the_real_controller_hits_the_block_the_right_way(
     from devlearn.task.evaluator import evaluate
 
     overrides = [
-        "agent=autonomous",
+        "agent=autonomous_2008",
         "seed=100",
         "eval.trials=30",
         "agent.abstraction.rules.state_before_e1=true",

@@ -2,7 +2,8 @@
 
 Every learner's constructor defaults (for the autonomous agent, its sections' dataclasses)
 equal its conf/agent file, and the world, task, training, evaluation and wandb dataclasses
-equal their conf/ groups. A named variant (tile_sarsa_paper) differs only in what it names."""
+equal their conf/ groups. A named variant (tile_sarsa_paper; autonomous, the default, against
+the paper's autonomous_2008) differs only in what it names."""
 
 import dataclasses
 
@@ -16,7 +17,21 @@ from devlearn.schema import EvalConf, TrainConf, TuneConf, WandbConf, agent_sche
 from devlearn.task import TaskConfig
 from devlearn.world.world import WorldConfig
 
-VARIANTS = {"tile_sarsa_paper": {"state_variables", "tile_widths.cx", "tile_widths.cy"}}  # what the variant changes
+VARIANTS = {  # what each variant changes
+    "tile_sarsa_paper": {"state_variables", "tile_widths.cx", "tile_widths.cy"},
+    "autonomous": {  # the default: the paper's mechanisms with issue 15's measured switches
+        "abstraction.stream.break_at_resets",
+        "abstraction.contexts.positions_only",
+        "abstraction.rules.state_before_e1",
+        "abstraction.rules.replace_outpredicted",
+        "abstraction.rules.reject_for",
+        "rl.learner",
+        "rl.reward",
+        "rl.reach_unplanned",
+        "rl.plan_variables",
+        "rl.settle_steps",
+    },
+}
 
 
 def differences(conf, code, path=""):

@@ -1,6 +1,7 @@
 """Options learned from all experience (devlearn/control/options.py) and the RL problems' life
 cycle: planted grids for value iteration, the real world for the transition model."""
 
+import pytest
 import torch
 
 from devlearn.control import options
@@ -332,3 +333,32 @@ def test_a_split_cells_transitions_are_counted_again_from_the_kept_stream():
     assert fresh.state_sizes == lived.state_sizes and fresh.action_sizes == lived.action_sizes
     assert dropped < 0.95 * float(fresh.model.counts.sum())  # the split lost transitions ...
     assert torch.equal(lived.model.keys, fresh.model.keys) and torch.equal(lived.model.counts, fresh.model.counts)
+
+
+def test_a_plan_of_intervals_never_takes_a_landmarks_own_value():
+    """rl.actions intervals (issue 15, mechanism 6): with the motors' landmarks at -300, 0, 300
+    (7 values each), a state whose best Q is a landmark value's action (ux = 0 exactly, a
+    command babbling hardly ever issues, so one lucky transition gives it full value) is
+    planned by its best interval action instead, and exploration draws only intervals;
+    with all actions (paper 3) the landmark action is taken."""
+    point, interval = 3 * 7 + 4, 4 * 7 + 4  # (ux = 0, uy in (0, 300)), (ux in (0, 300), uy in (0, 300))
+    chosen = {}
+    for actions in ("all", "intervals"):
+        problem = RLProblem(0, [0], [5], [1, 2], [7, 7], RLSettings(learner="model", actions=actions))
+        problem.set_plan(
+            torch.tensor([2, 2]),
+            torch.tensor([point, interval]),
+            torch.tensor([0.9, 0.5], dtype=torch.float64),
+            torch.tensor([1.0, 40.0], dtype=torch.float64),
+        )
+        generator = torch.Generator().manual_seed(0)
+        chosen[actions] = problem.choose(2, False, generator)
+        explored = [problem.choose(2, True, generator) for _ in range(400)]
+        codes = torch.tensor([problem.action_codes(a) for a in explored])
+        assert (codes % 2 == 0).all() == (actions == "intervals")
+    assert chosen == {"all": point, "intervals": interval}
+
+
+def test_a_plan_action_set_other_than_all_or_intervals_is_refused():
+    with pytest.raises(ValueError, match="rl.actions"):
+        RLSettings(actions="points")

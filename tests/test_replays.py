@@ -103,7 +103,7 @@ def test_the_babbling_benchmarks_knowledge_is_evaluated_and_replayed_as_the_agen
             sys.executable,
             "-m",
             "devlearn.evaluate",
-            "agent=autonomous",
+            "agent=autonomous_2008",
             f"checkpoint={babbled_knowledge}",
             "eval.trials=3",
             "eval.replay_trials=1",

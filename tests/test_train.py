@@ -384,8 +384,10 @@ def test_a_killed_sweep_restarts_without_redoing_finished_runs(tmp_path):
     assert read_curve(sweep / "tile_sarsa" / "seed_1" / "curve.csv") == read_curve(tmp_path / "alone" / "curve.csv")
 
 
-def test_the_autonomous_agent_learns_the_same_whatever_goals_it_is_evaluated_on(tmp_path):
-    """Training never sees the task: 3,000 steps of the autonomous agent, evaluated at every
+@pytest.mark.parametrize("agent", ["autonomous", "autonomous_2008"])
+def test_the_autonomous_agent_learns_the_same_whatever_goals_it_is_evaluated_on(tmp_path, agent):
+    """Training never sees the task: 3,000 steps of the autonomous agent (the default and the
+    paper's configuration), evaluated at every
     1,000 on the goal left alone or on right and forward (and a goal added only in the
     config, the block pushed toward the agent), end with the same knowledge, tensor for
     tensor, and the same stream of rules and landmarks."""
@@ -396,7 +398,7 @@ def test_the_autonomous_agent_learns_the_same_whatever_goals_it_is_evaluated_on(
     learned = {}
     for name, goals in runs.items():
         cfg = autonomous_config(
-            tmp_path / name, "eval.trials=6", "train.steps=3000", "train.checkpoint_every=1000", *goals
+            tmp_path / name, "eval.trials=6", "train.steps=3000", "train.checkpoint_every=1000", *goals, agent=agent
         )
         run(cfg)
         learned[name] = read_checkpoint(tmp_path / name / "checkpoints" / "step_0003000.pt")["learner"]

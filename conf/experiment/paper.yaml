@@ -16,5 +16,5 @@ train:
 hydra:
   sweeper:
     params:
-      agent: autonomous,dqn,ppo,tile_sarsa   # the longest first, so parallel workers finish together
+      agent: autonomous,autonomous_2008,dqn,ppo,tile_sarsa   # the longest first, so parallel workers finish together
       seed: 0,1,2,3,4                    # paper 5: five agents of each kind

@@ -309,7 +309,7 @@ class Controller:
         it, by backchaining (as a one-variable context is reached); None where the plan has a
         way, Good is empty or no chain moves that variable."""
         knowledge = self.knowledge
-        if float(problem.values(state).max()) > 0:
+        if float(problem.plan_values(state).max()) > 0:
             return None
         context = knowledge.abstraction.rules.context_of(rule)  # Good's variables: the plan's first ones
         if problem.context[: len(context)] != context:

@@ -50,6 +50,7 @@ class RLSettings:
     settle_steps: int = 0  # model: a timestep counts once its command's qualitative action was held this long
     restore_splits: bool = False  # model + stream.replay: a landmark's split cells recount their transitions
     command: str = "uniform"  # a plan action's motor value: "uniform" in its cell (paper 3) or the cell's "centre"
+    actions: str = "all"  # the plan's actions: "all" of Q(ux) x Q(uy) (paper 3) or its "intervals" (no landmark value)
 
     def __post_init__(self) -> None:
         if self.learner not in ("sarsa", "model"):
@@ -58,6 +59,8 @@ class RLSettings:
             raise ValueError(f"rl.reward must be good or e2, got {self.reward!r}")
         if self.command not in ("uniform", "centre"):
             raise ValueError(f"rl.command must be uniform or centre, got {self.command!r}")
+        if self.actions not in ("all", "intervals"):
+            raise ValueError(f"rl.actions must be all or intervals, got {self.actions!r}")
 
 
 def split_index(size: int, insertion: Insertion) -> torch.Tensor:
@@ -92,6 +95,7 @@ class RLProblem:
         self.visits = torch.zeros(0, self.n_actions, dtype=torch.long)
         self.trace = torch.zeros(0, self.n_actions, dtype=torch.float64)
         self.traced: list[int] = []  # flat (row, action) cells with a trace this episode
+        self._allowed: torch.Tensor | None = None  # rl.actions: cached mask of allowed actions
         self.episodes = 0
         self.reached = 0  # episodes that reached Good
         self.model = TransitionModel()  # rl.learner = model: n(s, a, s') from every timestep
@@ -121,6 +125,22 @@ class RLProblem:
         row = self.row_of.get(state)
         return torch.zeros(self.n_actions, dtype=torch.float64) if row is None else self.q[row]
 
+    def allowed(self) -> torch.Tensor | None:
+        """[A] the actions the plan may take (rl.actions intervals: those whose every motor value
+        is an open interval, never a landmark's own value, a command within 1e-3 of the range of
+        one point that babbling hardly ever issues); None = all of them."""
+        if self.settings.actions == "all":
+            return None
+        if self._allowed is None or len(self._allowed) != self.n_actions:
+            codes = torch.stack(cells.cell_codes(torch.arange(self.n_actions), self.action_sizes))
+            self._allowed = (codes % 2 == 0).all(dim=0)
+        return self._allowed
+
+    def plan_values(self, state: int) -> torch.Tensor:
+        """[A] Q(s, .) over the actions allowed; -inf where an action is not (rl.actions)."""
+        values, allowed = self.values(state), self.allowed()
+        return values if allowed is None else values.masked_fill(~allowed, float("-inf"))
+
     def _row(self, state: int) -> int:
         row = self.row_of.get(state)
         if row is None:
@@ -133,9 +153,13 @@ class RLProblem:
     # ------------------------------------------------------------------ Sarsa(lambda)
     def choose(self, state: int, explore: bool, generator: torch.Generator) -> int:
         """epsilon-greedy (greedy when not exploring); ties broken at random."""
+        allowed = self.allowed()
         if explore and float(torch.rand((), generator=generator)) < self.settings.epsilon:
+            if allowed is not None:
+                choices = allowed.nonzero().reshape(-1)
+                return int(choices[torch.randint(len(choices), (), generator=generator)])
             return int(torch.randint(self.n_actions, (), generator=generator))
-        values = self.values(state)
+        values = self.plan_values(state)
         best = (values == values.max()).nonzero().reshape(-1)
         return int(best[torch.randint(len(best), (), generator=generator)])
 
@@ -189,7 +213,8 @@ class RLProblem:
 
     def greedy_policy(self) -> dict[int, int]:
         """{state: best action} over the states where some action has been tried."""
-        best = self.q.argmax(dim=1).tolist()
+        allowed = self.allowed()
+        best = (self.q if allowed is None else self.q.masked_fill(~allowed, float("-inf"))).argmax(dim=1).tolist()
         tried = (self.visits.sum(dim=1) > 0).tolist()
         return {state: best[row] for state, row in sorted(self.row_of.items()) if tried[row]}
 
