@@ -128,11 +128,19 @@ class AutonomousLearner(Learner):
         )
 
     def state_dict(self) -> dict[str, Any]:
-        return {"abstraction": self.abstraction.state_dict(), "problems": self.knowledge.problems.state_dict()}
+        return {
+            "abstraction": self.abstraction.state_dict(),
+            "problems": self.knowledge.problems.state_dict(),
+            "attempts": {uid: list(outcomes) for uid, outcomes in self.knowledge.attempts.items()},
+        }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         self.abstraction.load_state_dict(state["abstraction"])
         self.knowledge.problems.load_state_dict(state.get("problems", {"generated": 0, "problems": []}))
+        self.knowledge.attempts, self.knowledge.progress = {}, {}
+        for uid, outcomes in state.get("attempts", {}).items():  # checkpoints before competence progress: none
+            for succeeded in outcomes:
+                self.knowledge.record_attempt(int(uid), bool(succeeded))
         self.knowledge.refresh()
 
     def training_session(self, setup: TrainingSetup) -> TrainingSession:

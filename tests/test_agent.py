@@ -252,6 +252,21 @@ def test_autonomous_training_resumes_to_the_same_knowledge(tmp_path):
     assert problems_a["generated"] == problems_b["generated"]
 
 
+def test_a_resumed_run_keeps_its_training_attempts_for_competence_progress(tmp_path):
+    """explore.competence_progress: the attempts' outcomes travel in the checkpoint, so a run
+    stopped at 1,000 steps and resumed ends with the same attempts and knowledge as one run
+    through."""
+    whole, parted = tmp_path / "whole", tmp_path / "parted"
+    on = "agent.explore.competence_progress=true"
+    run(_config(whole, "train.steps=3000", on))
+    run(_config(parted, "train.steps=1000", on))
+    run(_config(parted, "train.steps=3000", on))
+    a, b = (read_checkpoint(d / "checkpoints" / "step_0003000.pt")["learner"] for d in (whole, parted))
+    assert sum(len(outcomes) for outcomes in a["attempts"].values()) > 20  # it attempted rules
+    assert a["attempts"] == b["attempts"]
+    assert torch.equal(a["abstraction"]["rules"]["activations"], b["abstraction"]["rules"]["activations"])
+
+
 def test_the_practice_diagnostic_runs_from_a_checkpoint(tmp_path):
     """benchmarks/practice_goal_rules (the issue-5 diagnostic) runs end to end from an agent's
     checkpoint and from an abstraction alone: one JSON line per evaluation, the goals' rules

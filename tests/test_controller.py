@@ -318,3 +318,47 @@ def test_a_centre_command_takes_each_plan_action_to_one_value_the_centre_of_its_
 def test_a_plan_command_other_than_uniform_or_centre_is_refused():
     with pytest.raises(ValueError, match="rl.command"):
         RLSettings(command="middle")
+
+
+def _values(model, ux: float = 0.0, hx_dot: float = 0.0):
+    values = torch.zeros(perception.N_VARIABLES, dtype=torch.float64)
+    values[UX], values[HX_DOT] = ux, hx_dot
+    return model.spaces.code(values), values
+
+
+def test_a_training_attempt_counts_as_competent_when_e2_follows_the_e1_it_brought_about():
+    """explore.competence_progress (issue 15, mechanism 5): the rule <ux -> (300, inf) =>
+    hx' -> (0, inf)>; an attempt whose E1 (ux > 300) is followed by the hand starting to move
+    right is recorded as a success, one after which the hand stays still as a failure, and an
+    evaluation's attempts (explore=False) are not recorded at all."""
+    outcomes = {}
+    for case, moves in (("moves", True), ("still", False), ("evaluation", True)):
+        explore = case != "evaluation"
+        model, knowledge = knowledge_with([], ExploreSettings(babble_probability=0.0, competence_progress=True))
+        controller = Controller(knowledge, torch.Generator().manual_seed(0))
+        command = controller.act(*_values(model), goal(model) if not explore else None, explore=explore)
+        assert controller.mode is Mode.FIRE
+        ux = float(command[0])
+        controller.act(*_values(model, ux), None, explore=explore)  # E1: ux entered (300, inf)
+        controller.act(*_values(model, ux), None, explore=explore)  # the hand not yet moving
+        for _ in range(knowledge.explore.follow_through):
+            controller.act(*_values(model, ux, 0.5 if moves else 0.0), None, explore=explore)
+        outcomes[case] = knowledge.attempts.get(int(model.rules.uid[0]), [])
+    assert outcomes == {"moves": [True], "still": [False], "evaluation": []}
+
+
+def test_competence_progress_weights_the_rule_whose_success_is_changing():
+    """CP_r = |success of the last window attempts - of the window before| (a missing attempt
+    counts as a failure): a rule that went from failing to succeeding gets CP 1, a rule that
+    always succeeds or always fails gets 0, and the exploration weight adds CP_r to I_r P_r."""
+    from devlearn.control.explore import competence_progress, exploration_weights
+
+    assert competence_progress([False] * 10 + [True] * 10, 10) == 1.0
+    assert competence_progress([True] * 20, 10) == 0.0 and competence_progress([False] * 20, 10) == 0.0
+    assert competence_progress([True, True], 10) == 0.2  # new competence: the window before had none
+    assert competence_progress([True] * 20 + [False] * 10, 10) == 1.0  # falling competence counts too
+    improvement = torch.tensor([0.1, 0.1], dtype=torch.float64)
+    predicted = torch.tensor([0.5, 0.5], dtype=torch.float64)
+    plain = exploration_weights(improvement, predicted, 0.001)
+    practised = exploration_weights(improvement, predicted, 0.001, torch.tensor([1.0, 0.0], dtype=torch.float64))
+    assert plain[0] == plain[1] and torch.allclose(practised, torch.tensor([1.05, 0.05], dtype=torch.float64))

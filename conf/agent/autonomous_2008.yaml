@@ -83,3 +83,5 @@ explore:                       # the activation loop (paper 4)
   reach_limit: 40              # our choice: steps to backchain into a one-variable Good set (2 s)
   still_steps: 2               # our choice: an RL action ends once the context's real values have not changed for 2 steps
   max_action_steps: 50         # our choice: ... or after 50 steps (2.5 s) however they change
+  competence_progress: false   # our choice (issue 15, mechanism 5): true = w_r = max(epsilon, I_r P_r + CP_r), CP_r = |success of the rule's last competence_window training attempts - of the ones before| (did E2 follow the E1 the controller set out to bring about?): a rule is practised while its competence changes, as its reliability's change I_r drives the paper's; false = the paper's w_r
+  competence_window: 10        # our choice: attempts per window of CP_r (the paper's tau is 20 activations; attempts are rarer)

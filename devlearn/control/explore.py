@@ -48,11 +48,28 @@ class ExploreSettings:
     reach_limit: int = 40
     still_steps: int = 2
     max_action_steps: int = 50
+    competence_progress: bool = False  # w_r = max(epsilon, I_r P_r + CP_r): practice while competence changes
+    competence_window: int = 10  # CP_r compares the success of the last this many attempts with the ones before
 
 
-def exploration_weights(improvement: torch.Tensor, predicted: torch.Tensor, min_weight: float) -> torch.Tensor:
-    """w_r = max(epsilon, I_r P_r) (paper section 4, epsilon = 0.001)."""
-    return torch.clamp(improvement * predicted, min=min_weight)
+def exploration_weights(
+    improvement: torch.Tensor, predicted: torch.Tensor, min_weight: float, progress: torch.Tensor | None = None
+) -> torch.Tensor:
+    """w_r = max(epsilon, I_r P_r) (paper section 4, epsilon = 0.001); with competence progress
+    (explore.competence_progress) w_r = max(epsilon, I_r P_r + CP_r)."""
+    weights = improvement * predicted
+    if progress is not None:
+        weights = weights + progress
+    return torch.clamp(weights, min=min_weight)
+
+
+def competence_progress(outcomes: list[bool], window: int) -> float:
+    """CP_r = |success over the last `window` attempts - success over the `window` before|, an
+    attempt that never happened counting as a failure (as eq. 2 counts a rule's reliability
+    before its first tau activations as 0): the rule is practised while its competence moves."""
+    recent = outcomes[-window:]
+    before = outcomes[-2 * window : -window] if len(outcomes) > window else []
+    return abs(sum(recent) - sum(before)) / window
 
 
 class Knowledge:
@@ -75,6 +92,10 @@ class Knowledge:
         self.problems = RLProblems(motors, rl)
         self.backchainer = Backchainer(motors, bounds, depth=explore.backchain_depth, rates=abstraction.rates)
         self.landmarks_seen = 0  # bumped on every new landmark: in-flight RL steps are void
+        # explore.competence_progress: each rule's last attempts in training (did E2 follow the
+        # E1 the controller set out to bring about?), by rule uid, and CP_r from them
+        self.attempts: dict[int, list[bool]] = {}
+        self.progress: dict[int, float] = {}
         abstraction.on_landmark.append(self._on_landmark)
         abstraction.on_learning_pass.append(self.refresh)
         abstraction.on_stream.append(self._on_stream)
@@ -122,6 +143,19 @@ class Knowledge:
                 settle_steps=self.problems.settings.settle_steps,
                 split_cells_only=split_cells_only,
             )
+
+    def record_attempt(self, rule_uid: int, succeeded: bool) -> None:
+        """One training attempt at a rule (explore.competence_progress)."""
+        window = self.explore.competence_window
+        outcomes = self.attempts.setdefault(rule_uid, [])
+        outcomes.append(succeeded)
+        del outcomes[: -2 * window]
+        self.progress[rule_uid] = competence_progress(outcomes, window)
+
+    def competence(self) -> torch.Tensor:
+        """[R] CP_r of the current rules (0 for a rule never attempted)."""
+        uids = self.abstraction.rules.uid.tolist()
+        return torch.tensor([self.progress.get(uid, 0.0) for uid in uids], dtype=torch.float64)
 
     def plans_to_e2(self, problem) -> bool:
         """A problem whose plan aims at E2 itself (rl.learner = model, rl.reward = e2): its policy
@@ -193,6 +227,12 @@ class Controller:
         self.babbles = 0
 
     def idle(self) -> None:
+        attempt = getattr(self, "attempt", None)
+        if attempt is not None:  # a training attempt ends: competence progress counts it
+            self.knowledge.record_attempt(attempt, self.attempt_succeeded)
+        self.attempt: int | None = None  # the rule uid of the training attempt under way
+        self.attempt_succeeded = False  # ... and whether E2 has followed its E1
+        self.e2_was_inside: bool | None = None  # E2's variable in E2's range at the last step after E1
         self.mode, self.rule_uid, self.age, self.limit = Mode.IDLE, None, 0, 0
         self.fired_at: int | None = None  # the age at which E1 happened
         self.rl: RLStep | None = None
@@ -216,6 +256,11 @@ class Controller:
         elif self.mode is Mode.RL:
             self._rl_step(rule, codes, values, explore)
         elif self.mode is Mode.FIRE:
+            if self.attempt is not None and self.fired_at is not None and not self.attempt_succeeded:
+                variable, low, high = (int(x) for x in knowledge.abstraction.rules.e2[rule])
+                inside = low <= int(codes[variable]) <= high
+                self.attempt_succeeded = inside and self.e2_was_inside is False  # the event E2 followed E1
+                self.e2_was_inside = inside
             self._fire_step(rule, codes)
         if self.mode is Mode.IDLE:
             self._choose(codes, goal, explore)
@@ -235,7 +280,10 @@ class Controller:
             return self._begin(int(candidates[score.argmax()]), codes, explore)
         if len(rules) == 0 or float(torch.rand((), generator=self.generator)) < settings.babble_probability:
             return self._babble()
-        weights = exploration_weights(knowledge.improvement, knowledge.tables.predicted(codes), settings.min_weight)
+        progress = knowledge.competence() if settings.competence_progress else None
+        weights = exploration_weights(
+            knowledge.improvement, knowledge.tables.predicted(codes), settings.min_weight, progress
+        )
         self._begin(int(torch.multinomial(weights, 1, generator=self.generator)), codes, explore)
 
     def _babble(self) -> None:
@@ -253,6 +301,8 @@ class Controller:
         self.activations += 1
         self.explored[int(rules.e2[rule, 0])] += 1
         self.rule_uid = int(rules.uid[rule])
+        if explore and knowledge.explore.competence_progress:
+            self.attempt, self.attempt_succeeded = self.rule_uid, False
         context = rules.context_of(rule)
         problem = knowledge.problems.get(self.rule_uid) if context else None  # |C| = 1: a widened plan's
         if not context or (bool(knowledge.tables.in_good(codes)[rule]) and not knowledge.plans_to_e2(problem)):
