@@ -1,8 +1,9 @@
 """`python -m benchmarks.abstraction [--steps N] [KEY=VALUE ...]`: the learned abstraction under
 random motor babbling in the real world: timesteps/s with the model learning, where the time
 goes, and how the knowledge grows (events, contingency pairs, rules, landmarks) over time.
-SECTION.KEY=VALUE pairs override conf/agent/autonomous.yaml's abstraction section (e.g.
-landmarks.min_gain=0.1, contexts.min_count=10).
+SECTION.KEY=VALUE pairs override the abstraction section of the paper's configuration,
+conf/agent/autonomous_2008.yaml (e.g. landmarks.min_gain=0.1, contexts.min_count=10; the
+default agent's switches: rules.state_before_e1=true contexts.positions_only=true ...).
 
 Writes the final knowledge to --out (a checkpoint `python -m devlearn.inspect` reads)."""
 
@@ -24,7 +25,7 @@ from devlearn.world.physics import Geometry, load_model
 
 
 def make_abstraction(overrides: list[str] = ()) -> tuple[Abstraction, dict]:
-    conf = OmegaConf.load(CONF_DIR / "agent" / "autonomous.yaml")
+    conf = OmegaConf.load(CONF_DIR / "agent" / "autonomous_2008.yaml")  # every knob, at the paper's values
     settings = OmegaConf.to_container(conf.abstraction)
     for override in overrides:
         key, _, value = override.partition("=")

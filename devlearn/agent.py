@@ -12,6 +12,7 @@ the most reliable rule whose consequent is that event, into Good(CPT(r)), then E
 
 from __future__ import annotations
 
+from dataclasses import asdict
 from typing import Any
 
 import torch
@@ -135,6 +136,7 @@ class AutonomousLearner(Learner):
         }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
+        self._check_learned_alike(state["abstraction"].get("config", {}))
         self.abstraction.load_state_dict(state["abstraction"])
         self.knowledge.problems.load_state_dict(state.get("problems", {"generated": 0, "problems": []}))
         self.knowledge.attempts, self.knowledge.progress = {}, {}
@@ -142,6 +144,25 @@ class AutonomousLearner(Learner):
             for succeeded in outcomes:
                 self.knowledge.record_attempt(int(uid), bool(succeeded))
         self.knowledge.refresh()
+
+    def _check_learned_alike(self, saved: dict) -> None:
+        """Refuse knowledge learned under other abstraction settings: loaded into this config it
+        would be read by rules it was not learned with (the default agent and the paper's,
+        autonomous_2008, differ in five). A setting the checkpoint predates is not compared."""
+        current = asdict(self.abstraction.config)
+        differing = [
+            f"abstraction.{section}.{key} (checkpoint {value!r}, here {current[section][key]!r})"
+            for section, values in saved.items()
+            if section != "variable_ranges" and isinstance(values, dict) and section in current
+            for key, value in values.items()
+            if key in current[section] and current[section][key] != value
+        ]
+        if differing:
+            raise ValueError(
+                f"the checkpoint's knowledge was learned with other settings than agent {self.name!r}: "
+                f"{', '.join(differing)}; load it with the agent config it was trained with"
+                " (e.g. agent=autonomous_2008)"
+            )
 
     def training_session(self, setup: TrainingSetup) -> TrainingSession:
         return AutonomousTraining(self, setup)

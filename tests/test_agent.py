@@ -2,6 +2,7 @@
 
 import dataclasses
 
+import pytest
 import torch
 from hydra import compose, initialize_config_dir
 
@@ -426,3 +427,29 @@ def test_a_block_reset_breaks_the_stream_when_asked():
     assert resets >= 20 and broken == 0
     read_as_motion, resets = jumps(False)
     assert resets >= 20 and read_as_motion >= resets // 2
+
+
+def test_knowledge_learned_under_other_abstraction_settings_is_refused(tmp_path):
+    """The babbling benchmark's knowledge (the paper's abstraction settings) loads into
+    agent=autonomous_2008 and is refused by the default agent, whose contexts hold positions
+    only, with a line naming the settings that differ."""
+    from benchmarks.abstraction import make_abstraction
+    from devlearn import config as project_config
+    from devlearn.checkpoints import load_learner_state
+    from devlearn.model import save_abstraction
+    from devlearn.model.babble import babble
+    from devlearn.registry import make_learner
+
+    abstraction, _ = make_abstraction()
+    babble(abstraction, 500, seed=0)
+    save_abstraction(tmp_path / "babble.pt", abstraction)
+    for agent, refused in (("autonomous_2008", False), ("autonomous", True)):
+        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+            cfg = compose(config_name="config", overrides=[f"agent={agent}"])
+        learner = make_learner(cfg.agent, project_config.learner_context(cfg))
+        if refused:
+            with pytest.raises(ValueError, match="abstraction.contexts.positions_only"):
+                load_learner_state(learner, tmp_path / "babble.pt")
+        else:
+            load_learner_state(learner, tmp_path / "babble.pt")
+            assert learner.abstraction.timestep == 500
