@@ -362,3 +362,20 @@ def test_a_plan_of_intervals_never_takes_a_landmarks_own_value():
 def test_a_plan_action_set_other_than_all_or_intervals_is_refused():
     with pytest.raises(ValueError, match="rl.actions"):
         RLSettings(actions="points")
+
+
+def test_a_plan_of_intervals_values_a_state_only_by_the_actions_it_may_take():
+    """rl.actions intervals: two states on the way to E2; from state 0 an interval action
+    leads to state 1, from which only ux = 0 exactly (a landmark's own value) brings E1 about
+    and E2 follows. With all actions (paper 3) state 0 has value through it; with intervals
+    neither state has any (the plan would be led to a state it cannot leave)."""
+    interval, point = 0 * 3 + 0, 1 * 3 + 0  # motor codes (0, 0) and (1, 0): ux in (-inf, 0) / ux = 0
+    values = {}
+    for actions in ("all", "intervals"):
+        problem = RLProblem(0, [0], [2], [1, 2], [3, 3], RLSettings(learner="model", reward="e2", actions=actions))
+        e2 = problem.n_states + 1  # "E1, then E2"
+        problem.model.add(torch.tensor([0, 1]), torch.tensor([interval, point]), torch.tensor([1, e2]), 2, 9)
+        options.plan([problem], GoodCells(torch.zeros(2, dtype=torch.bool)), {0: 0}, 0.98, 30, "e2")
+        values[actions] = (float(problem.plan_values(0).max()), float(problem.plan_values(1).max()))
+    assert values["all"][0] > 0.9 and values["all"][1] == 1.0
+    assert values["intervals"] == (0.0, 0.0)

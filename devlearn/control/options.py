@@ -191,6 +191,7 @@ def plan(
     if not problems:
         return
     pair_index, pair_state, following, final, final_value, counts, stays, spans = [], [], [], [], [], [], [], []
+    usable = []  # per pair: may the plan take its action (rl.actions)? V(s) is the max over those only
     n_states = n_pairs = 0
     for problem in problems:
         size, n_actions = problem.n_states, problem.n_actions
@@ -208,10 +209,13 @@ def plan(
         final_value.append(torch.where(outcome, (after - size).to(torch.float64), 1.0))
         counts.append(problem.model.counts)
         spans.append((pairs, n_pairs))
+        allowed = problem.allowed()
+        usable.append(torch.ones(len(pairs), dtype=torch.bool) if allowed is None else allowed[pairs % n_actions])
         n_states += size
         n_pairs += len(pairs)
     pair_index, pair_state, following = torch.cat(pair_index), torch.cat(pair_state), torch.cat(following)
     final, final_value, counts, stay = torch.cat(final), torch.cat(final_value), torch.cat(counts), torch.cat(stays)
+    usable = torch.cat(usable)
     totals = torch.zeros(n_pairs, dtype=torch.float64).index_add_(0, pair_index, counts)
     weight = counts / (totals + prior_stays)[pair_index]  # p(s' | s, a), with prior_stays phantom stays
     staying = torch.zeros(n_pairs, dtype=torch.float64).index_add_(0, pair_index, torch.where(stay, weight, 0.0))
@@ -221,7 +225,10 @@ def plan(
     for _ in range(iterations):
         target = torch.where(final, final_value, gamma * value[following])
         q = torch.zeros(n_pairs, dtype=torch.float64).index_add_(0, pair_index, weight * target)
-        value = torch.zeros(n_states, dtype=torch.float64).scatter_reduce(0, pair_state, q, "amax", include_self=False)
+        # a pair the plan may not take counts as no value (every Q is >= 0, so the max is exact)
+        best = torch.where(usable, q, 0.0)
+        value = torch.zeros(n_states, dtype=torch.float64)
+        value = value.scatter_reduce(0, pair_state, best, "amax", include_self=False)
     for problem, (pairs, start) in zip(problems, spans):
         mine = slice(start, start + len(pairs))
         problem.set_plan(pairs // problem.n_actions, pairs % problem.n_actions, q[mine], totals[mine])
