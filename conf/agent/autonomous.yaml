@@ -1,8 +1,9 @@
 # The autonomous learner, the best configuration measured (issue 15): the paper's mechanisms
 # (agent=autonomous_2008, which documents every knob) with the switches below, each measured on
 # the tuning seeds (100-104) and written up in docs/interpretation.md. On those seeds the 2008
-# configuration ends at 0.01 / 0.01 (hard / uniform, seeds 100-101), this one at 0.21 / 0.39
-# (seeds 100-104); benchmarks/README.md has the ladder and the README the ablation.
+# configuration ends at 0.01 / 0.01 (hard / uniform, seeds 100-101), the ladder's best row at
+# 0.21 / 0.39, and this one (that row + competence progress) at 0.46 / 0.52 (seeds 100-104);
+# benchmarks/README.md has the ladder and the README the ablation.
 defaults:
   - autonomous_2008
   - _self_
@@ -17,6 +18,8 @@ abstraction:
     state_before_e1: true        # measured (issue 15, B): an activation records the state E1 was brought about from
     replace_outpredicted: true   # measured (issue 15): a full rule set gives up only an outpredicted rule
     reject_for: 50000            # measured (issue 15): a dropped contingency may be made a rule again after 50,000 timesteps
+explore:
+  competence_progress: true      # measured (issue 15, mechanism 5): w_r = max(epsilon, I_r P_r + CP_r), practice while a rule's own success changes
 rl:
   learner: model                 # measured (issue 15, M): options learned from all experience (a transition model, planned)
   reward: e2                     # measured (issue 15, M): the plan is aimed at the rule's outcome, E2
