@@ -9,10 +9,10 @@ env:
 eval:
   regime: uniform
   trials: 100
-  steps: 300
-  motion_threshold: 0.02
-  approach_margin: 0.5
-  goal_names: null
+  replay_dir: null
+  replay_trials: 4
+  replay_grid: 12
+task:
   goals:
     left:
       target:
@@ -47,7 +47,10 @@ eval:
         - 1
       - - bx_dot
         - -1
-task:
+  goal_names: null
+  steps: 300
+  motion_threshold: 0.02
+  approach_margin: 0.5
   success_reward: 1.0
   wrong_reward: -1.0
   step_reward: 0.0
@@ -69,45 +72,79 @@ wandb:
   mode: disabled
   project: devlearn
   entity: null
+  media: true
+  media_rules: 4
+tune:
+  seeds:
+  - 100
+  - 101
+  - 102
 agent:
   name: autonomous
   abstraction:
-    window: 5
-    memory: 200
-    theta_sr: 0.6
-    min_occurrences: 25
-    min_cooccurrences: 5
-    margin: 0.05
-    min_z: 3.0
-    identity_threshold: 0.9
-    antecedent_gate: true
-    interval_consequents: true
-    move_by_direction: true
-    landmark_min_gain: 0.05
-    predicted_reliability: 0.6
-    context_min_activations: 30
-    context_min_gain: 0.05
-    context_min_count: 20
-    max_context: 3
-    search_every: 20
-    landmark_min_activations: 100
-    drop_reliability: 0.3
-    drop_after: 200
-    max_rules: 300
-    max_new_rules: 10
-    replace_redundant: true
-    max_landmarks: 16
-    direction_landmarks: false
-    tolerance_fraction: 0.001
-    direction_dead_band: 0.01
-    landmark_separation_fraction: 0.02
-    chunk: 500
-    tau: 20
+    stream:
+      window: 5
+      chunk: 500
+      tolerance_fraction: 0.001
+      direction_dead_band: 0.01
+      break_at_resets: true
+      replay: 0
+    contingencies:
+      min_occurrences: 25
+      min_cooccurrences: 5
+      margin: 0.05
+      min_z: 3.0
+      identity_threshold: 0.9
+    landmarks:
+      min_activations: 100
+      min_gain: 0.05
+      separation_fraction: 0.02
+      max_per_variable: 16
+      direction_landmarks: false
+      relation_zero: false
+    contexts:
+      theta_sr: 0.6
+      min_activations: 30
+      min_gain: 0.05
+      min_count: 20
+      max_variables: 3
+      score: best_cell
+      min_information: 0.05
+      positions_only: true
+    rules:
+      memory: 200
+      search_every: 20
+      tau: 20
+      antecedent_gate: true
+      chain_gate: false
+      predicted_reliability: 0.6
+      move_by_direction: true
+      interval_consequents: true
+      state_before_e1: true
+      state_from_command: false
+      drop_reliability: 0.3
+      drop_after: 200
+      max_rules: 300
+      max_new_rules: 10
+      replace_redundant: true
+      replace_outpredicted: true
+      reject_for: 50000
   rl:
     lam: 0.9
     gamma: 0.9
     epsilon: 0.25
     max_actions: 20
+    learner: model
+    reward: e2
+    iterations: 30
+    step_gamma: 0.98
+    prior_stays: 0.0
+    reach_unplanned: true
+    plan_variables: 2
+    settle_steps: 1
+    restore_splits: false
+    command: uniform
+    actions: all
   explore:
     babble_probability: 0.2
     min_weight: 0.001
@@ -119,6 +156,8 @@ agent:
     reach_limit: 40
     still_steps: 2
     max_action_steps: 50
+    competence_progress: true
+    competence_window: 10
 seed: 0
 checkpoint: null
 experiment_name: paper
