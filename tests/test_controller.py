@@ -318,6 +318,8 @@ def test_a_centre_command_takes_each_plan_action_to_one_value_the_centre_of_its_
 def test_a_plan_command_other_than_uniform_or_centre_is_refused():
     with pytest.raises(ValueError, match="rl.command"):
         RLSettings(command="middle")
+    with pytest.raises(ValueError, match="competence_window"):
+        ExploreSettings(competence_window=0)
 
 
 def _values(model, ux: float = 0.0, hx_dot: float = 0.0):

@@ -51,6 +51,10 @@ class ExploreSettings:
     competence_progress: bool = False  # w_r = max(epsilon, I_r P_r + CP_r): practice while competence changes
     competence_window: int = 10  # CP_r compares the success of the last this many attempts with the ones before
 
+    def __post_init__(self) -> None:
+        if self.competence_window < 1:
+            raise ValueError(f"explore.competence_window must be >= 1, got {self.competence_window}")
+
 
 def exploration_weights(
     improvement: torch.Tensor, predicted: torch.Tensor, min_weight: float, progress: torch.Tensor | None = None
