@@ -25,30 +25,35 @@ from devlearn.model.rules import RuleSet
 from devlearn.qualitative.quantity_space import QuantitySpaces
 
 
+def motor_range(spaces: QuantitySpaces, motor: int, code: int, bounds: tuple[float, float]) -> tuple[float, float]:
+    """The real values of `motor` a qualitative value stands for, within the motor's physical
+    range (an open end of the quantity space stops there)."""
+    low, high = spaces.value_range(motor, code)
+    return max(low, bounds[0]), min(high, bounds[1])
+
+
 def sample_motor(
     spaces: QuantitySpaces,
     motor: int,
     low_code: int,
     high_code: int,
     bounds: tuple[float, float],
-    generator: torch.Generator | None,
+    generator: torch.Generator,
 ) -> float:
-    """A random real value of `motor` inside the qualitative values low_code..high_code,
-    within the motor's physical range (an open end of the quantity space stops there);
-    with generator None and one code, the centre of that value's range (rl.command centre)."""
-    if generator is None:
-        if low_code != high_code:
-            raise ValueError("a centre command needs a single qualitative value")
-        code = low_code
-    else:
-        code = int(torch.randint(low_code, high_code + 1, (), generator=generator))
-    low, high = spaces.value_range(motor, code)
-    low, high = max(low, bounds[0]), min(high, bounds[1])
+    """A random real value of `motor` inside the qualitative values low_code..high_code."""
+    code = int(torch.randint(low_code, high_code + 1, (), generator=generator))
+    low, high = motor_range(spaces, motor, code, bounds)
     if low >= high:  # a landmark value, or an interval outside the motor's range
         return float(min(low, bounds[1]))
-    if generator is None:
-        return 0.5 * (low + high)
     return low + (high - low) * float(torch.rand((), generator=generator, dtype=torch.float64))
+
+
+def centre_motor(spaces: QuantitySpaces, motor: int, code: int, bounds: tuple[float, float]) -> float:
+    """The centre of a qualitative value of `motor` within its range (rl.command centre)."""
+    low, high = motor_range(spaces, motor, code, bounds)
+    if low >= high:
+        return float(min(low, bounds[1]))
+    return 0.5 * (low + high)
 
 
 class Backchainer:

@@ -29,7 +29,7 @@ from enum import Enum
 import torch
 
 from devlearn.control import options
-from devlearn.control.backchain import Backchainer, sample_motor
+from devlearn.control.backchain import Backchainer, centre_motor, sample_motor
 from devlearn.control.rl_problem import RLProblem, RLProblems, RLSettings
 from devlearn.model.abstraction import Abstraction
 
@@ -223,6 +223,7 @@ class Controller:
         self.knowledge = knowledge
         self.generator = generator
         self.command = torch.zeros(len(knowledge.motors), dtype=torch.float64)
+        self.attempt: int | None = None  # the rule uid of the training attempt under way (competence progress)
         self.idle()
         self.activations = 0  # rules this controller set out to activate
         # ... counted by the variable of their E2 (how far from the motors it set out to go:
@@ -231,10 +232,9 @@ class Controller:
         self.babbles = 0
 
     def idle(self) -> None:
-        attempt = getattr(self, "attempt", None)
-        if attempt is not None:  # a training attempt ends: competence progress counts it
-            self.knowledge.record_attempt(attempt, self.attempt_succeeded)
-        self.attempt: int | None = None  # the rule uid of the training attempt under way
+        if self.attempt is not None:  # a training attempt ends: competence progress counts it
+            self.knowledge.record_attempt(self.attempt, self.attempt_succeeded)
+        self.attempt = None
         self.attempt_succeeded = False  # ... and whether E2 has followed its E1
         self.e2_was_inside: bool | None = None  # E2's variable in E2's range at the last step after E1
         self.mode, self.rule_uid, self.age, self.limit = Mode.IDLE, None, 0, 0
@@ -345,15 +345,12 @@ class Controller:
         if toward is not None:
             self.command = toward
         else:
-            # rl.command centre: one command per action, so the plan's own steps show what it does
-            generator = None if problem.settings.command == "centre" else self.generator
-            self.command = torch.tensor(
-                [
-                    sample_motor(spaces, m, c, c, knowledge.bounds, generator)
-                    for m, c in zip(problem.motors, problem.action_codes(action))
-                ],
-                dtype=torch.float64,
-            )
+            motor_codes = zip(problem.motors, problem.action_codes(action))
+            if problem.settings.command == "centre":  # one command per action: the plan's steps show what it does
+                motor_values = [centre_motor(spaces, m, c, knowledge.bounds) for m, c in motor_codes]
+            else:
+                motor_values = [sample_motor(spaces, m, c, c, knowledge.bounds, self.generator) for m, c in motor_codes]
+            self.command = torch.tensor(motor_values, dtype=torch.float64)
         self.age = 0
         self.rl = RLStep(problem, state, action, taken, knowledge.landmarks_seen)
 
