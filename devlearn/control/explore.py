@@ -189,6 +189,8 @@ class Knowledge:
                 settings.step_gamma,
                 settings.iterations,
                 settings.reward,
+                settings.prior_stays,
+                settings.prior_failures,
             )
 
 

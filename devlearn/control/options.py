@@ -182,11 +182,22 @@ def split_transitions(problem, codes: torch.Tensor, terminal: torch.Tensor) -> t
 
 
 def plan(
-    problems, tables, rule_of: dict[int, int], gamma: float, iterations: int, reward: str, prior_stays: float = 0.0
+    problems,
+    tables,
+    rule_of: dict[int, int],
+    gamma: float,
+    iterations: int,
+    reward: str,
+    prior_stays: float = 0.0,
+    prior_failures: float = 0.0,
 ) -> None:
-    """gamma: the discount per timestep; prior_stays: timesteps each (s, a) is assumed to have
-    stayed in s before any data, so an action seen a few times is not trusted at once."""
-    """Value iteration over every problem's model at once; writes Q into the problems."""
+    """Value iteration over every problem's model at once; writes Q into the problems.
+
+    gamma: the discount per timestep. Priors, in phantom transitions of every (s, a) before
+    any data, so an action seen a few times is not trusted at once: prior_stays stayed in s
+    (a delay), prior_failures ended the plan with nothing (value 0), which shrinks Q(s, a)
+    toward 0 by n / (n + prior_failures): the max over 81-195 actions otherwise takes the
+    one lucky transition seen once."""
     problems = [p for p in problems if len(p.model) and p.rule_uid in rule_of]
     if not problems:
         return
@@ -217,9 +228,10 @@ def plan(
     final, final_value, counts, stay = torch.cat(final), torch.cat(final_value), torch.cat(counts), torch.cat(stays)
     usable = torch.cat(usable)
     totals = torch.zeros(n_pairs, dtype=torch.float64).index_add_(0, pair_index, counts)
-    weight = counts / (totals + prior_stays)[pair_index]  # p(s' | s, a), with prior_stays phantom stays
+    prior = totals + prior_stays + prior_failures
+    weight = counts / prior[pair_index]  # p(s' | s, a); the phantom failures' share leads to value 0
     staying = torch.zeros(n_pairs, dtype=torch.float64).index_add_(0, pair_index, torch.where(stay, weight, 0.0))
-    staying += prior_stays / (totals + prior_stays)
+    staying += prior_stays / prior
     weight = torch.where(stay, 0.0, weight) / (1 - gamma * staying)[pair_index]  # the action held until s is left
     value = torch.zeros(n_states, dtype=torch.float64)
     for _ in range(iterations):

@@ -45,6 +45,7 @@ class RLSettings:
     iterations: int = 30  # model: value-iteration sweeps after each learning pass
     step_gamma: float = 0.98  # model: the discount per timestep
     prior_stays: float = 0.0  # model: phantom timesteps each (s, a) stayed in s, before any data
+    prior_failures: float = 0.0  # model: phantom transitions of each (s, a) that ended the plan with nothing
     reach_unplanned: bool = False  # where no action has value (the plan knows no way on), backchain toward Good
     plan_variables: int = 0  # model + e2: a plan's state has at least this many variables (0: the context's)
     settle_steps: int = 0  # model: a timestep counts once its command's qualitative action was held this long
@@ -59,6 +60,8 @@ class RLSettings:
             raise ValueError(f"rl.reward must be good or e2, got {self.reward!r}")
         if self.command not in ("uniform", "centre"):
             raise ValueError(f"rl.command must be uniform or centre, got {self.command!r}")
+        if self.prior_stays < 0 or self.prior_failures < 0:
+            raise ValueError(f"rl.prior_stays and rl.prior_failures must be >= 0, got {self.prior_stays}, {self.prior_failures}")
         if self.actions not in ("all", "intervals"):
             raise ValueError(f"rl.actions must be all or intervals, got {self.actions!r}")
 
