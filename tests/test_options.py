@@ -101,6 +101,40 @@ def test_a_plan_aimed_at_e2_goes_round_a_failing_cell():
     assert rate >= 0.95, rate
 
 
+def test_prior_failures_trusts_a_tried_way_over_one_lucky_transition():
+    """rl.prior_failures: from one cell, action 8 was seen once and led to E1 then E2; action
+    2 was seen 10 times, E1 then E2 in 9 of them. The counts alone take the lucky one (1.0
+    against 0.9); one phantom failure per (s, a) takes the tried way (1/2 against 9/11).
+    On the planted grid the plan still reaches Good with it."""
+    problem = RLProblem(0, [0, 1], [SIDE, SIDE], [2, 3], [3, 3], RLSettings(learner="model"))
+    success, failure = problem.n_states + 1, problem.n_states
+    problem.model.add(
+        torch.zeros(11, dtype=torch.long),
+        torch.tensor([8] + [2] * 10),
+        torch.tensor([success] + [success] * 9 + [failure]),
+        problem.n_states,
+        9,
+    )
+    no_good = GoodCells(torch.zeros(problem.n_states, dtype=torch.bool))
+    options.plan([problem], no_good, {0: 0}, 0.98, 30, "e2")
+    assert problem.choose(0, False, torch.Generator()) == 8
+    options.plan([problem], no_good, {0: 0}, 0.98, 30, "e2", prior_failures=1.0)
+    assert problem.choose(0, False, torch.Generator()) == 2
+    assert float(problem.plan_values(0)[2]) == pytest.approx(9 / 11)
+    assert float(problem.plan_values(0)[8]) == pytest.approx(1 / 2)
+
+    grid = planted_problem(20_000, seed=0)
+    good = torch.zeros(grid.n_states, dtype=torch.bool)
+    good[SIDE * SIDE - 1] = True
+    options.plan([grid], GoodCells(good), {0: 0}, 0.98, 30, "good", prior_failures=1.0)
+    assert greedy_trials(grid, lambda s: True if good[s] else None) >= 0.95
+
+
+def test_rl_priors_below_zero_are_refused():
+    with pytest.raises(ValueError, match="prior_failures"):
+        RLSettings(prior_failures=-1.0)
+
+
 def _hand_cells(hand_landmarks, stream=None):
     """A frozen abstraction with the motors' landmarks at +-300 and the hand's (hx, hy) at
     `hand_landmarks`; returns it and a maker of model-learned problems over the hand's cells."""
@@ -212,6 +246,33 @@ def test_rl_problems_are_posed_reposed_on_a_new_context_and_gone_with_their_rule
     model.rules.keep(torch.zeros(1, dtype=torch.bool))
     knowledge.refresh()
     assert len(knowledge.problems) == 0
+
+
+@pytest.mark.parametrize("prior_stays, prior_failures", [(0.0, 0.0), (0.0, 1.0), (4.0, 0.0)])
+def test_the_agents_plans_use_its_rl_priors(prior_stays, prior_failures):
+    """Knowledge.refresh plans with rl.prior_stays and rl.prior_failures (the first was once a
+    knob that never reached the plan): one (s, a) seen twice, E1 then E2 both times."""
+    geometry = Geometry.from_model(load_model())
+    model = Abstraction(AbstractionConfig(variable_ranges=default_ranges(geometry)))
+    cx, cy, ux, uy = perception.indices(["cx", "cy", "ux", "uy"])
+    for variable, landmark in ((ux, 300.0), (uy, 300.0), (cx, 0.0), (cy, 0.0)):
+        model.insert_landmark(variable, landmark)
+    _rule_with_context(model, [cx, cy])
+    settings = RLSettings(learner="model", reward="e2", prior_stays=prior_stays, prior_failures=prior_failures)
+    knowledge = Knowledge(model, [ux, uy], (-1000.0, 1000.0), settings, _explore())
+    problem = knowledge.problems.get(int(model.rules.uid[0]))
+    problem.model.add(
+        torch.tensor([0, 0]),
+        torch.tensor([3, 3]),
+        torch.tensor([problem.n_states + 1] * 2),
+        problem.n_states,
+        problem.n_actions,
+    )
+    knowledge.refresh()
+    gamma = settings.step_gamma
+    stay = prior_stays / (2 + prior_stays + prior_failures)
+    expected = (2 / (2 + prior_stays + prior_failures)) / (1 - gamma * stay)
+    assert float(problem.plan_values(0)[3]) == pytest.approx(expected)
 
 
 def _explore():

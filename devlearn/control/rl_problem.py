@@ -61,7 +61,9 @@ class RLSettings:
         if self.command not in ("uniform", "centre"):
             raise ValueError(f"rl.command must be uniform or centre, got {self.command!r}")
         if self.prior_stays < 0 or self.prior_failures < 0:
-            raise ValueError(f"rl.prior_stays and rl.prior_failures must be >= 0, got {self.prior_stays}, {self.prior_failures}")
+            raise ValueError(
+                f"rl.prior_stays and rl.prior_failures must be >= 0, got {self.prior_stays}, {self.prior_failures}"
+            )
         if self.actions not in ("all", "intervals"):
             raise ValueError(f"rl.actions must be all or intervals, got {self.actions!r}")
 
