@@ -100,6 +100,8 @@ class Knowledge:
         # E1 the controller set out to bring about?), by rule uid, and CP_r from them
         self.attempts: dict[int, list[bool]] = {}
         self.progress: dict[int, float] = {}
+        self.planned_for_goals = False  # rl.learner = model: the plans hold goal_prior_failures (acting greedily)
+        self.exploring_plans: dict[int, tuple[torch.Tensor, torch.Tensor]] | None = None  # Q, n kept meanwhile
         abstraction.on_landmark.append(self._on_landmark)
         abstraction.on_learning_pass.append(self.refresh)
         abstraction.on_stream.append(self._on_stream)
@@ -181,17 +183,51 @@ class Knowledge:
             self._count_from_replay(split, split_cells_only=True)
         for problem in self.problems.problems.values():
             problem.split_cells = []
-        if settings.learner == "model":  # the plans, from every problem's model at once
-            options.plan(
-                self.problems.problems.values(),
-                self.tables,
-                self.index_of,
-                settings.step_gamma,
-                settings.iterations,
-                settings.reward,
-                settings.prior_stays,
-                settings.prior_failures,
-            )
+        if settings.learner == "model":
+            self.exploring_plans = None  # planned afresh: nothing to restore
+            self.plan()
+
+    def plan(self) -> None:
+        """rl.learner = model: every problem's plan from its model at once, with the priors of
+        the use at hand: exploring (rl.prior_failures) or acting greedily for a goal
+        (rl.goal_prior_failures)."""
+        settings = self.problems.settings
+        options.plan(
+            self.problems.problems.values(),
+            self.tables,
+            self.index_of,
+            settings.step_gamma,
+            settings.iterations,
+            settings.reward,
+            settings.prior_stays,
+            settings.goal_prior_failures if self.planned_for_goals else settings.prior_failures,
+        )
+
+    def use_plans(self, for_goals: bool) -> None:
+        """Plan with the goal's priors while acting greedily for a goal, and give the exploring
+        plans back afterwards exactly as they were, so an evaluation leaves training as it
+        would have gone without it. Exploration should try the way a lucky transition suggests
+        (it is how the model learns it is not one); a goal should take the way tried often."""
+        settings = self.problems.settings
+        if settings.learner != "model" or for_goals == self.planned_for_goals:
+            return
+        self.planned_for_goals = for_goals
+        if settings.goal_prior_failures == settings.prior_failures:
+            return
+        if for_goals:
+            problems = self.problems.problems
+            self.exploring_plans = {uid: (p.q.clone(), p.visits.clone()) for uid, p in problems.items()}
+            return self.plan()
+        if self.exploring_plans is None:  # a learning pass planned meanwhile
+            return self.plan()
+        for uid, (q, visits) in self.exploring_plans.items():
+            problem = self.problems.get(uid)
+            if problem is not None:  # rows the goal's plan added hold nothing
+                problem.q.zero_()
+                problem.q[: len(q)] = q
+                problem.visits.zero_()
+                problem.visits[: len(visits)] = visits
+        self.exploring_plans = None
 
 
 class Mode(Enum):
@@ -249,6 +285,7 @@ class Controller:
     ) -> torch.Tensor:
         """[V] codes and real values of this world now -> [motors] command to apply."""
         knowledge = self.knowledge
+        knowledge.use_plans(for_goals=not explore)
         rule = None if self.rule_uid is None else knowledge.index_of.get(self.rule_uid)
         if self.mode in (Mode.REACH, Mode.RL, Mode.FIRE) and rule is None:
             self.idle()  # the rule was dropped under us

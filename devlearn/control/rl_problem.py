@@ -46,6 +46,7 @@ class RLSettings:
     step_gamma: float = 0.98  # model: the discount per timestep
     prior_stays: float = 0.0  # model: phantom timesteps each (s, a) stayed in s, before any data
     prior_failures: float = 0.0  # model: phantom transitions of each (s, a) that ended the plan with nothing
+    goal_prior_failures: float = 0.0  # model: the same, in the plans the agent acts on greedily for a goal
     reach_unplanned: bool = False  # where no action has value (the plan knows no way on), backchain toward Good
     plan_variables: int = 0  # model + e2: a plan's state has at least this many variables (0: the context's)
     settle_steps: int = 0  # model: a timestep counts once its command's qualitative action was held this long
