@@ -20,7 +20,10 @@ A failing rung says where the fault is.
           learns its RL problems.
   rung 2  the autonomous agent as the paper runs it: `devlearn.train` (340,000 timesteps of
           its own exploration, the shared evaluator at every checkpoint) in `--run-dir`;
-          --fill, --practice and --every do not apply.
+          --fill, --practice and --every do not apply. `--rescore RUN_DIR` trains nothing:
+          it scores that run's checkpoints again under settings that act only when the agent
+          acts for a goal (RESCORABLE; training is the same with or without them, tested), so
+          a row for such a setting costs evaluations, not runs.
 
 Prints one JSON line per evaluation (timestep 0 = before any practice) with `rung`, `seed`,
 `practice_steps`, `hard`, `uniform` and their wrong-direction and time-out counts, and a
@@ -216,6 +219,41 @@ def full_run(args) -> None:
     print(json.dumps({"rung": 2, "seed": args.seed, **summary["final_success_rate"], "run_dir": run_dir}), flush=True)
 
 
+RESCORABLE = ("agent.rl.goal_prior_failures",)  # act only for a goal: a run's training is the same under any value
+
+
+def rescore(args) -> None:
+    """Rung 2 again from a run's checkpoints: its own config, `args.overrides` (RESCORABLE
+    keys only), the shared evaluator at every checkpoint; one JSON line each, then the final."""
+    from pathlib import Path
+
+    from omegaconf import OmegaConf
+
+    from devlearn.checkpoints import load_learner_state
+
+    keys = [override.split("=", 1)[0].lstrip("+") for override in args.overrides]
+    refused = [key for key in keys if key not in RESCORABLE]
+    if refused:
+        raise SystemExit(
+            f"--rescore takes only settings that leave training alone ({', '.join(RESCORABLE)}), got {refused}"
+        )
+    run_dir = Path(args.rescore)
+    checkpoints = sorted((run_dir / "checkpoints").glob("step_*.pt"))
+    if not checkpoints:
+        raise SystemExit(f"no checkpoints in {run_dir / 'checkpoints'}")
+    cfg = OmegaConf.merge(OmegaConf.load(run_dir / "config.yaml"), OmegaConf.from_dotlist(args.overrides))
+    torch.set_num_threads(1)
+    seed = int(cfg.seed)
+    row = {}
+    for path in tqdm(checkpoints, desc=f"rescore {run_dir.name}", disable=not cfg.train.progress):
+        learner = make_learner(cfg.agent, project_config.learner_context(cfg))
+        load_learner_state(learner, path)
+        row = {"rung": 2, "seed": seed, "timestep": int(path.stem.split("_")[1]), **evaluation(learner, cfg)}
+        print(json.dumps(row), flush=True)
+    final = {"rung": 2, "seed": seed, "hard": row["hard"], "uniform": row["uniform"], "run_dir": str(run_dir)}
+    print(json.dumps({**final, "rescored": args.overrides}), flush=True)
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--rung", type=int, choices=[0, 1, 2], required=True)
@@ -247,12 +285,18 @@ def main(argv=None) -> None:
     parser.add_argument("--every", type=int, default=20_000, help="evaluate every this many practice timesteps")
     parser.add_argument("--run-dir", default=None, help="rung 2: the run directory (default runs/ladder/seed_K)")
     parser.add_argument(
+        "--rescore",
+        default=None,
+        metavar="RUN_DIR",
+        help="rung 2: score this run's checkpoints again (RESCORABLE overrides)",
+    )
+    parser.add_argument(
         "--figures", default=None, metavar="DIR", help="rungs 0, 1: draw the two-variable CPTs at the end"
     )
     parser.add_argument("overrides", nargs="*", help="Hydra overrides, e.g. agent.rl.epsilon=0.1 eval.trials=50")
     args = parser.parse_intermixed_args(argv)
     if args.rung == 2:
-        return full_run(args)
+        return rescore(args) if args.rescore else full_run(args)
     if args.fill <= 0 or args.practice < 0 or args.every <= 0:
         raise SystemExit("need --fill > 0, --practice >= 0 and --every > 0")
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):

@@ -129,6 +129,7 @@ class AutonomousLearner(Learner):
         )
 
     def state_dict(self) -> dict[str, Any]:
+        self.knowledge.use_plans(for_goals=False)  # a checkpoint after an evaluation holds the exploring plans
         return {
             "abstraction": self.abstraction.state_dict(),
             "problems": self.knowledge.problems.state_dict(),
