@@ -268,6 +268,42 @@ def test_a_resumed_run_keeps_its_training_attempts_for_competence_progress(tmp_p
     assert torch.equal(a["abstraction"]["rules"]["activations"], b["abstraction"]["rules"]["activations"])
 
 
+def test_the_goals_prior_leaves_training_as_it_was(tmp_path):
+    """rl.goal_prior_failures acts only when the agent acts greedily for a goal: a run with it
+    learns exactly what a run without it does, evaluations in between included, and its
+    checkpoints hold the exploring plans. So `benchmarks.ladder --rescore` may score a run's
+    checkpoints again under it, and does, where it refuses a setting that trains."""
+    from benchmarks import ladder
+    from devlearn import config as project_config
+    from devlearn.checkpoints import load_learner_state
+    from devlearn.registry import make_learner
+
+    model = ["agent.rl.learner=model", "agent.rl.reward=e2", "agent.rl.plan_variables=2", "train.steps=4000"]
+    plain, shrunk = tmp_path / "plain", tmp_path / "shrunk"
+    run(_config(plain, *model))
+    run(_config(shrunk, *model, "agent.rl.goal_prior_failures=2"))
+    for step in (3000, 4000):
+        a, b = (read_checkpoint(d / "checkpoints" / f"step_{step:07d}.pt")["learner"] for d in (plain, shrunk))
+        for name in ("e1", "e2", "context", "values", "activations"):
+            assert torch.equal(a["abstraction"]["rules"][name], b["abstraction"]["rules"][name])
+        planned = [(p["q"], q["q"]) for p, q in zip(a["problems"]["problems"], b["problems"]["problems"])]
+        assert len(planned) == len(b["problems"]["problems"]) > 0 and any(x.abs().sum() > 0 for x, _ in planned)
+        assert all(torch.equal(x, y) for x, y in planned)
+    # ... and acting for a goal, the plans do take the prior, and are given back after
+    cfg = _config(shrunk, *model, "agent.rl.goal_prior_failures=2")
+    learner = make_learner(cfg.agent, project_config.learner_context(cfg))
+    load_learner_state(learner, shrunk / "checkpoints" / "step_0004000.pt")
+    problems = list(learner.knowledge.problems.problems.values())
+    exploring = [p.q.clone() for p in problems]
+    learner.knowledge.use_plans(for_goals=True)
+    assert any(not torch.equal(p.q, q) for p, q in zip(problems, exploring))
+    assert all(bool((p.q[: len(q)] <= q + 1e-12).all()) for p, q in zip(problems, exploring))  # shrunk toward 0
+    learner.knowledge.use_plans(for_goals=False)
+    assert all(torch.equal(p.q, q) for p, q in zip(problems, exploring))
+    with pytest.raises(SystemExit, match="leave training alone"):
+        ladder.main(["--rung", "2", "--rescore", str(plain), "agent.rl.epsilon=0.1"])
+
+
 def test_the_practice_diagnostic_runs_from_a_checkpoint(tmp_path):
     """benchmarks/practice_goal_rules (the issue-5 diagnostic) runs end to end from an agent's
     checkpoint and from an abstraction alone: one JSON line per evaluation, the goals' rules

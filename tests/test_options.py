@@ -275,6 +275,44 @@ def test_the_agents_plans_use_its_rl_priors(prior_stays, prior_failures):
     assert float(problem.plan_values(0)[3]) == pytest.approx(expected)
 
 
+def test_a_plan_over_its_variables_in_another_order_is_the_same_plan():
+    """rl.keep_reordered: the planted grid's problem, planned, then its axes swapped: every
+    cell's Q is where the swapped cell is, its model planned again gives the same values, and
+    the agent keeps the problem (with its model) when a rule's context comes back reordered,
+    where it used to pose a new one from nothing."""
+    problem = planted_problem(20_000, seed=0, outcome_cells={SIDE * SIDE - 1: 1, 7: 0})
+    no_good = GoodCells(torch.zeros(problem.n_states, dtype=torch.bool))
+    options.plan([problem], no_good, {0: 0}, 0.98, 30, "e2")
+    before = {(x, y): problem.values(x * SIDE + y).clone() for x in range(SIDE) for y in range(SIDE)}
+    transitions = float(problem.model.counts.sum())
+    problem.reorder([1, 0])
+    assert problem.context == [1, 0] and float(problem.model.counts.sum()) == transitions
+    for replanned in (False, True):
+        if replanned:
+            options.plan([problem], no_good, {0: 0}, 0.98, 30, "e2")
+        for (x, y), values in before.items():
+            assert torch.allclose(problem.values(y * SIDE + x), values), (x, y, replanned)
+    with pytest.raises(ValueError, match="reordering"):
+        problem.reorder([0, 2])
+
+    geometry = Geometry.from_model(load_model())
+    for keep in (False, True):
+        model = Abstraction(AbstractionConfig(variable_ranges=default_ranges(geometry)))
+        cx, cy, ux, uy = perception.indices(["cx", "cy", "ux", "uy"])
+        for variable, landmark in ((ux, 300.0), (uy, 300.0), (cx, 0.0), (cy, 0.0)):
+            model.insert_landmark(variable, landmark)
+        _rule_with_context(model, [cx, cy])
+        knowledge = Knowledge(model, [ux, uy], (-1000.0, 1000.0), RLSettings(keep_reordered=keep), _explore())
+        first = knowledge.problems.get(int(model.rules.uid[0]))
+        first.model.add(torch.tensor([1]), torch.tensor([3]), torch.tensor([5]), first.n_states, first.n_actions)
+        model.rules.context[0, :2] = torch.tensor([cy, cx])
+        knowledge.refresh()
+        now = knowledge.problems.get(int(model.rules.uid[0]))
+        assert now.context == [cy, cx] and (now is first) == keep
+        # (cx, cy) codes (0, 1) -> (1, 2) is (cy, cx) codes (1, 0) -> (2, 1)
+        assert now.model.decode(9, now.n_actions)[0].tolist() == ([3] if keep else [])
+
+
 def _explore():
     from devlearn.control.explore import ExploreSettings
 

@@ -99,6 +99,19 @@ class TransitionModel:
         order = keys.argsort()
         self.keys, self.counts = keys[order], self.counts[keep][order]
 
+    def reorder(self, state_sizes: list[int], n_actions: int, order: list[int]) -> None:
+        """The same transitions over the state's variables taken in `order` (outcomes stay)."""
+        n_states = math.prod(state_sizes)
+        states, actions, following = self.decode(n_states, n_actions)
+        terminal = following >= n_states
+        states = cells.reorder(states, state_sizes, order)
+        following = torch.where(
+            terminal, following, cells.reorder(following.clamp(max=n_states - 1), state_sizes, order)
+        )
+        keys = (states * n_actions + actions) * (n_states + 2) + following
+        order_of_keys = keys.argsort()
+        self.keys, self.counts = keys[order_of_keys], self.counts[order_of_keys]
+
     def state_dict(self) -> dict:
         return {"keys": self.keys.clone(), "counts": self.counts.clone()}
 

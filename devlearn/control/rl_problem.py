@@ -47,6 +47,7 @@ class RLSettings:
     prior_stays: float = 0.0  # model: phantom timesteps each (s, a) stayed in s, before any data
     prior_failures: float = 0.0  # model: phantom transitions of each (s, a) that ended the plan with nothing
     goal_prior_failures: float = 0.0  # model: the same, in the plans the agent acts on greedily for a goal
+    keep_reordered: bool = False  # a plan whose variables come back in another order keeps its problem
     reach_unplanned: bool = False  # where no action has value (the plan knows no way on), backchain toward Good
     plan_variables: int = 0  # model + e2: a plan's state has at least this many variables (0: the context's)
     settle_steps: int = 0  # model: a timestep counts once its command's qualitative action was held this long
@@ -272,6 +273,24 @@ class RLProblem:
             return
         self.traced = self.trace.view(-1).nonzero().reshape(-1).tolist()
 
+    def reorder(self, context: list[int]) -> None:
+        """The same problem over its variables in another order (rl.keep_reordered): a rule whose
+        context came out of the greedy search in another order, or whose plan was widened from
+        the other variable, still has a plan over the same cells."""
+        if sorted(context) != sorted(self.context):
+            raise ValueError(f"{context} is not a reordering of {self.context}")
+        order = [self.context.index(v) for v in context]
+        self.model.reorder(self.state_sizes, self.n_actions, order)
+        states = torch.tensor(list(self.row_of), dtype=torch.long)
+        moved = cells.reorder(states, self.state_sizes, order).tolist() if len(states) else []
+        self.row_of = dict(zip(moved, self.row_of.values()))
+        self.split_cells = [
+            (on_states, order.index(axis) if on_states else axis, low, high)
+            for on_states, axis, low, high in self.split_cells
+        ]
+        self.context = list(context)
+        self.state_sizes = [self.state_sizes[i] for i in order]
+
     def state_dict(self) -> dict:
         return {
             "rule_uid": self.rule_uid,
@@ -307,7 +326,8 @@ class RLProblems:
     After each learning pass `sync` poses a problem for every rule with |C| > 1 and a
     non-empty Good set; a problem stays while its rule lives with the same context (a rule
     whose context changes poses a new problem over the new state space: our choice, the
-    paper is silent)."""
+    paper is silent; with rl.keep_reordered, one over the same variables in another order is
+    kept, its axes reordered)."""
 
     def __init__(self, motors: list[int], settings: RLSettings):
         self.motors = motors
@@ -356,6 +376,9 @@ class RLProblems:
             context = plans[r]
             existing = self.problems.get(uid)
             if existing is not None and existing.context == context:
+                alive[uid] = existing
+            elif existing is not None and self.settings.keep_reordered and sorted(existing.context) == sorted(context):
+                existing.reorder(context)
                 alive[uid] = existing
             elif len(context) > 1 and bool(tables.good_mask(r).any()):
                 alive[uid] = RLProblem(
