@@ -30,6 +30,7 @@ VARIANTS = {  # what each variant changes
         "rl.reach_unplanned",
         "rl.plan_variables",
         "rl.settle_steps",
+        "rl.goal_prior_failures",
         "explore.competence_progress",
     },
 }
