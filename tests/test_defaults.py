@@ -31,6 +31,7 @@ VARIANTS = {  # what each variant changes
         "rl.plan_variables",
         "rl.settle_steps",
         "rl.goal_prior_failures",
+        "rl.keep_reordered",
         "explore.competence_progress",
     },
 }

@@ -2,8 +2,9 @@
 # (agent=autonomous_2008, which documents every knob) with the switches below, each measured on
 # the tuning seeds (100-104) and written up in docs/interpretation.md. On those seeds the 2008
 # configuration ends at 0.01 / 0.01 (hard / uniform, seeds 100-101), the ladder's best row at
-# 0.21 / 0.39, that row + competence progress at 0.46 / 0.52, and this one (+ the goal's prior)
-# at 0.61 / 0.64 (seeds 100-104); benchmarks/README.md has the ladder and the README the ablation.
+# 0.21 / 0.39, that row + competence progress at 0.46 / 0.52, + the goal's prior at 0.61 / 0.64,
+# and this one (+ plans kept when reordered) at 0.63 / 0.70 (seeds 100-104); benchmarks/README.md
+# has the ladder and the README the ablation.
 defaults:
   - autonomous_2008
   - _self_
@@ -26,4 +27,5 @@ rl:
   reach_unplanned: true          # measured (issue 15, R): where the plan knows no way on, backchain toward Good
   plan_variables: 2              # measured (issue 15, V): a one-variable context gets a two-variable plan
   settle_steps: 1                # measured (issue 15): the step after a command switch is not counted in the model
+  keep_reordered: true           # measured (issue 15): a plan over the same variables in another order keeps its model
   goal_prior_failures: 1.0       # measured (issue 15, mechanism 7): acting for a goal, each (state, action) counts one phantom failure, so the plan takes a tried way over one lucky transition
