@@ -139,6 +139,9 @@ agent:
     iterations: 30
     step_gamma: 0.98
     prior_stays: 0.0
+    prior_failures: 0.0
+    goal_prior_failures: 1.0
+    keep_reordered: true
     reach_unplanned: true
     plan_variables: 2
     settle_steps: 1
