@@ -130,9 +130,10 @@ def test_prior_failures_trusts_a_tried_way_over_one_lucky_transition():
     assert greedy_trials(grid, lambda s: True if good[s] else None) >= 0.95
 
 
-def test_rl_priors_below_zero_are_refused():
-    with pytest.raises(ValueError, match="prior_failures"):
-        RLSettings(prior_failures=-1.0)
+@pytest.mark.parametrize("prior", ["prior_stays", "prior_failures", "goal_prior_failures"])
+def test_rl_priors_below_zero_are_refused(prior):
+    with pytest.raises(ValueError, match=f"rl.{prior} = -1.0"):
+        RLSettings(**{prior: -1.0})
 
 
 def _hand_cells(hand_landmarks, stream=None):

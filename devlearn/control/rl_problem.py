@@ -62,10 +62,12 @@ class RLSettings:
             raise ValueError(f"rl.reward must be good or e2, got {self.reward!r}")
         if self.command not in ("uniform", "centre"):
             raise ValueError(f"rl.command must be uniform or centre, got {self.command!r}")
-        if self.prior_stays < 0 or self.prior_failures < 0:
-            raise ValueError(
-                f"rl.prior_stays and rl.prior_failures must be >= 0, got {self.prior_stays}, {self.prior_failures}"
-            )
+        priors = {"prior_stays": self.prior_stays, "prior_failures": self.prior_failures}
+        negative = [f"rl.{name} = {value}" for name, value in priors.items() if value < 0]
+        if self.goal_prior_failures < 0:
+            negative.append(f"rl.goal_prior_failures = {self.goal_prior_failures}")
+        if negative:
+            raise ValueError(f"priors must be >= 0, got {', '.join(negative)}")
         if self.actions not in ("all", "intervals"):
             raise ValueError(f"rl.actions must be all or intervals, got {self.actions!r}")
 
