@@ -62,10 +62,8 @@ class RLSettings:
             raise ValueError(f"rl.reward must be good or e2, got {self.reward!r}")
         if self.command not in ("uniform", "centre"):
             raise ValueError(f"rl.command must be uniform or centre, got {self.command!r}")
-        priors = {"prior_stays": self.prior_stays, "prior_failures": self.prior_failures}
-        negative = [f"rl.{name} = {value}" for name, value in priors.items() if value < 0]
-        if self.goal_prior_failures < 0:
-            negative.append(f"rl.goal_prior_failures = {self.goal_prior_failures}")
+        priors = ("prior_stays", "prior_failures", "goal_prior_failures")
+        negative = [f"rl.{name} = {getattr(self, name)}" for name in priors if getattr(self, name) < 0]
         if negative:
             raise ValueError(f"priors must be >= 0, got {', '.join(negative)}")
         if self.actions not in ("all", "intervals"):

@@ -40,7 +40,8 @@ def cell_codes(index: int, sizes: Sequence[int]) -> list[int]:
 def reorder(index: torch.Tensor, sizes: Sequence[int], order: Sequence[int]) -> torch.Tensor:
     """[N] cells over variables of `sizes` -> the same cells with the variables taken in
     `order` (new digit i is old digit order[i])."""
-    old = torch.tensor([int(size) for size in sizes])
-    digits = (index[:, None] // strides(old)) % old
-    new = old[list(order)]
-    return (digits[:, list(order)] * strides(new)).sum(1)
+    digits = cell_codes(index, sizes)
+    result = torch.zeros_like(index)
+    for i in order:
+        result = result * int(sizes[i]) + digits[i]
+    return result
