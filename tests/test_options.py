@@ -9,6 +9,7 @@ from devlearn.control.explore import Knowledge
 from devlearn.control.rl_problem import RLProblem, RLSettings
 from devlearn.model.abstraction import Abstraction, AbstractionConfig, default_ranges
 from devlearn.model.babble import babble
+from devlearn.qualitative import cells
 from devlearn.world import perception
 from devlearn.world.physics import Geometry, load_model
 
@@ -274,6 +275,19 @@ def test_the_agents_plans_use_its_rl_priors(prior_stays, prior_failures):
     stay = prior_stays / (2 + prior_stays + prior_failures)
     expected = (2 / (2 + prior_stays + prior_failures)) / (1 - gamma * stay)
     assert float(problem.plan_values(0)[3]) == pytest.approx(expected)
+
+
+def test_cells_reorder_moves_each_digit_and_leaves_its_input_alone():
+    """cells.reorder on a 3 x 4 x 5 grid: every cell's codes come back in the new order, and the
+    caller's tensor of cells is as it was (an in-place //= once divided it down to zeros)."""
+    sizes, order = [3, 4, 5], [2, 0, 1]
+    index = torch.arange(60)
+    moved = cells.reorder(index, sizes, order)
+    assert torch.equal(index, torch.arange(60))
+    for old, new in zip(index.tolist(), moved.tolist()):
+        codes = cells.cell_codes(old, sizes)
+        assert cells.cell_codes(new, [sizes[i] for i in order]) == [codes[i] for i in order]
+    assert sorted(moved.tolist()) == list(range(60))
 
 
 def test_a_plan_over_its_variables_in_another_order_is_the_same_plan():

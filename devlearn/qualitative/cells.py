@@ -33,7 +33,7 @@ def cell_codes(index: int, sizes: Sequence[int]) -> list[int]:
     codes = []
     for size in reversed(sizes):
         codes.append(index % int(size))
-        index //= int(size)
+        index = index // int(size)  # not //=: on a tensor that would divide the caller's cells in place
     return list(reversed(codes))
 
 
