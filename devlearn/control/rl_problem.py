@@ -48,6 +48,7 @@ class RLSettings:
     prior_failures: float = 0.0  # model: phantom transitions of each (s, a) that ended the plan with nothing
     goal_prior_failures: float = 0.0  # model: the same, in the plans the agent acts on greedily for a goal
     keep_reordered: bool = False  # a plan whose variables come back in another order keeps its problem
+    pose_without_good: bool = False  # model + e2: a rule's plan is posed before its Good set has a cell
     reach_unplanned: bool = False  # where no action has value (the plan knows no way on), backchain toward Good
     plan_variables: int = 0  # model + e2: a plan's state has at least this many variables (0: the context's)
     settle_steps: int = 0  # model: a timestep counts once its command's qualitative action was held this long
@@ -68,6 +69,8 @@ class RLSettings:
             raise ValueError(f"priors must be >= 0, got {', '.join(negative)}")
         if self.actions not in ("all", "intervals"):
             raise ValueError(f"rl.actions must be all or intervals, got {self.actions!r}")
+        if self.pose_without_good and (self.learner != "model" or self.reward != "e2"):
+            raise ValueError("rl.pose_without_good needs a plan aimed at E2 (rl.learner=model, rl.reward=e2)")
 
 
 def split_index(size: int, insertion: Insertion) -> torch.Tensor:
@@ -324,7 +327,8 @@ class RLProblems:
     """The agent's RL problems, kept in step with its rules.
 
     After each learning pass `sync` poses a problem for every rule with |C| > 1 and a
-    non-empty Good set; a problem stays while its rule lives with the same context (a rule
+    non-empty Good set (rl.pose_without_good, with a plan aimed at E2: Good empty or not, since
+    such a plan's target is E2 and it needs no Good cell); a problem stays while its rule lives with the same context (a rule
     whose context changes poses a new problem over the new state space: our choice, the
     paper is silent; with rl.keep_reordered, one over the same variables in another order is
     kept, its axes reordered)."""
@@ -380,7 +384,7 @@ class RLProblems:
             elif existing is not None and self.settings.keep_reordered and sorted(existing.context) == sorted(context):
                 existing.reorder(context)
                 alive[uid] = existing
-            elif len(context) > 1 and bool(tables.good_mask(r).any()):
+            elif len(context) > 1 and (self.settings.pose_without_good or bool(tables.good_mask(r).any())):
                 alive[uid] = RLProblem(
                     uid,
                     context,
