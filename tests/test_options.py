@@ -328,6 +328,35 @@ def test_a_plan_over_its_variables_in_another_order_is_the_same_plan():
         assert now.model.decode(9, now.n_actions)[0].tolist() == ([3] if keep else [])
 
 
+def test_a_plan_aimed_at_e2_may_be_posed_before_its_good_set_has_a_cell():
+    """rl.pose_without_good: a rule over (cx, cy) that succeeds in half its activations on one
+    side (Wilson bound under theta_sr: Good is empty) gets no RL problem by default and one
+    with the switch, and the agent then acts on its plan instead of firing E1 where it stands;
+    the switch is refused where the plan's target is Good (Sarsa, or reward good)."""
+    from devlearn.control.explore import Controller, Mode
+
+    geometry = Geometry.from_model(load_model())
+    cx, cy, ux, uy = perception.indices(["cx", "cy", "ux", "uy"])
+    for pose in (False, True):
+        model = Abstraction(AbstractionConfig(variable_ranges=default_ranges(geometry)))
+        for variable, landmark in ((ux, 300.0), (uy, 300.0), (cx, 0.0), (cy, 0.0)):
+            model.insert_landmark(variable, landmark)
+        _rule_with_context(model, [cx, cy])
+        values, _ = model.rules.samples(0)
+        half = (values[:, cx] > 0) & (torch.arange(len(values)) % 4 == 0)  # 25 of the 50 on the right
+        model.rules.success[0, : len(values)] = half
+        settings = RLSettings(learner="model", reward="e2", pose_without_good=pose)
+        knowledge = Knowledge(model, [ux, uy], (-1000.0, 1000.0), settings, _explore())
+        assert not knowledge.tables.good_mask(0).any()
+        assert (knowledge.problems.get(int(model.rules.uid[0])) is not None) == pose
+        controller = Controller(knowledge, torch.Generator().manual_seed(0))
+        controller._begin(0, model.spaces.code(values[0].to(torch.float64)[None, :])[0], explore=True)
+        assert (controller.mode is Mode.RL) == pose
+    for learner, reward in (("sarsa", "e2"), ("model", "good")):
+        with pytest.raises(ValueError, match="pose_without_good"):
+            RLSettings(learner=learner, reward=reward, pose_without_good=True)
+
+
 def _explore():
     from devlearn.control.explore import ExploreSettings
 
