@@ -329,9 +329,9 @@ class RLProblems:
     After each learning pass `sync` poses a problem for every rule with |C| > 1 and a
     non-empty Good set (rl.pose_without_good, with a plan aimed at E2: Good empty or not, since
     such a plan's target is E2 and it needs no Good cell); a problem stays while its rule
-    lives with the same context (a rule whose context changes poses a new problem over the new state space: our choice, the
-    paper is silent; with rl.keep_reordered, one over the same variables in another order is
-    kept, its axes reordered)."""
+    lives with the same context (a rule whose context changes poses a new problem over the
+    new state space: our choice, the paper is silent; with rl.keep_reordered, one over the
+    same variables in another order is kept, its axes reordered)."""
 
     def __init__(self, motors: list[int], settings: RLSettings):
         self.motors = motors
