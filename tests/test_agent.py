@@ -269,8 +269,9 @@ def test_a_resumed_run_keeps_its_training_attempts_for_competence_progress(tmp_p
 
 
 def test_the_goals_prior_leaves_training_as_it_was(tmp_path):
-    """rl.goal_prior_failures acts only when the agent acts greedily for a goal: a run with it
-    learns exactly what a run without it does, evaluations in between included, and its
+    """rl.goal_prior_failures and explore.goal_best_cell act only when the agent acts greedily
+    for a goal: a run with them learns exactly what a run without does, evaluations in between
+    included, and its
     checkpoints hold the exploring plans. So `benchmarks.ladder --rescore` may score a run's
     checkpoints again under it, and does, where it refuses a setting that trains."""
     from benchmarks import ladder
@@ -281,7 +282,7 @@ def test_the_goals_prior_leaves_training_as_it_was(tmp_path):
     model = ["agent.rl.learner=model", "agent.rl.reward=e2", "agent.rl.plan_variables=2", "train.steps=4000"]
     plain, shrunk = tmp_path / "plain", tmp_path / "shrunk"
     run(_config(plain, *model))
-    run(_config(shrunk, *model, "agent.rl.goal_prior_failures=2"))
+    run(_config(shrunk, *model, "agent.rl.goal_prior_failures=2", "agent.explore.goal_best_cell=true"))
     for step in (3000, 4000):
         a, b = (read_checkpoint(d / "checkpoints" / f"step_{step:07d}.pt")["learner"] for d in (plain, shrunk))
         for name in ("e1", "e2", "context", "values", "activations"):

@@ -357,6 +357,31 @@ def test_a_plan_aimed_at_e2_may_be_posed_before_its_good_set_has_a_cell():
             RLSettings(learner=learner, reward=reward, pose_without_good=True)
 
 
+def test_acting_for_a_goal_a_rule_without_good_aims_at_its_best_known_cell():
+    """explore.goal_best_cell: a rule over (cx) that succeeds in 25 of its 50 activations right
+    of the block and never left (Good empty: Wilson bound under theta_sr). Exploring, Good stays
+    empty; acting for a goal it is the right-hand cell alone, and exploring again empties it."""
+    from devlearn.control.explore import ExploreSettings
+
+    geometry = Geometry.from_model(load_model())
+    cx, ux, uy = perception.indices(["cx", "ux", "uy"])
+    model = Abstraction(AbstractionConfig(variable_ranges=default_ranges(geometry)))
+    for variable, landmark in ((ux, 300.0), (uy, 300.0), (cx, 0.0)):
+        model.insert_landmark(variable, landmark)
+    _rule_with_context(model, [cx])
+    values, _ = model.rules.samples(0)
+    model.rules.success[0, : len(values)] = (values[:, cx] > 0) & (torch.arange(len(values)) % 4 == 0)
+    right = model.spaces.code_value(cx, 1.0)
+    for on in (False, True):
+        knowledge = Knowledge(model, [ux, uy], (-1000.0, 1000.0), RLSettings(), ExploreSettings(goal_best_cell=on))
+        codes = model.spaces.code(values[:2].to(torch.float64))  # cx = +1, then -1
+        for for_goals in (False, True, False):
+            knowledge.use_plans(for_goals)
+            aims = on and for_goals
+            assert knowledge.tables.good(0) == ([[right]] if aims else [])
+            assert [bool(knowledge.tables.in_good(c)[0]) for c in codes] == [aims, False]
+
+
 def _explore():
     from devlearn.control.explore import ExploreSettings
 

@@ -50,6 +50,7 @@ class ExploreSettings:
     max_action_steps: int = 50
     competence_progress: bool = False  # w_r = max(epsilon, I_r P_r + CP_r): practice while competence changes
     competence_window: int = 10  # CP_r compares the success of the last this many attempts with the ones before
+    goal_best_cell: bool = False  # acting for a goal, a rule whose Good set is empty aims at its best known cell
 
     def __post_init__(self) -> None:
         if self.competence_window < 1:
@@ -208,6 +209,7 @@ class Knowledge:
         plans back afterwards exactly as they were, so an evaluation leaves training as it
         would have gone without it. Exploration should try the way a lucky transition suggests
         (it is how the model learns it is not one); a goal should take the way tried often."""
+        self.tables.best_when_empty = for_goals and self.explore.goal_best_cell
         settings = self.problems.settings
         if settings.learner != "model" or for_goals == self.planned_for_goals:
             return

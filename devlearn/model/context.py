@@ -127,6 +127,22 @@ class ContextTables:
         self.overall = reliability_estimate(
             rules.successes[pick].to(torch.float64), rules.activations[pick].to(torch.float64)
         )
+        # explore.goal_best_cell: acting for a goal, a rule whose Good set is empty aims at its
+        # best known cell instead (set by Knowledge.use_plans; exploring, Good is eq. 1 alone)
+        self.best_when_empty = False
+        self.owner = torch.repeat_interleave(torch.arange(n_rules), self.cells)  # [cells] the rule of each
+        known = torch.nan_to_num(self.probability, nan=-1.0)
+        self.best_known = torch.full((n_rules,), -1.0, dtype=torch.float64).scatter_reduce(
+            0, self.owner, known, "amax"
+        )  # [R] -1: no cell known
+        first_best = torch.full((n_rules,), total, dtype=torch.long).scatter_reduce(
+            0,
+            self.owner,
+            torch.where((known == self.best_known[self.owner]) & (known >= 0), torch.arange(total), total),
+            "amin",
+        )
+        self.best_cell = torch.where(first_best < total, first_best - self.offsets, -1)  # [R] -1: none known
+        self.has_good = self.best_known > self.theta
 
     def __len__(self) -> int:
         return len(self.cells)
@@ -144,12 +160,20 @@ class ContextTables:
     def in_good(self, codes: torch.Tensor) -> torch.Tensor:
         """[V] codes -> [R] bool: the state lies in Good(CPT(r)) (an empty context: the rule's
         one cell)."""
-        return self.probability[self.offsets + self.cell(codes)] > self.theta
+        cell = self.cell(codes)
+        good = self.probability[self.offsets + cell] > self.theta
+        if self.best_when_empty:
+            good = good | (~self.has_good & (self.best_cell >= 0) & (cell == self.best_cell))
+        return good
 
     def good_mask(self, rule: int) -> torch.Tensor:
-        """[cells] bool: Good(CPT(r)) = {q : Pr(succeeds(r) | q) > theta_sr} (paper eq. 1)."""
+        """[cells] bool: Good(CPT(r)) = {q : Pr(succeeds(r) | q) > theta_sr} (paper eq. 1); with
+        best_when_empty, the best known cell where that set is empty."""
         start = int(self.offsets[rule])
-        return self.probability[start : start + int(self.cells[rule])] > self.theta
+        mask = self.probability[start : start + int(self.cells[rule])] > self.theta
+        if self.best_when_empty and not bool(self.has_good[rule]) and int(self.best_cell[rule]) >= 0:
+            mask[int(self.best_cell[rule])] = True
+        return mask
 
     def cell_codes(self, rule: int, cell: int) -> list[int]:
         """The context codes of one cell of a rule's table."""
@@ -159,19 +183,15 @@ class ContextTables:
     def best(self) -> torch.Tensor:
         """[R] best reliability of each rule's current context: its best known cell, or the
         estimate over all its stored activations when no cell has enough."""
-        owner = torch.repeat_interleave(torch.arange(len(self.cells)), self.cells)
-        known = torch.nan_to_num(self.probability, nan=-1.0)
-        best = torch.full((len(self.cells),), -1.0, dtype=torch.float64).scatter_reduce(0, owner, known, "amax")
-        counts = torch.zeros(len(self.cells), dtype=torch.float64).index_add_(0, owner, self.counts)
-        wins = torch.zeros(len(self.cells), dtype=torch.float64).index_add_(0, owner, self.wins)
-        return torch.where(best < 0, reliability_estimate(wins, counts), best)
+        counts = torch.zeros(len(self.cells), dtype=torch.float64).index_add_(0, self.owner, self.counts)
+        wins = torch.zeros(len(self.cells), dtype=torch.float64).index_add_(0, self.owner, self.wins)
+        return torch.where(self.best_known < 0, reliability_estimate(wins, counts), self.best_known)
 
     def information(self) -> torch.Tensor:
         """[R] -H(succeeds(r) | C) in bits over each rule's stored activations (contexts.score =
         entropy: a context predicts success in every cell, not only in its best one)."""
-        owner = torch.repeat_interleave(torch.arange(len(self.cells)), self.cells)
         known = ~torch.isnan(self.probability)
-        return information_score(self.counts, self.wins, known, owner, len(self.cells))
+        return information_score(self.counts, self.wins, known, self.owner, len(self.cells))
 
     def good(self, rule: int) -> list[list[int]]:
         """Good(CPT(r)) as lists of context codes."""
