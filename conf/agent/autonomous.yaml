@@ -3,8 +3,8 @@
 # the tuning seeds (100-104) and written up in docs/interpretation.md. On those seeds the 2008
 # configuration ends at 0.01 / 0.01 (hard / uniform, seeds 100-101), the ladder's best row at
 # 0.21 / 0.39, that row + competence progress at 0.46 / 0.52, + the goal's prior at 0.61 / 0.64,
-# and this one (+ plans kept when reordered) at 0.63 / 0.70 (seeds 100-104); benchmarks/README.md
-# has the ladder and the README the ablation.
+# and this one (+ plans kept when reordered) at 0.68 / 0.71 (seeds 100-104; 0.57 / 0.64 over seeds
+# 100-109, session 11); benchmarks/README.md has the ladder and the README the ablation.
 defaults:
   - autonomous_2008
   - _self_
