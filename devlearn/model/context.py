@@ -12,6 +12,7 @@ The acting agent reads `Abstraction.context_tables()`, never these settings.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -131,18 +132,9 @@ class ContextTables:
         # best known cell instead (set by Knowledge.use_plans; exploring, Good is eq. 1 alone)
         self.best_when_empty = False
         self.owner = torch.repeat_interleave(torch.arange(n_rules), self.cells)  # [cells] the rule of each
-        known = torch.nan_to_num(self.probability, nan=-1.0)
         self.best_known = torch.full((n_rules,), -1.0, dtype=torch.float64).scatter_reduce(
-            0, self.owner, known, "amax"
-        )  # [R] -1: no cell known
-        first_best = torch.full((n_rules,), total, dtype=torch.long).scatter_reduce(
-            0,
-            self.owner,
-            torch.where((known == self.best_known[self.owner]) & (known >= 0), torch.arange(total), total),
-            "amin",
-        )
-        self.best_cell = torch.where(first_best < total, first_best - self.offsets, -1)  # [R] -1: none known
-        self.has_good = self.best_known > self.theta
+            0, self.owner, torch.nan_to_num(self.probability, nan=-1.0), "amax"
+        )  # [R] the best known cell's Pr(succeeds), -1: no cell known
 
     def __len__(self) -> int:
         return len(self.cells)
@@ -163,7 +155,7 @@ class ContextTables:
         cell = self.cell(codes)
         good = self.probability[self.offsets + cell] > self.theta
         if self.best_when_empty:
-            good = good | (~self.has_good & (self.best_cell >= 0) & (cell == self.best_cell))
+            good = good | (cell == self.stand_in_cell)
         return good
 
     def good_mask(self, rule: int) -> torch.Tensor:
@@ -171,9 +163,22 @@ class ContextTables:
         best_when_empty, the best known cell where that set is empty."""
         start = int(self.offsets[rule])
         mask = self.probability[start : start + int(self.cells[rule])] > self.theta
-        if self.best_when_empty and not bool(self.has_good[rule]) and int(self.best_cell[rule]) >= 0:
-            mask[int(self.best_cell[rule])] = True
+        if self.best_when_empty and int(self.stand_in_cell[rule]) >= 0:
+            mask[int(self.stand_in_cell[rule])] = True
         return mask
+
+    @functools.cached_property
+    def stand_in_cell(self) -> torch.Tensor:
+        """[R] explore.goal_best_cell: the first best known cell of each rule whose Good set is
+        empty, -1 where Good has a cell or no cell is known (computed only when a goal asks)."""
+        total = len(self.probability)
+        known = torch.nan_to_num(self.probability, nan=-1.0)
+        best = (known == self.best_known[self.owner]) & (known >= 0)
+        first = torch.full((len(self.cells),), total, dtype=torch.long).scatter_reduce(
+            0, self.owner, torch.where(best, torch.arange(total), total), "amin"
+        )
+        wanted = (first < total) & (self.best_known <= self.theta)
+        return torch.where(wanted, first - self.offsets, -1)
 
     def cell_codes(self, rule: int, cell: int) -> list[int]:
         """The context codes of one cell of a rule's table."""
