@@ -471,3 +471,39 @@ def test_a_dropped_contingency_comes_back_only_after_reject_for():
         ]
     assert len(made[0]) == 1 and len(model.rejected) >= 1
     assert len(made[3000]) >= 2 and all(b - a >= 3000 for a, b in zip(made[3000], made[3000][1:]))
+
+
+def test_a_face_landmark_counts_within_the_rules_context_when_asked():
+    """A push works from below the block (a < 0) on the near side of its face (b < 0): 30 of
+    30 there, 0 of 50 below on the far side, and 0 of 120 contacts from elsewhere, whose b all
+    lie on the near side too. Over b alone the cut at the face (b = 0) is proposed and passes
+    the MDL test, but they dilute it: its best cell rises by less than landmarks.min_gain, so
+    it is refused. Within the rule's context {a} it rises from 30 of 80 to 30 of 30, and
+    gain_in_context takes it; without a context the switch changes nothing."""
+    from devlearn.model.abstraction import LandmarkSettings
+
+    level = Variable("a", "a", "continuous", "the level: below the block or not")
+    along = Variable("b", "b", "continuous", "along the face")
+
+    def landmark(gain_in_context: bool, context: bool):
+        config = AbstractionConfig(
+            landmarks=LandmarkSettings(gain_in_context=gain_in_context),
+            variable_ranges={"m": 2000.0, "a": 10.0, "b": 10.0},
+        )
+        model = Abstraction(config, [MOTOR, level, along])
+        model.insert_landmark(1, 0.0)
+        a = torch.cat([torch.full((80,), -1.0), torch.full((120,), 1.0)])
+        b = torch.cat([torch.linspace(-0.9, -0.1, 30), torch.linspace(0.1, 0.9, 50), torch.linspace(-0.9, -0.1, 120)])
+        success = torch.arange(200) < 30
+        model.rules.add(torch.tensor([[0, 0, 0]]), torch.tensor([[1, 0, 0]]), 0)
+        values = torch.stack([torch.zeros(200), a, b], dim=1).to(torch.float64)
+        model.rules.record(torch.ones(200, 1, dtype=torch.bool), success[:, None], values)
+        if context:
+            model.rules.context[0, 0] = 1
+        proposals = model.rules.cutpoints([0], [2])[0]
+        assert [(variable, value) for _, variable, value in proposals] == [(2, 0.0)]
+        return model._landmark_for(0, proposals)
+
+    assert landmark(gain_in_context=False, context=True) is None
+    assert landmark(gain_in_context=True, context=True) == (2, 0.0)
+    assert landmark(gain_in_context=True, context=False) is None

@@ -29,6 +29,7 @@ abstraction:                   # the learned abstraction (devlearn/model), one s
     max_per_variable: 16         # our choice: landmarks per variable (bounds every table)
     direction_landmarks: false   # our choice: direction-of-change variables keep their one landmark, 0 (true: speed thresholds, which multiplied the motor landmarks to 15-16 and the RL action spaces to 300+)
     relation_zero: false         # our choice: true = cx, cy start with the landmark 0 (the block's centre: which side the hand is on), as motors and directions start with theirs
+    gain_in_context: false       # our choice (issue 15): true = a proposed landmark that does not raise the best reliability of a CPT over its variable alone by min_gain may pass by raising it within the rule's context (the CPT over the context's other variables and this one); false = the variable alone (our reading of paper 2's "more predictable")
   contexts:                    # contexts, CPTs and Good (devlearn/model/context.py)
     theta_sr: 0.6                # paper 3, eq. 1: Good(CPT(r)) = {q : Pr(succeeds(r) | q) > theta_sr}
     min_activations: 30          # design §5: context search after >= 30 activations

@@ -67,6 +67,7 @@ class LandmarkSettings:
     max_per_variable: int = 16
     direction_landmarks: bool = False
     relation_zero: bool = False
+    gain_in_context: bool = False  # the gain may also be measured within the rule's context (issue 15)
 
 
 @dataclass
@@ -421,13 +422,34 @@ class Abstraction:
             # ... and it must make the rule more predictable on its own: the best reliability
             # of a CPT over this variable rises by landmark_min_gain with the new landmark
             after = column + (values[:, variable] > float(cut[0])).long() * 2
-            min_count = self.config.contexts.min_count
-            if (
-                best_cell_reliability(after, success, min_count)
-                >= best_cell_reliability(column, success, min_count) + self.config.landmarks.min_gain
-            ):
+            if self._gains(column, after, success):
                 return variable, float(cut[0])
+            # landmarks.gain_in_context: or within the rule's context, where the other context
+            # variables set apart the activations that dilute this variable's cells (a push
+            # forward's cx cut at a face of the block counts only below the block, its cy)
+            if self.config.landmarks.gain_in_context:
+                others = [v for v in self.rules.context_of(rule) if v != variable]
+                if others:
+                    rest = self._joint_codes(values, others) * (int(self.spaces.n_values(variable)) + 2)
+                    if self._gains(rest + column, rest + after, success):
+                        return variable, float(cut[0])
         return None
+
+    def _gains(self, before: torch.Tensor, after: torch.Tensor, success: torch.Tensor) -> bool:
+        """Whether the best reliability of a CPT over these cells rises by landmarks.min_gain."""
+        min_count = self.config.contexts.min_count
+        return (
+            best_cell_reliability(after, success, min_count)
+            >= best_cell_reliability(before, success, min_count) + self.config.landmarks.min_gain
+        )
+
+    def _joint_codes(self, values: torch.Tensor, variables: list[int]) -> torch.Tensor:
+        """[n, V] values -> [n] one code per joint qualitative value of these variables."""
+        joint = torch.zeros(len(values), dtype=torch.long)
+        for variable in variables:
+            codes = self.spaces.code_rows(values[:, variable][None, :], torch.tensor([variable]))[0]
+            joint = joint * int(self.spaces.n_values(variable)) + codes
+        return joint
 
     def insert_landmark(self, variable: int, value: float, rule: int | None = None) -> None:
         insertion = self.spaces.insert(variable, value)
