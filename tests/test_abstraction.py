@@ -502,8 +502,58 @@ def test_a_face_landmark_counts_within_the_rules_context_when_asked():
             model.rules.context[0, 0] = 1
         proposals = model.rules.cutpoints([0], [2])[0]
         assert [(variable, value) for _, variable, value in proposals] == [(2, 0.0)]
-        return model._landmark_for(0, proposals)
+        found = model._landmark_for(0, proposals)
+        return None if found is None else found[:2]
 
     assert landmark(gain_in_context=False, context=True) is None
     assert landmark(gain_in_context=True, context=True) == (2, 0.0)
     assert landmark(gain_in_context=True, context=False) is None
+
+
+def test_a_cut_near_another_rules_landmark_moves_it_when_asked():
+    """A movement rule drew c = -1.65 (gaining its rule 0.06); a push succeeds exactly when
+    c < -2.0, the block's face. Its cut at -2.0 is within the separation (2% of the span,
+    0.88) of -1.65, so by default it is refused as a boundary already drawn. With
+    move_nearby the landmark moves to the face: the codes keep their places (one landmark,
+    the same tables), the rule's CPT splits cleanly, and a landmark given at the start (or
+    one its rule gained more from) stays where it is."""
+    from devlearn.model.abstraction import LandmarkSettings
+    from devlearn.qualitative.quantity_space import QuantitySpaces
+
+    relation = Variable("c", "c", "continuous", "the hand in the block's frame")
+
+    def model(move_nearby: bool, strength: float):
+        config = AbstractionConfig(
+            landmarks=LandmarkSettings(move_nearby=move_nearby), variable_ranges={"m": 2000.0, "c": 44.0}
+        )
+        built = Abstraction(config, [MOTOR, relation])
+        built.insert_landmark(1, -1.65, strength=strength)
+        c = torch.linspace(-6.0, 4.0, 200, dtype=torch.float64)
+        built.rules.add(torch.tensor([[0, 0, 0]]), torch.tensor([[1, 0, 0]]), 0)
+        built.rules.record(torch.ones(200, 1, dtype=torch.bool), (c < -2.0)[:, None], torch.stack([c * 0, c], 1))
+        proposals = built.rules.cutpoints([0], [1])[0]
+        assert abs(proposals[0][2] + 2.0) < 0.05 and proposals[0][1] == 1
+        return built, built._landmark_for(0, proposals)
+
+    assert model(move_nearby=False, strength=0.06)[1] is None
+    assert model(move_nearby=True, strength=float("inf"))[1] is None  # given landmarks stay
+    built, found = model(move_nearby=True, strength=0.06)
+    variable, value, gain, index = found
+    assert (variable, index) == (1, 0) and abs(value + 2.0) < 0.05 and gain > 0.06
+    assert model(move_nearby=True, strength=gain + 0.01)[1] is None  # its rule gained more from it
+    built.move_landmark(variable, index, value, 0, gain)
+    assert built.spaces.values(1) == [value] and built.history[-1]["kind"] == "landmark_moved"
+    assert built.spaces.code_value(1, -1.8) == 2  # now beyond the landmark, as -1.0 is
+    built.rules.context[0, 0] = 1
+    tables = built.context_tables()
+    assert tables.counts[:3].tolist()[0] > 0 and tables.wins[0] == tables.counts[0]  # below the face: all succeed
+    assert tables.wins[2] == 0
+    # a move keeps the landmark's order between its neighbours and round-trips a checkpoint
+    spaces = QuantitySpaces(1, torch.tensor([1e-3]), max_landmarks=4)
+    for mark, strength in ((0.0, float("inf")), (1.0, 0.1), (2.0, 0.2)):
+        spaces.insert(0, mark, strength)
+    assert spaces.movable(0, 1.4) == 1 and spaces.movable(0, 2.0 - 1e-4) is None
+    spaces.move(0, 1, 1.4, 0.3)
+    restored = QuantitySpaces(1, torch.tensor([1e-3]), max_landmarks=4)
+    restored.load_state_dict(spaces.state_dict())
+    assert restored.values(0) == [0.0, 1.4, 2.0] and restored.strengths[0, :3].tolist() == [float("inf"), 0.3, 0.2]

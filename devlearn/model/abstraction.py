@@ -68,6 +68,7 @@ class LandmarkSettings:
     direction_landmarks: bool = False
     relation_zero: bool = False
     gain_in_context: bool = False  # the gain may also be measured within the rule's context (issue 15)
+    move_nearby: bool = False  # a cut too near another rule's landmark may move it (issue 15)
 
 
 @dataclass
@@ -378,8 +379,13 @@ class Abstraction:
             proposals = self.rules.cutpoints(searching, [i for i, learns in enumerate(self.learns_landmarks) if learns])
             for rule in searching:  # one at a time: each landmark changes the codes of the next
                 found = self._landmark_for(rule, proposals[rule])
-                if found is not None:
-                    self.insert_landmark(*found, rule)
+                if found is None:
+                    continue
+                variable, value, strength, moves = found
+                if moves is None:
+                    self.insert_landmark(variable, value, rule, strength)
+                else:
+                    self.move_landmark(variable, moves, value, rule, strength)
             allowed = torch.zeros(len(due), len(self.variables), dtype=torch.bool)
             allowed[:, sensors] = True
             rows = torch.arange(len(due))
@@ -417,22 +423,40 @@ class Abstraction:
             if sub_success.all() or not sub_success.any():
                 continue
             cut, _, accepted = best_cutpoints(values[inside][:, [variable]], sub_success)
-            if not (accepted[0] and self.spaces.can_insert(variable, float(cut[0]), float(self.separation[variable]))):
+            if not accepted[0]:
                 continue
-            # ... and it must make the rule more predictable on its own: the best reliability
-            # of a CPT over this variable rises by landmark_min_gain with the new landmark
-            after = column + (values[:, variable] > float(cut[0])).long() * 2
-            if self._gains(column, after, success):
-                return variable, float(cut[0])
-            # landmarks.gain_in_context: or within the rule's context, where the other context
-            # variables set apart the activations that dilute this variable's cells (a push
-            # forward's cx cut at a face of the block counts only below the block, its cy)
-            if self.config.landmarks.gain_in_context:
-                others = [v for v in self.rules.context_of(rule) if v != variable]
-                if others:
-                    rest = self._joint_codes(values, others) * (int(self.spaces.n_values(variable)) + 2)
-                    if self._gains(rest + column, rest + after, success):
-                        return variable, float(cut[0])
+            value = float(cut[0])
+            separation = float(self.separation[variable])
+            if self.spaces.can_insert(variable, value, separation):
+                # ... and it must make the rule more predictable on its own: the best reliability
+                # of a CPT over this variable rises by landmark_min_gain with the new landmark
+                after = column + (values[:, variable] > value).long() * 2
+                if self._gains(column, after, success):
+                    return variable, value, self._gain(column, after, success), None
+                # landmarks.gain_in_context: or within the rule's context, where the other context
+                # variables set apart the activations that dilute this variable's cells (a push
+                # forward's cx cut at a face of the block counts only below the block, its cy)
+                if self.config.landmarks.gain_in_context:
+                    others = [v for v in self.rules.context_of(rule) if v != variable]
+                    if others:
+                        rest = self._joint_codes(values, others) * (int(self.spaces.n_values(variable)) + 2)
+                        if self._gains(rest + column, rest + after, success):
+                            return variable, value, self._gain(rest + column, rest + after, success), None
+            elif self.config.landmarks.move_nearby and not self.motor[variable]:
+                # landmarks.move_nearby: a cut refused for lying within the separation of a
+                # landmark another rule drew moves that landmark here, if that raises this
+                # rule's best cell by min_gain and by more than the landmark gained its own
+                # rule (a contact rule's face at cx = -2.0 where a movement rule drew -1.65)
+                index = self.spaces.movable(variable, value)
+                if index is None or abs(self.spaces.values(variable)[index] - value) > separation:
+                    continue
+                marks = self.spaces.landmarks[variable].clone()
+                marks[index] = value
+                tolerance = self.spaces.tolerances[variable].reshape(1, 1)
+                moved = QuantitySpaces._code(values[:, variable][None, :], marks[None, :], tolerance)[0]
+                gain = self._gain(column, moved, success)
+                if self._gains(column, moved, success) and gain > float(self.spaces.strengths[variable, index]):
+                    return variable, value, gain, index
         return None
 
     def _gains(self, before: torch.Tensor, after: torch.Tensor, success: torch.Tensor) -> bool:
@@ -443,6 +467,11 @@ class Abstraction:
             >= best_cell_reliability(before, success, min_count) + self.config.landmarks.min_gain
         )
 
+    def _gain(self, before: torch.Tensor, after: torch.Tensor, success: torch.Tensor) -> float:
+        """How much the best reliability of a CPT over these cells rises (a landmark's strength)."""
+        min_count = self.config.contexts.min_count
+        return best_cell_reliability(after, success, min_count) - best_cell_reliability(before, success, min_count)
+
     def _joint_codes(self, values: torch.Tensor, variables: list[int]) -> torch.Tensor:
         """[n, V] values -> [n] one code per joint qualitative value of these variables."""
         joint = torch.zeros(len(values), dtype=torch.long)
@@ -451,8 +480,10 @@ class Abstraction:
             joint = joint * int(self.spaces.n_values(variable)) + codes
         return joint
 
-    def insert_landmark(self, variable: int, value: float, rule: int | None = None) -> None:
-        insertion = self.spaces.insert(variable, value)
+    def insert_landmark(
+        self, variable: int, value: float, rule: int | None = None, strength: float = float("inf")
+    ) -> None:
+        insertion = self.spaces.insert(variable, value, strength)
         index, matrix = self.table.index.split_matrix(insertion)
         self.table.remap(index, matrix)
         self.rules.remap(insertion)
@@ -469,6 +500,22 @@ class Abstraction:
                 "variable": self.names[variable],
                 "value": value,
                 "from_rule": None if rule is None else self.describe_rule(rule),
+            }
+        )
+
+    def move_landmark(self, variable: int, index: int, value: float, rule: int, strength: float) -> None:
+        """landmarks.move_nearby: one landmark moves within its interval; codes keep their places,
+        so no table is remapped (the stored activations hold real values: their CPTs follow)."""
+        before = self.spaces.values(variable)[index]
+        self.spaces.move(variable, index, value, strength)
+        self.history.append(
+            {
+                "timestep": self.timestep,
+                "kind": "landmark_moved",
+                "variable": self.names[variable],
+                "value": value,
+                "from_value": before,
+                "from_rule": self.describe_rule(rule),
             }
         )
 

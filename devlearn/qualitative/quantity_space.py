@@ -42,6 +42,8 @@ class QuantitySpaces:
         self.tolerances = tolerances.to(torch.float64).clone()  # [V]: "at a landmark" within this
         self.landmarks = torch.full((n_variables, max_landmarks), float("inf"), dtype=torch.float64)
         self.counts = torch.zeros(n_variables, dtype=torch.long)
+        # what each landmark gained the rule that drew or last moved it (inf: given, never moved)
+        self.strengths = torch.full((n_variables, max_landmarks), float("inf"), dtype=torch.float64)
 
     # -- reading
     def values(self, variable: int) -> list[float]:
@@ -136,19 +138,44 @@ class QuantitySpaces:
         marks = self.landmarks[variable, : self.counts[variable]]
         return bool(((marks - value).abs() > max(min_separation, 2 * float(self.tolerances[variable]))).all())
 
-    def insert(self, variable: int, value: float) -> Insertion:
+    def insert(self, variable: int, value: float, strength: float = float("inf")) -> Insertion:
         marks = self.values(variable)
         j = sum(1 for m in marks if m < value)
         marks.insert(j, float(value))
+        strengths = self.strengths[variable, : len(marks) - 1].tolist()
+        strengths.insert(j, float(strength))
         self.landmarks[variable, : len(marks)] = torch.tensor(marks, dtype=torch.float64)
+        self.strengths[variable, : len(marks)] = torch.tensor(strengths, dtype=torch.float64)
         self.counts[variable] = len(marks)
         return Insertion(variable, float(value), 2 * j)
+
+    def movable(self, variable: int, value: float) -> int | None:
+        """The index of the landmark nearest `value` if it can move there: it stays between its
+        neighbours, further than the tolerance band from each (a move keeps every code)."""
+        marks = self.values(variable)
+        if not marks:
+            return None
+        index = min(range(len(marks)), key=lambda i: abs(marks[i] - value))
+        gap = 2 * float(self.tolerances[variable])
+        below = marks[index - 1] if index > 0 else -float("inf")
+        above = marks[index + 1] if index + 1 < len(marks) else float("inf")
+        if not (below + gap < value < above - gap) or abs(marks[index] - value) <= gap:
+            return None
+        return index
+
+    def move(self, variable: int, index: int, value: float, strength: float) -> None:
+        """Move one landmark within its interval: every code keeps its meaning's place, so no
+        table is remapped (counts of the two intervals beside it were made at the old value)."""
+        assert self.movable(variable, value) == index
+        self.landmarks[variable, index] = float(value)
+        self.strengths[variable, index] = float(strength)
 
     def state_dict(self) -> dict:
         return {
             "landmarks": self.landmarks.clone(),
             "counts": self.counts.clone(),
             "tolerances": self.tolerances.clone(),
+            "strengths": self.strengths.clone(),
         }
 
     def load_state_dict(self, state: dict) -> None:
@@ -157,3 +184,5 @@ class QuantitySpaces:
         self.landmarks.copy_(state["landmarks"])
         self.counts.copy_(state["counts"])
         self.tolerances.copy_(state["tolerances"])
+        # a checkpoint from before landmarks could move: every landmark as given
+        self.strengths.copy_(state.get("strengths", torch.full_like(self.strengths, float("inf"))))
