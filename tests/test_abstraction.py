@@ -516,16 +516,15 @@ def test_a_cut_near_another_rules_landmark_moves_it_when_asked():
     0.88) of -1.65, so by default it is refused as a boundary already drawn. With
     move_nearby the landmark moves to the face: the codes keep their places (one landmark,
     the same tables), the rule's CPT splits cleanly, and a landmark given at the start (or
-    one its rule gained more from) stays where it is."""
+    one its rule gained more from, by move_margin) stays where it is."""
     from devlearn.model.abstraction import LandmarkSettings
     from devlearn.qualitative.quantity_space import QuantitySpaces
 
     relation = Variable("c", "c", "continuous", "the hand in the block's frame")
 
-    def model(move_nearby: bool, strength: float):
-        config = AbstractionConfig(
-            landmarks=LandmarkSettings(move_nearby=move_nearby), variable_ranges={"m": 2000.0, "c": 44.0}
-        )
+    def model(move_nearby: bool, strength: float, margin: float = 0.0):
+        landmarks = LandmarkSettings(move_nearby=move_nearby, move_margin=margin)
+        config = AbstractionConfig(landmarks=landmarks, variable_ranges={"m": 2000.0, "c": 44.0})
         built = Abstraction(config, [MOTOR, relation])
         built.insert_landmark(1, -1.65, strength=strength)
         c = torch.linspace(-6.0, 4.0, 200, dtype=torch.float64)
@@ -541,6 +540,8 @@ def test_a_cut_near_another_rules_landmark_moves_it_when_asked():
     variable, value, gain, index = found
     assert (variable, index) == (1, 0) and abs(value + 2.0) < 0.05 and gain > 0.06
     assert model(move_nearby=True, strength=gain + 0.01)[1] is None  # its rule gained more from it
+    assert model(move_nearby=True, strength=0.06, margin=gain - 0.07)[1] == found  # beats it by the margin
+    assert model(move_nearby=True, strength=0.06, margin=gain - 0.05)[1] is None  # short of it
     built.move_landmark(variable, index, value, 0, gain)
     assert built.spaces.values(1) == [value] and built.history[-1]["kind"] == "landmark_moved"
     assert built.spaces.code_value(1, -1.8) == 2  # now beyond the landmark, as -1.0 is

@@ -31,6 +31,7 @@ abstraction:                   # the learned abstraction (devlearn/model), one s
     relation_zero: false         # our choice: true = cx, cy start with the landmark 0 (the block's centre: which side the hand is on), as motors and directions start with theirs
     gain_in_context: false       # our choice (issue 15): true = a proposed landmark that does not raise the best reliability of a CPT over its variable alone by min_gain may pass by raising it within the rule's context (the CPT over the context's other variables and this one); false = the variable alone (our reading of paper 2's "more predictable")
     move_nearby: false           # our choice (issue 15): true = a sensor cut that passes the MDL and gain tests but lies within separation_fraction of a landmark another rule drew moves that landmark to it (within its interval: every code keeps its place, no table is remapped), when the cut raises this rule's best cell by min_gain and by more than the landmark gained the rule that drew or last moved it; false = such a cut is refused (a boundary already drawn)
+    move_margin: 0.0             # our choice (issue 15; move_nearby only): a move's gain must beat the landmark's strength by this much (0: by anything), so two rules' cuts do not trade one landmark back and forth
   contexts:                    # contexts, CPTs and Good (devlearn/model/context.py)
     theta_sr: 0.6                # paper 3, eq. 1: Good(CPT(r)) = {q : Pr(succeeds(r) | q) > theta_sr}
     min_activations: 30          # design §5: context search after >= 30 activations

@@ -69,6 +69,7 @@ class LandmarkSettings:
     relation_zero: bool = False
     gain_in_context: bool = False  # the gain may also be measured within the rule's context (issue 15)
     move_nearby: bool = False  # a cut too near another rule's landmark may move it (issue 15)
+    move_margin: float = 0.0  # move_nearby: by how much the move's gain must beat the landmark's strength
 
 
 @dataclass
@@ -446,7 +447,8 @@ class Abstraction:
                 # landmarks.move_nearby: a cut refused for lying within the separation of a
                 # landmark another rule drew moves that landmark here, if that raises this
                 # rule's best cell by min_gain and by more than the landmark gained its own
-                # rule (a contact rule's face at cx = -2.0 where a movement rule drew -1.65)
+                # rule plus move_margin (a contact rule's face at cx = -2.0 where a movement
+                # rule drew -1.65)
                 index = self.spaces.movable(variable, value)
                 if index is None or abs(self.spaces.values(variable)[index] - value) > separation:
                     continue
@@ -455,7 +457,8 @@ class Abstraction:
                 tolerance = self.spaces.tolerances[variable].reshape(1, 1)
                 moved = QuantitySpaces._code(values[:, variable][None, :], marks[None, :], tolerance)[0]
                 gain = self._gain(column, moved, success)
-                if self._gains(column, moved, success) and gain > float(self.spaces.strengths[variable, index]):
+                strength = float(self.spaces.strengths[variable, index]) + self.config.landmarks.move_margin
+                if self._gains(column, moved, success) and gain > strength:
                     return variable, value, gain, index
         return None
 
