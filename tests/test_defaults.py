@@ -21,6 +21,7 @@ VARIANTS = {  # what each variant changes
     "tile_sarsa_paper": {"state_variables", "tile_widths.cx", "tile_widths.cy"},
     "autonomous": {  # the default: the paper's mechanisms with issue 15's measured switches
         "abstraction.stream.break_at_resets",
+        "abstraction.landmarks.move_nearby",
         "abstraction.contexts.positions_only",
         "abstraction.rules.state_before_e1",
         "abstraction.rules.replace_outpredicted",

@@ -3,8 +3,9 @@
 # the tuning seeds (100-104) and written up in docs/interpretation.md. On those seeds the 2008
 # configuration ends at 0.01 / 0.01 (hard / uniform, seeds 100-101), the ladder's best row at
 # 0.21 / 0.39, that row + competence progress at 0.46 / 0.52, + the goal's prior at 0.61 / 0.64,
-# and this one (+ plans kept when reordered) at 0.68 / 0.71 (seeds 100-104; 0.57 / 0.64 over seeds
-# 100-109, session 11); benchmarks/README.md has the ladder and the README the ablation.
+# + plans kept when reordered at 0.68 / 0.71 (seeds 100-104; 0.57 / 0.64 over seeds 100-109,
+# session 11), and this one (+ landmarks moved to a nearby cut, session 12) at 0.61 / 0.73 over
+# seeds 100-109; benchmarks/README.md has the ladder and the README the ablation.
 defaults:
   - autonomous_2008
   - _self_
@@ -13,6 +14,8 @@ name: autonomous
 abstraction:
   stream:
     break_at_resets: true        # measured (issue 15, K): a block reset breaks the stream, so no model transition spans the jump
+  landmarks:
+    move_nearby: true            # measured (issue 15, session 12): a cut within the separation of another rule's landmark moves it (a contact rule's face at cx = -2.0 where a movement rule drew -1.65)
   contexts:
     positions_only: true         # measured (issue 15, O): contexts of positions, never a direction of change
   rules:
