@@ -102,6 +102,9 @@ agent:
       max_per_variable: 16
       direction_landmarks: false
       relation_zero: false
+      gain_in_context: false
+      move_nearby: true
+      move_margin: 0.0
     contexts:
       theta_sr: 0.6
       min_activations: 30
@@ -142,6 +145,7 @@ agent:
     prior_failures: 0.0
     goal_prior_failures: 1.0
     keep_reordered: true
+    pose_without_good: false
     reach_unplanned: true
     plan_variables: 2
     settle_steps: 1
@@ -161,6 +165,7 @@ agent:
     max_action_steps: 50
     competence_progress: true
     competence_window: 10
+    goal_best_cell: false
 seed: 4
 checkpoint: null
 experiment_name: paper
