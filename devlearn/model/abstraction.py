@@ -398,7 +398,8 @@ class Abstraction:
         self._new_rules()
 
     def _landmark_for(self, rule: int, proposals: list[tuple[float, int, float]], tries: int = 3):
-        """A new landmark from the rule's activations, or None.
+        """A new landmark from the rule's activations, or None: (variable, value, strength, the
+        index of the landmark it moves there, None for a new one; see landmarks.move_nearby).
 
         Fayyad-Irani proposes the best cut per variable over all stored activations; a
         proposal is kept only if it also passes the MDL test on the activations inside the
@@ -452,10 +453,7 @@ class Abstraction:
                 index = self.spaces.movable(variable, value)
                 if index is None or abs(self.spaces.values(variable)[index] - value) > separation:
                     continue
-                marks = self.spaces.landmarks[variable].clone()
-                marks[index] = value
-                tolerance = self.spaces.tolerances[variable].reshape(1, 1)
-                moved = QuantitySpaces._code(values[:, variable][None, :], marks[None, :], tolerance)[0]
+                moved = self.spaces.codes_if_moved(variable, values[:, variable], index, value)
                 gain = self._gain(column, moved, success)
                 strength = float(self.spaces.strengths[variable, index]) + self.config.landmarks.move_margin
                 if self._gains(column, moved, success) and gain > strength:

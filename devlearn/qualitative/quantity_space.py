@@ -163,10 +163,17 @@ class QuantitySpaces:
             return None
         return index
 
+    def codes_if_moved(self, variable: int, values: torch.Tensor, index: int, value: float) -> torch.Tensor:
+        """[N] values of `variable` -> their codes were its landmark `index` at `value`."""
+        marks = self.landmarks[variable].clone()
+        marks[index] = float(value)
+        return self._code(values[None, :], marks[None, :], self.tolerances[variable].reshape(1, 1))[0]
+
     def move(self, variable: int, index: int, value: float, strength: float) -> None:
         """Move one landmark within its interval: every code keeps its meaning's place, so no
         table is remapped (counts of the two intervals beside it were made at the old value)."""
-        assert self.movable(variable, value) == index
+        if self.movable(variable, value) != index:
+            raise ValueError(f"landmark {index} of variable {variable} cannot move to {value}")
         self.landmarks[variable, index] = float(value)
         self.strengths[variable, index] = float(strength)
 
