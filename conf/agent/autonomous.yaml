@@ -15,7 +15,7 @@ abstraction:
   stream:
     break_at_resets: true        # measured (issue 15, K): a block reset breaks the stream, so no model transition spans the jump
   landmarks:
-    move_nearby: true            # measured (issue 15, session 12): a cut within the separation of another rule's landmark moves it (a contact rule's face at cx = -2.0 where a movement rule drew -1.65)
+    move_nearby: true            # measured (issue 15, session 12): a cut within the separation of another rule's landmark moves it (a contact rule's face cut at cx = -2.0 next to another rule's -2.17)
   contexts:
     positions_only: true         # measured (issue 15, O): contexts of positions, never a direction of change
   rules:

@@ -448,8 +448,8 @@ class Abstraction:
                 # landmarks.move_nearby: a cut refused for lying within the separation of a
                 # landmark another rule drew moves that landmark here, if that raises this
                 # rule's best cell by min_gain and by more than the landmark gained its own
-                # rule plus move_margin (a contact rule's face at cx = -2.0 where a movement
-                # rule drew -1.65)
+                # rule plus move_margin (a contact rule's face cut at cx = -2.0 next to another
+                # rule's -2.17)
                 index = self.spaces.movable(variable, value)
                 if index is None or abs(self.spaces.values(variable)[index] - value) > separation:
                     continue
