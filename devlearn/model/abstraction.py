@@ -29,6 +29,7 @@ import torch
 from devlearn.model.context import ContextSettings, ContextTables, best_cell_reliability, learn_contexts
 from devlearn.model.contingency import ContingencyTable, EventIndex
 from devlearn.model.rules import RuleSet
+from devlearn.qualitative import cells
 from devlearn.qualitative.cutpoint import best_cutpoints
 from devlearn.qualitative.quantity_space import QuantitySpaces
 from devlearn.world import perception
@@ -433,8 +434,9 @@ class Abstraction:
                 # ... and it must make the rule more predictable on its own: the best reliability
                 # of a CPT over this variable rises by landmark_min_gain with the new landmark
                 after = column + (values[:, variable] > value).long() * 2
-                if self._gains(column, after, success):
-                    return variable, value, self._gain(column, after, success), None
+                passes, gain = self._gain(column, after, success)
+                if passes:
+                    return variable, value, gain, None
                 # landmarks.gain_in_context: or within the rule's context, where the other context
                 # variables set apart the activations that dilute this variable's cells (a push
                 # forward's cx cut at a face of the block counts only below the block, its cy)
@@ -442,8 +444,9 @@ class Abstraction:
                     others = [v for v in self.rules.context_of(rule) if v != variable]
                     if others:
                         rest = self._joint_codes(values, others) * (int(self.spaces.n_values(variable)) + 2)
-                        if self._gains(rest + column, rest + after, success):
-                            return variable, value, self._gain(rest + column, rest + after, success), None
+                        passes, gain = self._gain(rest + column, rest + after, success)
+                        if passes:
+                            return variable, value, gain, None
             elif self.config.landmarks.move_nearby and not self.motor[variable]:
                 # landmarks.move_nearby: a cut refused for lying within the separation of a
                 # landmark another rule drew moves that landmark here, if that raises this
@@ -454,32 +457,26 @@ class Abstraction:
                 if index is None or abs(self.spaces.values(variable)[index] - value) > separation:
                     continue
                 moved = self.spaces.codes_if_moved(variable, values[:, variable], index, value)
-                gain = self._gain(column, moved, success)
+                passes, gain = self._gain(column, moved, success)
                 strength = float(self.spaces.strengths[variable, index]) + self.config.landmarks.move_margin
-                if self._gains(column, moved, success) and gain > strength:
+                if passes and gain > strength:
                     return variable, value, gain, index
         return None
 
-    def _gains(self, before: torch.Tensor, after: torch.Tensor, success: torch.Tensor) -> bool:
-        """Whether the best reliability of a CPT over these cells rises by landmarks.min_gain."""
+    def _gain(self, before: torch.Tensor, after: torch.Tensor, success: torch.Tensor) -> tuple[bool, float]:
+        """Whether the best reliability of a CPT over these cells rises by landmarks.min_gain,
+        and by how much (a landmark's strength)."""
         min_count = self.config.contexts.min_count
-        return (
-            best_cell_reliability(after, success, min_count)
-            >= best_cell_reliability(before, success, min_count) + self.config.landmarks.min_gain
-        )
-
-    def _gain(self, before: torch.Tensor, after: torch.Tensor, success: torch.Tensor) -> float:
-        """How much the best reliability of a CPT over these cells rises (a landmark's strength)."""
-        min_count = self.config.contexts.min_count
-        return best_cell_reliability(after, success, min_count) - best_cell_reliability(before, success, min_count)
+        best_before = best_cell_reliability(before, success, min_count)
+        best_after = best_cell_reliability(after, success, min_count)
+        return best_after >= best_before + self.config.landmarks.min_gain, best_after - best_before
 
     def _joint_codes(self, values: torch.Tensor, variables: list[int]) -> torch.Tensor:
-        """[n, V] values -> [n] one code per joint qualitative value of these variables."""
-        joint = torch.zeros(len(values), dtype=torch.long)
-        for variable in variables:
-            codes = self.spaces.code_rows(values[:, variable][None, :], torch.tensor([variable]))[0]
-            joint = joint * int(self.spaces.n_values(variable)) + codes
-        return joint
+        """[n, V] values -> [n] one code per joint qualitative value of these variables (the
+        cell index ContextTables uses)."""
+        chosen = torch.tensor(variables)
+        codes = self.spaces.code_rows(values[:, chosen].T, chosen)  # [C, n]
+        return (codes.T * cells.strides(self.spaces.n_values()[chosen])).sum(-1)
 
     def insert_landmark(
         self, variable: int, value: float, rule: int | None = None, strength: float = float("inf")
