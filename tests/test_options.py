@@ -409,6 +409,84 @@ def test_a_landmark_renumbers_the_model_and_drops_what_crossed_the_split_cell():
     assert got == {(0, 0, 3): 1.0, (1, 0, 16): 1.0}, got
 
 
+def test_inherited_splits_hand_the_split_cells_transitions_to_its_three_new_cells():
+    """rl.inherit_splits: the same planted transitions as above, split the same way, but the
+    transitions through old x = 2 go to the new cells: a way out of it from each of its three
+    new cells, a stay within its column in the same new cell, a way into it from below to the
+    low new cell. Split on the action axis, each new action does what the old one did."""
+    from devlearn.qualitative.quantity_space import QuantitySpaces
+
+    spaces = QuantitySpaces(1, torch.tensor([1e-6]))
+    spaces.insert(0, 0.0)
+    model = options.TransitionModel()
+    # (x, y) -> x * 3 + y: (0,0)->(2,0) x2, (0,0)->(1,0), (2,2)->(2,1), (0,1)->E1 success, (2,0)->(1,0)
+    states, following = torch.tensor([0, 0, 0, 8, 1, 6]), torch.tensor([6, 6, 3, 7, 9 + 1, 3])
+    model.add(states, torch.zeros(6, dtype=torch.long), following, 9, 1)
+    before = float(model.counts.sum())
+    insertion = spaces.insert(0, 0.5)  # splits code 2: x now 0, 1, 2, 3, 4 (cells x * 3 + y of 15)
+    model.remap(insertion, 0, True, [3, 3], [1], inherit=True)
+    got = dict(zip(zip(*[t.tolist() for t in model.decode(15, 1)]), model.counts.tolist()))
+    assert got == {
+        (0, 0, 3): 1.0,  # (0,0) -> (1,0): untouched
+        (1, 0, 16): 1.0,  # (0,1) -> E1 success
+        (0, 0, 6): 2.0,  # (0,0) -> old (2,0), entered from below: the low new cell (2,0)
+        (8, 0, 7): 1.0,  # old (2,2) -> (2,1), a stay in the split column: in each new cell
+        (11, 0, 10): 1.0,
+        (14, 0, 13): 1.0,
+        (6, 0, 3): 1.0,  # old (2,0) -> (1,0): a way out of each new cell
+        (9, 0, 3): 1.0,
+        (12, 0, 3): 1.0,
+    }, got
+    assert float(model.counts.sum()) == before + 2 * 2  # the two ways out of the split cell, three times each
+
+    actions = options.TransitionModel()  # one state variable of 2 cells; a motor of 3 values
+    actions.add(torch.tensor([0, 0, 1]), torch.tensor([2, 1, 2]), torch.tensor([1, 0, 2 + 1]), 2, 3)
+    motor = QuantitySpaces(1, torch.tensor([1e-6]))
+    motor.insert(0, 0.0)
+    actions.remap(motor.insert(0, 500.0), 0, False, [2], [3], inherit=True)  # splits the motor's (0, inf)
+    got = dict(zip(zip(*[t.tolist() for t in actions.decode(2, 5)]), actions.counts.tolist()))
+    assert got == {
+        (0, 1, 0): 1.0,
+        (0, 2, 1): 1.0,
+        (0, 3, 1): 1.0,
+        (0, 4, 1): 1.0,
+        (1, 2, 3): 1.0,
+        (1, 3, 3): 1.0,
+        (1, 4, 3): 1.0,
+    }
+
+
+def test_a_plan_keeps_its_way_through_a_motor_split_only_when_the_split_is_inherited():
+    """A line of 4 cells; pushing (motor code 2, u > 0) moves the hand one cell on, and the
+    last cell is Good. A motor landmark at u = 500 then splits the push into three actions:
+    dropped, the plan knows no way on (every value 0); inherited, each of the three pushes
+    is worth what the push was."""
+    from devlearn.qualitative.quantity_space import QuantitySpaces
+
+    settings_of = {inherit: RLSettings(learner="model", inherit_splits=inherit) for inherit in (False, True)}
+    values = {}
+    for inherit, settings in settings_of.items():
+        problem = RLProblem(0, [0], [4], [1], [3], settings)
+        push = torch.tensor([2, 2, 2])
+        problem.model.add(torch.tensor([0, 1, 2]), push, torch.tensor([1, 2, 3]), 4, 3)
+        problem.model.add(torch.tensor([0, 1, 2]), torch.tensor([0, 1, 0]), torch.tensor([0, 1, 1]), 4, 3)
+        motor = QuantitySpaces(2, torch.tensor([1e-6, 1e-6]))
+        motor.insert(1, 0.0)
+        problem.remap(motor.insert(1, 500.0))
+        good = torch.tensor([False, False, False, True])
+        options.plan([problem], GoodCells(good), {0: 0}, 0.98, 30, "good")
+        values[inherit] = problem.values(0)
+    assert float(values[False].max()) == 0.0
+    pushes = values[True][2:5]
+    assert (pushes > 0.9).all() and torch.allclose(pushes, pushes[0].expand(3))
+    assert float(values[True][:2].max()) == 0.0
+
+
+def test_inherited_and_restored_splits_together_are_refused():
+    with pytest.raises(ValueError, match="inherit_splits"):
+        RLSettings(learner="model", inherit_splits=True, restore_splits=True)
+
+
 def test_a_problem_counted_from_the_kept_stream_has_the_model_of_one_that_lived_it():
     """stream.replay: 20,000 babbling timesteps (with a break in the stream) feed one problem's
     model as they happen; a second problem over the same cells, counted afterwards from the

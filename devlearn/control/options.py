@@ -65,39 +65,82 @@ class TransitionModel:
         return pair // n_actions, pair % n_actions, following
 
     def remap(
-        self, insertion: Insertion, axis: int, on_states: bool, state_sizes: list[int], action_sizes: list[int]
+        self,
+        insertion: Insertion,
+        axis: int,
+        on_states: bool,
+        state_sizes: list[int],
+        action_sizes: list[int],
+        inherit: bool = False,
     ) -> None:
-        """A landmark split one axis: transitions touching the split cell are dropped (what
-        each of its three new cells does is not known yet), the rest are renumbered."""
+        """A landmark split one axis: the transitions that touch neither the split cell nor its
+        value are renumbered. Those that do are dropped (what each of the three new cells does
+        is not known yet), or with `inherit` (rl.inherit_splits) handed to the new cells, as
+        Sarsa's Q copies the split row into three: a split action's transitions to each of its
+        three new actions; a split state's to each of its three (a stay in the split column
+        stays in the same new cell) and a way into it to the new cell on the side it came from."""
         n_states, n_actions = math.prod(state_sizes), math.prod(action_sizes)
         states, actions, following = self.decode(n_states, n_actions)
+        counts = self.counts
         sizes = state_sizes if on_states else action_sizes
         new_sizes = list(sizes)
         new_sizes[axis] += 2
         strides = cells.strides(torch.tensor(sizes))
         new_strides = cells.strides(torch.tensor(new_sizes))
+        split_code = insertion.split_code
 
-        def split(index: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        def axis_code(index: torch.Tensor) -> torch.Tensor:
+            return (index // strides[axis]) % sizes[axis]
+
+        def renumber(index: torch.Tensor, part: torch.Tensor | int = 0) -> torch.Tensor:
+            """New index of each old one; the split code becomes split + part (0, 1 or 2)."""
             digits = (index[:, None] // strides) % torch.tensor(sizes)
             code = digits[:, axis]
-            digits[:, axis] = torch.where(code > insertion.split_code, code + 2, code)
-            return (digits * new_strides).sum(1), code == insertion.split_code
+            digits[:, axis] = torch.where(
+                code > split_code, code + 2, torch.where(code == split_code, code + part, code)
+            )
+            return (digits * new_strides).sum(1)
 
         if on_states:
             terminal = following >= n_states
-            states, lost = split(states)
-            moved, lost_next = split(torch.where(terminal, torch.zeros_like(following), following))
             new_n_states = math.prod(new_sizes)
-            following = torch.where(terminal, following - n_states + new_n_states, moved)
-            keep = ~lost & (terminal | ~lost_next)
+            next_state = torch.where(terminal, torch.zeros_like(following), following)
+            from_split = axis_code(states) == split_code
+            into_split = ~terminal & (axis_code(next_state) == split_code)
+
+            def moved(state_part, next_part, rows):
+                return (
+                    renumber(states[rows], state_part),
+                    actions[rows],
+                    torch.where(
+                        terminal[rows], following[rows] - n_states + new_n_states, renumber(next_state[rows], next_part)
+                    ),
+                    counts[rows],
+                )
+
+            kept = ~from_split & ~into_split
+            parts = [moved(0, 0, kept)]
+            if inherit:
+                for part in range(3):  # each new cell of the split state does what it did
+                    parts.append(moved(part, part, from_split))
+                entering = ~from_split & into_split  # from below: the low new cell; from above: the high one
+                side = torch.where(axis_code(states[entering]) < split_code, 0, 2)
+                parts.append(moved(0, side, entering))
             n_states = new_n_states
         else:
-            actions, lost = split(actions)
-            keep = ~lost
-            n_actions = math.prod(new_sizes)
-        keys = ((states * n_actions + actions) * (n_states + 2) + following)[keep]
-        order = keys.argsort()
-        self.keys, self.counts = keys[order], self.counts[keep][order]
+            from_split = axis_code(actions) == split_code
+            new_n_actions = math.prod(new_sizes)
+
+            def moved(part, rows):
+                return states[rows], renumber(actions[rows], part), following[rows], counts[rows]
+
+            parts = [moved(0, ~from_split)] + ([moved(part, from_split) for part in range(3)] if inherit else [])
+            # following's outcome codes (>= S) do not depend on the action count
+            n_actions = new_n_actions
+        states, actions, following, counts = (torch.cat(column) for column in zip(*parts))
+        keys = (states * n_actions + actions) * (n_states + 2) + following
+        self.keys, inverse = torch.unique(keys, return_inverse=True)  # sorted; copies never collide, but merge if so
+        self.counts = torch.zeros(len(self.keys), dtype=torch.float64).index_add_(0, inverse, counts)
 
     def reorder(self, state_sizes: list[int], n_actions: int, order: list[int]) -> None:
         """The same transitions over the state's variables taken in `order` (outcomes stay)."""

@@ -53,6 +53,7 @@ class RLSettings:
     plan_variables: int = 0  # model + e2: a plan's state has at least this many variables (0: the context's)
     settle_steps: int = 0  # model: a timestep counts once its command's qualitative action was held this long
     restore_splits: bool = False  # model + stream.replay: a landmark's split cells recount their transitions
+    inherit_splits: bool = False  # model: a landmark's new cells take the transitions of the cell it split
     command: str = "uniform"  # a plan action's motor value: "uniform" in its cell (paper 3) or the cell's "centre"
     actions: str = "all"  # the plan's actions: "all" of Q(ux) x Q(uy) (paper 3) or its "intervals" (no landmark value)
 
@@ -69,6 +70,8 @@ class RLSettings:
             raise ValueError(f"priors must be >= 0, got {', '.join(negative)}")
         if self.actions not in ("all", "intervals"):
             raise ValueError(f"rl.actions must be all or intervals, got {self.actions!r}")
+        if self.inherit_splits and self.restore_splits:
+            raise ValueError("rl.inherit_splits and rl.restore_splits both refill a split cell: choose one")
         if self.pose_without_good and (self.learner != "model" or self.reward != "e2"):
             raise ValueError("rl.pose_without_good needs a plan aimed at E2 (rl.learner=model, rl.reward=e2)")
 
@@ -232,7 +235,8 @@ class RLProblem:
     def remap(self, insertion: Insertion) -> None:
         """Split the axis of the variable that got a landmark (context or motor): the split
         value's row (or action column) is copied into the three that replace it; the model's
-        transitions through the split value are dropped (and noted in `split_cells`)."""
+        transitions through the split value are dropped, or handed to the new cells with
+        rl.inherit_splits (and noted in `split_cells`)."""
         axes = {True: self.context, False: self.motors}
         self.split_cells = [
             (on_states, axis, *insertion.new_range(low, high))
@@ -246,7 +250,7 @@ class RLProblem:
                 self.split_cells.append((on_states, variables.index(insertion.variable), split, split + 2))
         if insertion.variable in self.motors:
             axis = self.motors.index(insertion.variable)
-            self.model.remap(insertion, axis, False, self.state_sizes, self.action_sizes)
+            self.model.remap(insertion, axis, False, self.state_sizes, self.action_sizes, self.settings.inherit_splits)
             sizes = list(self.action_sizes)
             index = split_index(sizes[axis], insertion)
             for name in ("q", "visits", "trace"):
@@ -257,7 +261,7 @@ class RLProblem:
                 setattr(self, name, getattr(self, name).reshape(len(self.q), self.n_actions))
         elif insertion.variable in self.context:
             axis = self.context.index(insertion.variable)
-            self.model.remap(insertion, axis, True, self.state_sizes, self.action_sizes)
+            self.model.remap(insertion, axis, True, self.state_sizes, self.action_sizes, self.settings.inherit_splits)
             new_sizes = list(self.state_sizes)
             new_sizes[axis] += 2
             row_of, rows = {}, []
