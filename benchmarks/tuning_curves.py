@@ -12,7 +12,9 @@ Only tuning seeds (>= 100) are kept: the results' seeds 0-4 stay unseen until th
 `compare A B` prints, per seed both hold and paired: the final success rate and the mean over
 the checkpoints from `--late` on (240,000 by default: six checkpoints, less at the mercy of
 one checkpoint's swing than the final alone), B - A, and the paired t statistic with its
-two-sided p (scipy). The issue's bar is the final rate; the late mean is a second view.
+two-sided p (scipy). The issue's bar is the final rate; the late mean is a second view. A
+third, the curves' swings: the drops of at least `--drop` (0.2 by default) from one checkpoint
+to the next, counted over the paired seeds (a plan that a landmark or a context change broke).
 """
 
 from __future__ import annotations
@@ -90,8 +92,11 @@ def add(name: str, run_dirs: list[Path], store: Path = STORE) -> list[int]:
     return sorted(seeds)
 
 
-def scores(rows: list[dict], name: str, regime: str, late: int) -> dict[int, tuple[float, float]]:
-    """{seed: (final, mean from `late` on)} of one configuration and regime."""
+def scores(
+    rows: list[dict], name: str, regime: str, late: int, drop: float = 0.2
+) -> dict[int, tuple[float, float, int]]:
+    """{seed: (final, mean from `late` on, drops of at least `drop` between checkpoints)} of one
+    configuration and regime."""
     by_seed: dict[int, dict[int, float]] = {}
     for row in rows:
         if row["configuration"] == name and row["regime"] == regime:
@@ -100,7 +105,9 @@ def scores(rows: list[dict], name: str, regime: str, late: int) -> dict[int, tup
     for seed, curve in by_seed.items():
         last = max(curve)
         window = [rate for step, rate in curve.items() if step >= late]
-        result[seed] = (curve[last], sum(window) / len(window))
+        rates = [curve[step] for step in sorted(curve)]
+        drops = sum(before - after >= drop - 1e-9 for before, after in zip(rates, rates[1:]))
+        result[seed] = (curve[last], sum(window) / len(window), drops)
     return result
 
 
@@ -114,7 +121,7 @@ def paired(a: list[float], b: list[float]) -> tuple[float, float, float]:
     return mean, float(result.statistic), float(result.pvalue)
 
 
-def compare(a: str, b: str, late: int, store: Path = STORE) -> str:
+def compare(a: str, b: str, late: int, store: Path = STORE, drop: float = 0.2) -> str:
     rows = read(store)
     names = {row["configuration"] for row in rows}
     for name in (a, b):
@@ -122,7 +129,7 @@ def compare(a: str, b: str, late: int, store: Path = STORE) -> str:
             raise SystemExit(f"no configuration {name!r} in {store}; it holds: {', '.join(sorted(names)) or 'nothing'}")
     lines = []
     for regime in REGIMES:
-        first, second = scores(rows, a, regime, late), scores(rows, b, regime, late)
+        first, second = scores(rows, a, regime, late, drop), scores(rows, b, regime, late, drop)
         seeds = sorted(set(first) & set(second))
         if not seeds:
             raise SystemExit(f"{a} and {b} share no seed")
@@ -133,7 +140,7 @@ def compare(a: str, b: str, late: int, store: Path = STORE) -> str:
             "|---|---|---|",
         ]
         for seed in seeds:
-            (a_final, a_late), (b_final, b_late) = first[seed], second[seed]
+            (a_final, a_late, _), (b_final, b_late, _) = first[seed], second[seed]
             lines.append(f"| {seed} | {a_final:.2f} / {a_late:.2f} | {b_final:.2f} / {b_late:.2f} |")
         for index, label in ((0, "final"), (1, "late mean")):
             x, y = [first[s][index] for s in seeds], [second[s][index] for s in seeds]
@@ -142,6 +149,8 @@ def compare(a: str, b: str, late: int, store: Path = STORE) -> str:
                 f"| {label}, mean of {len(seeds)} | {sum(x) / len(x):.3f} | {sum(y) / len(y):.3f} "
                 f"(paired {mean:+.3f}, t = {t:.2f}, p = {p:.3g}) |"
             )
+        swings = [sum(scores_of[s][2] for s in seeds) for scores_of in (first, second)]
+        lines.append(f"| drops of >= {drop:.2f} between checkpoints, {len(seeds)} seeds | {swings[0]} | {swings[1]} |")
         lines.append("")
     return "\n".join(lines)
 
@@ -156,6 +165,9 @@ def main(argv=None) -> None:
     comparing.add_argument("a")
     comparing.add_argument("b")
     comparing.add_argument("--late", type=int, default=240_000, help="the late mean starts at this timestep")
+    comparing.add_argument(
+        "--drop", type=float, default=0.2, help="a swing: a fall of at least this between checkpoints"
+    )
     for command in (adding, comparing):
         command.add_argument("--store", type=Path, default=STORE)
     args = parser.parse_args(argv)
@@ -163,7 +175,7 @@ def main(argv=None) -> None:
         seeds = add(args.name, args.run_dirs, args.store)
         print(f"{args.name}: seeds {', '.join(map(str, seeds))} stored in {args.store}")
     else:
-        print(compare(args.a, args.b, args.late, args.store))
+        print(compare(args.a, args.b, args.late, args.store, args.drop))
 
 
 if __name__ == "__main__":
