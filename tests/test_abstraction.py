@@ -473,6 +473,31 @@ def test_a_dropped_contingency_comes_back_only_after_reject_for():
     assert len(made[3000]) >= 2 and all(b - a >= 3000 for a, b in zip(made[3000], made[3000][1:]))
 
 
+def test_a_rule_that_was_reliable_is_judged_on_the_activations_since_when_asked():
+    """rules.judge_since_reliable: two rules past drop_after (200) activations. One stood
+    reliable (0.8) at 250 and at 260 falls to 0.1 (its one good cell thinned below min_count
+    as the memory rolled on): judged on all its activations it is dropped at once; judged
+    since it was reliable it stays until 200 more go by unreliable, then goes. The other was
+    never reliable: dropped at 200 either way."""
+
+    def passes(judge_since_reliable):
+        model = Abstraction(
+            settings({"m": 2000.0, "x_dot": 2.0, "c": 10.0}, judge_since_reliable=judge_since_reliable),
+            [MOTOR, RESPONSE, CONTEXT],
+        )
+        model.rules.add(torch.tensor([[0, 2, 2], [0, 0, 0]]), torch.tensor([[1, 2, 2], [1, 2, 2]]), 0)
+        kept = []
+        for activations, reliability in ((250, [0.8, 0.5]), (260, [0.1, 0.1]), (449, [0.1, 0.1]), (450, [0.1, 0.1])):
+            model.rules.activations[:] = torch.tensor([activations, 200])[: len(model.rules)]
+            model.rules.best_reliability[:] = torch.tensor(reliability, dtype=torch.float64)[: len(model.rules)]
+            model._drop_rules()
+            kept.append(model.rules.uid.tolist())
+        return kept
+
+    assert passes(False) == [[0, 1], [], [], []]
+    assert passes(True) == [[0, 1], [0], [0], []]
+
+
 def test_a_face_landmark_counts_within_the_rules_context_when_asked():
     """A push works from below the block (a < 0) on the near side of its face (b < 0): 30 of
     30 there, 0 of 50 below on the far side, and 0 of 120 contacts from elsewhere, whose b all

@@ -94,6 +94,7 @@ class RuleSettings:
     replace_redundant: bool = True
     replace_outpredicted: bool = False  # a replaced rule's consequent has a predictor at least as reliable
     reject_for: int = 0  # timesteps a dropped contingency stays out (0: for good)
+    judge_since_reliable: bool = False  # a rule is judged on drop_after activations since it was last reliable
 
 
 @dataclass
@@ -524,9 +525,21 @@ class Abstraction:
             return event
         return (variable, *insertion.new_range(low, high))
 
+    def _judged(self) -> torch.Tensor:
+        """[R] bool: rules with the evidence to be judged, drop_after activations (design §5); with
+        rules.judge_since_reliable, drop_after activations since the rule last stood reliable
+        (best reliability >= predicted_reliability), so a rule whose one reliable cell thinned
+        below min_count as its memory rolled on is not judged on the cells left."""
+        rules, config = self.rules, self.config.rules
+        if config.judge_since_reliable:
+            return rules.activations - rules.reliable_at >= config.drop_after
+        return rules.activations >= config.drop_after
+
     def _drop_rules(self) -> None:
         rules, config = self.rules, self.config.rules
-        drop = (rules.activations >= config.drop_after) & (rules.best_reliability < config.drop_reliability)
+        reliable = rules.best_reliability >= config.predicted_reliability
+        rules.reliable_at = torch.where(reliable, rules.activations, rules.reliable_at)
+        drop = self._judged() & (rules.best_reliability < config.drop_reliability)
         if drop.any():
             for r in drop.nonzero().reshape(-1).tolist():
                 self.rejected[(tuple(rules.e1[r].tolist()), tuple(rules.e2[r].tolist()))] = self.timestep
@@ -627,10 +640,10 @@ class Abstraction:
         # consequents some rule predicts reliably, or may still (not judged yet): no room is made for them
         served = {
             tuple(b)
-            for b, reliability, count in zip(
-                self.rules.e2.tolist(), self.rules.best_reliability.tolist(), self.rules.activations.tolist()
+            for b, reliability, judged in zip(
+                self.rules.e2.tolist(), self.rules.best_reliability.tolist(), self._judged().tolist()
             )
-            if reliability >= config.predicted_reliability or count < config.drop_after
+            if reliability >= config.predicted_reliability or not judged
         }
         evicted = torch.zeros(len(self.rules), dtype=torch.bool)
         pairs = candidate.nonzero()
@@ -668,7 +681,7 @@ class Abstraction:
                 self.history.append({"timestep": self.timestep, "kind": "rule", "rule": self.describe_rule(r)})
 
     def _redundant_rule(self, predictors: Counter, evicted: torch.Tensor) -> int | None:
-        """The least reliable rule that has been judged (>= drop_after activations) and whose
+        """The least reliable rule that has been judged (`_judged`: drop_after activations) and whose
         consequent at least one other rule also predicts (`rules.replace_outpredicted`: at
         least as reliably); None if there is none."""
         rules = self.rules
@@ -678,7 +691,7 @@ class Abstraction:
             shared = (same & (rules.best_reliability[None, :] >= rules.best_reliability[:, None])).any(1)
         else:
             shared = torch.tensor([predictors[tuple(b)] >= 2 for b in rules.e2.tolist()], dtype=torch.bool)
-        eligible = shared & ~evicted & (rules.activations >= self.config.rules.drop_after)
+        eligible = shared & ~evicted & self._judged()
         if not eligible.any():
             return None
         reliability = torch.where(

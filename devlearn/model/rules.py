@@ -36,6 +36,8 @@ class RuleSet:
         self.since_search = torch.zeros(0, dtype=torch.long)
         self.best_reliability = torch.zeros(0, dtype=torch.float64)
         self.born = torch.zeros(0, dtype=torch.long)  # timestep the rule was created
+        # its activation count when it last stood reliable (rules.judge_since_reliable)
+        self.reliable_at = torch.zeros(0, dtype=torch.long)
 
     def __len__(self) -> int:
         return len(self.e1)
@@ -55,6 +57,7 @@ class RuleSet:
         "best_reliability",
         "born",
         "reliability_log",
+        "reliable_at",
     )
 
     def add(self, e1: torch.Tensor, e2: torch.Tensor, timestep: int) -> None:
@@ -67,7 +70,7 @@ class RuleSet:
         self.context = torch.cat([self.context, torch.full((n, self.max_context), -1, dtype=torch.long)])
         self.values = torch.cat([self.values, torch.zeros(n, self.memory, self.n_variables, dtype=torch.float32)])
         self.success = torch.cat([self.success, torch.zeros(n, self.memory, dtype=torch.bool)])
-        for name in ("stored", "pointer", "activations", "successes", "since_search"):
+        for name in ("stored", "pointer", "activations", "successes", "since_search", "reliable_at"):
             setattr(self, name, torch.cat([getattr(self, name), torch.zeros(n, dtype=torch.long)]))
         self.best_reliability = torch.cat([self.best_reliability, torch.zeros(n, dtype=torch.float64)])
         self.born = torch.cat([self.born, torch.full((n,), timestep, dtype=torch.long)])
@@ -162,6 +165,7 @@ class RuleSet:
         return {**{name: getattr(self, name).clone() for name in self._PER_RULE}, "next_uid": self.next_uid}
 
     def load_state_dict(self, state: dict) -> None:
+        state = {"reliable_at": torch.zeros(len(state["uid"]), dtype=torch.long), **state}  # older checkpoints
         for name in self._PER_RULE:
             setattr(self, name, state[name].clone())
         self.next_uid = int(state["next_uid"])
