@@ -328,6 +328,45 @@ def test_a_plan_over_its_variables_in_another_order_is_the_same_plan():
         assert now.model.decode(9, now.n_actions)[0].tolist() == ([3] if keep else [])
 
 
+def test_a_plan_given_up_for_another_context_is_taken_back_when_the_context_returns():
+    """rl.shelve_plans: a rule's plan over (cx, cy) holds one transition; its context flips to
+    (cx, d), which poses a new problem, and a landmark on cx (5.0) comes meanwhile; then the
+    context returns as (cy, cx). With the switch the rule takes its first problem back, its
+    transition renumbered through the landmark and reordered; without, it starts from nothing.
+    The shelf goes with its rule."""
+    geometry = Geometry.from_model(load_model())
+    cx, cy, d, ux, uy = perception.indices(["cx", "cy", "d", "ux", "uy"])
+    for shelve in (False, True):
+        model = Abstraction(AbstractionConfig(variable_ranges=default_ranges(geometry)))
+        for variable, landmark in ((ux, 300.0), (uy, 300.0), (cx, 0.0), (cy, 0.0), (d, 1.0)):
+            model.insert_landmark(variable, landmark)
+        _rule_with_context(model, [cx, cy])
+        settings = RLSettings(keep_reordered=True, shelve_plans=shelve)
+        knowledge = Knowledge(model, [ux, uy], (-1000.0, 1000.0), settings, _explore())
+        uid = int(model.rules.uid[0])
+        first = knowledge.problems.get(uid)
+        # (cx, cy) codes (0, 1) -> (1, 2)
+        first.model.add(torch.tensor([1]), torch.tensor([3]), torch.tensor([5]), first.n_states, first.n_actions)
+        model.rules.context[0, :2] = torch.tensor([cx, d])
+        knowledge.refresh()
+        assert knowledge.problems.get(uid) is not first and knowledge.problems.get(uid).context == [cx, d]
+        model.insert_landmark(cx, 5.0)  # splits cx's (0, inf): cx now 5 values
+        model.rules.context[0, :2] = torch.tensor([cy, cx])
+        knowledge.refresh()
+        back = knowledge.problems.get(uid)
+        assert back.context == [cy, cx] and back.state_sizes == [3, 5] and (back is first) == shelve
+        # (cy, cx) codes (1, 0) -> (2, 1) over sizes [3, 5]
+        assert back.model.decode(15, back.n_actions)[0].tolist() == ([5] if shelve else [])
+        assert back.model.decode(15, back.n_actions)[2].tolist() == ([11] if shelve else [])
+        assert len(knowledge.problems.shelf) == int(shelve)  # (cx, d)'s plan, given up in its turn
+        saved = knowledge.problems.state_dict()
+        knowledge.problems.load_state_dict(saved)  # a checkpoint keeps the shelf
+        assert [p.context for p in knowledge.problems.shelf.values()] == ([[cx, d]] if shelve else [])
+        model.rules.keep(torch.zeros(1, dtype=torch.bool))
+        knowledge.refresh()
+        assert len(knowledge.problems) == 0 and len(knowledge.problems.shelf) == 0
+
+
 def test_a_plan_aimed_at_e2_may_be_posed_before_its_good_set_has_a_cell():
     """rl.pose_without_good: a rule over (cx, cy) that succeeds in half its activations on one
     side (Wilson bound under theta_sr: Good is empty) gets no RL problem by default and one

@@ -54,6 +54,7 @@ class RLSettings:
     settle_steps: int = 0  # model: a timestep counts once its command's qualitative action was held this long
     restore_splits: bool = False  # model + stream.replay: a landmark's split cells recount their transitions
     inherit_splits: bool = False  # model: a landmark's new cells take the transitions of the cell it split
+    shelve_plans: bool = False  # a rule's plan given up for a new context is kept, and taken back if it returns
     command: str = "uniform"  # a plan action's motor value: "uniform" in its cell (paper 3) or the cell's "centre"
     actions: str = "all"  # the plan's actions: "all" of Q(ux) x Q(uy) (paper 3) or its "intervals" (no landmark value)
 
@@ -335,12 +336,17 @@ class RLProblems:
     such a plan's target is E2 and it needs no Good cell); a problem stays while its rule
     lives with the same context (a rule whose context changes poses a new problem over the
     new state space: our choice, the paper is silent; with rl.keep_reordered, one over the
-    same variables in another order is kept, its axes reordered)."""
+    same variables in another order is kept, its axes reordered). With rl.shelve_plans, the
+    problem a rule gives up is put on a shelf (the last one per rule, remapped with every
+    landmark, counting nothing meanwhile) and taken back when the rule's plan returns to
+    its variables: contexts chosen on 200 activations flip on noise, {cx, cy} to {by, cy} and
+    back, and each return otherwise starts the plan from nothing."""
 
     def __init__(self, motors: list[int], settings: RLSettings):
         self.motors = motors
         self.settings = settings
         self.problems: dict[int, RLProblem] = {}
+        self.shelf: dict[int, RLProblem] = {}  # rule uid -> the plan it gave up last (rl.shelve_plans)
         self.generated = 0
 
     def __len__(self) -> int:
@@ -385,10 +391,22 @@ class RLProblems:
             existing = self.problems.get(uid)
             if existing is not None and existing.context == context:
                 alive[uid] = existing
-            elif existing is not None and self.settings.keep_reordered and sorted(existing.context) == sorted(context):
+                continue
+            if existing is not None and self.settings.keep_reordered and sorted(existing.context) == sorted(context):
                 existing.reorder(context)
                 alive[uid] = existing
-            elif len(context) > 1 and (self.settings.pose_without_good or bool(tables.good_mask(r).any())):
+                continue
+            shelved = self.shelf.get(uid)
+            if existing is not None and self.settings.shelve_plans:
+                self.shelf[uid] = existing  # the plan given up, in place of an older one
+            if len(context) > 1 and (self.settings.pose_without_good or bool(tables.good_mask(r).any())):
+                if shelved is not None and sorted(shelved.context) == sorted(context):
+                    if shelved.context != context:
+                        shelved.reorder(context)
+                    alive[uid] = shelved  # taken back with what it had learned
+                    if self.shelf[uid] is shelved:
+                        del self.shelf[uid]
+                    continue
                 alive[uid] = RLProblem(
                     uid,
                     context,
@@ -400,15 +418,21 @@ class RLProblems:
                 posed.append(alive[uid])
                 self.generated += 1
         self.problems = alive
+        living = set(rules.uid.tolist())
+        self.shelf = {uid: problem for uid, problem in self.shelf.items() if uid in living}
         return posed
 
     def remap(self, insertion: Insertion) -> None:
-        for problem in self.problems.values():
+        for problem in [*self.problems.values(), *self.shelf.values()]:
             problem.remap(insertion)
 
     def state_dict(self) -> dict:
-        return {"generated": self.generated, "problems": [p.state_dict() for p in self.problems.values()]}
+        state = {"generated": self.generated, "problems": [p.state_dict() for p in self.problems.values()]}
+        if self.shelf:  # absent when empty: checkpoints of runs without shelved plans stay as they were
+            state["shelf"] = [p.state_dict() for p in self.shelf.values()]
+        return state
 
     def load_state_dict(self, state: dict) -> None:
         self.generated = state["generated"]
         self.problems = {s["rule_uid"]: RLProblem.from_state(s, self.settings) for s in state["problems"]}
+        self.shelf = {s["rule_uid"]: RLProblem.from_state(s, self.settings) for s in state.get("shelf", [])}
