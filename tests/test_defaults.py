@@ -26,6 +26,7 @@ VARIANTS = {  # what each variant changes
         "abstraction.rules.state_before_e1",
         "abstraction.rules.replace_outpredicted",
         "abstraction.rules.reject_for",
+        "abstraction.rules.judge_since_reliable",
         "rl.learner",
         "rl.reward",
         "rl.reach_unplanned",
@@ -33,6 +34,8 @@ VARIANTS = {  # what each variant changes
         "rl.settle_steps",
         "rl.goal_prior_failures",
         "rl.keep_reordered",
+        "rl.inherit_splits",
+        "rl.shelve_plans",
         "explore.competence_progress",
     },
 }
