@@ -6,8 +6,8 @@
 # + plans kept when reordered at 0.68 / 0.71 (seeds 100-104; 0.57 / 0.64 over seeds 100-109,
 # session 11), + landmarks moved to a nearby cut (session 12) at 0.61 / 0.73 over seeds
 # 100-109, + split cells inherited (session 13) at 0.66 / 0.74, and this one (+ rules judged
-# since they were reliable, + plans shelved, session 13: benchmarks/README.md); benchmarks/README.md
-# has the ladder and the README the ablation.
+# since they were reliable, + plans shelved, session 13) at the figures in benchmarks/README.md,
+# which has the ladder; the README has the ablation.
 defaults:
   - autonomous_2008
   - _self_
