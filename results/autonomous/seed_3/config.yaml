@@ -132,6 +132,7 @@ agent:
       replace_redundant: true
       replace_outpredicted: true
       reject_for: 50000
+      judge_since_reliable: true
   rl:
     lam: 0.9
     gamma: 0.9
@@ -150,6 +151,8 @@ agent:
     plan_variables: 2
     settle_steps: 1
     restore_splits: false
+    inherit_splits: true
+    shelve_plans: true
     command: uniform
     actions: all
   explore:
