@@ -73,9 +73,10 @@ class TransitionModel:
         action_sizes: list[int],
         inherit: bool = False,
     ) -> None:
-        """A landmark split one axis: the transitions that touch neither the split cell nor its
-        value are renumbered. Those that do are dropped (what each of the three new cells does
-        is not known yet), or with `inherit` (rl.inherit_splits) handed to the new cells, as
+        """A landmark split one axis: the transitions that do not touch the split cell (start
+        or end in it, or take it as their action) are renumbered. Those that do are dropped
+        (what each of the three new cells does is not known yet), or with `inherit`
+        (rl.inherit_splits) handed to the new cells, as
         Sarsa's Q copies the split row into three: a split action's transitions to each of its
         three new actions; a split state's to each of its three (a stay in the split column
         stays in the same new cell) and a way into it to the new cell on the side it came from."""
@@ -127,16 +128,14 @@ class TransitionModel:
                 side = torch.where(axis_code(states[entering]) < split_code, 0, 2)
                 parts.append(moved(0, side, entering))
             n_states = new_n_states
-        else:
+        else:  # outcomes (>= S) and states keep their numbers
             from_split = axis_code(actions) == split_code
-            new_n_actions = math.prod(new_sizes)
 
             def moved(part, rows):
                 return states[rows], renumber(actions[rows], part), following[rows], counts[rows]
 
             parts = [moved(0, ~from_split)] + ([moved(part, from_split) for part in range(3)] if inherit else [])
-            # following's outcome codes (>= S) do not depend on the action count
-            n_actions = new_n_actions
+            n_actions = math.prod(new_sizes)
         states, actions, following, counts = (torch.cat(column) for column in zip(*parts))
         keys = (states * n_actions + actions) * (n_states + 2) + following
         self.keys, inverse = torch.unique(keys, return_inverse=True)  # sorted; copies never collide, but merge if so
