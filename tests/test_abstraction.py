@@ -1,5 +1,6 @@
 """Planted-truth tests of the learned abstraction: cutpoints, contingencies, contexts."""
 
+import pytest
 import torch
 
 from devlearn.model import Abstraction, AbstractionConfig
@@ -583,3 +584,43 @@ def test_a_cut_near_another_rules_landmark_moves_it_when_asked():
     restored = QuantitySpaces(1, torch.tensor([1e-3]), max_landmarks=4)
     restored.load_state_dict(spaces.state_dict())
     assert restored.values(0) == [0.0, 1.4, 2.0] and restored.strengths[0, :3].tolist() == [float("inf"), 0.3, 0.2]
+
+
+def test_a_move_is_judged_by_what_it_costs_the_rules_using_the_landmark_now():
+    """move_cost "rules": a landmark at c = -1.65 drawn long ago for a large gain (its strength,
+    0.5) blocks a push's face cut at -2.0 under move_cost "strength", though no rule uses it
+    now; judged by the rules whose contexts hold c now, it moves. A second rule whose context
+    is c, and which succeeds exactly above -1.65, would lose most of its best cell to the move:
+    then the move is refused under "rules" (and made under "strength", blind to it)."""
+    from devlearn.model.abstraction import LandmarkSettings
+
+    relation = Variable("c", "c", "continuous", "the hand in the block's frame")
+
+    def proposal(cost: str, strength: float, user: bool):
+        config = AbstractionConfig(
+            landmarks=LandmarkSettings(move_nearby=True, move_cost=cost), variable_ranges={"m": 2000.0, "c": 44.0}
+        )
+        built = Abstraction(config, [MOTOR, relation])
+        built.insert_landmark(1, -1.65, strength=strength)
+        c = torch.linspace(-6.0, 4.0, 200, dtype=torch.float64)
+        built.rules.add(torch.tensor([[0, 0, 0]]), torch.tensor([[1, 0, 0]]), 0)
+        built.rules.record(torch.ones(200, 1, dtype=torch.bool), (c < -2.0)[:, None], torch.stack([c * 0, c], 1))
+        if user:
+            near = torch.linspace(-2.5, -1.0, 200, dtype=torch.float64)
+            built.rules.add(torch.tensor([[0, 2, 2]]), torch.tensor([[1, 2, 2]]), 0)
+            activated = torch.zeros(200, 2, dtype=torch.bool)
+            activated[:, 1] = True
+            succeeded = torch.zeros(200, 2, dtype=torch.bool)
+            succeeded[:, 1] = near > -1.65
+            built.rules.record(activated, succeeded, torch.stack([near * 0, near], 1))
+            built.rules.context[1, 0] = 1
+        return built._landmark_for(0, built.rules.cutpoints([0], [1])[0])
+
+    with pytest.raises(ValueError, match="move_cost"):
+        LandmarkSettings(move_cost="cheapest")
+    assert proposal("strength", 0.5, user=False) is None  # the old gain outweighs the new one
+    variable, value, gain, index = proposal("rules", 0.5, user=False)
+    assert (variable, index) == (1, 0) and abs(value + 2.0) < 0.05 and gain < 0.5
+    assert proposal("rules", 0.5, user=True) is None  # the rule using c would lose more
+    assert proposal("strength", 0.06, user=True)[3] == 0  # the strength test does not see it
+    assert proposal("rules", float("inf"), user=False) is None  # given landmarks stay

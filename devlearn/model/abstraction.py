@@ -19,6 +19,7 @@ the next one), so "ux -> (0, inf) => hx' -> (0, inf)" has the motor event first.
 
 from __future__ import annotations
 
+import math
 from collections import Counter
 from dataclasses import asdict, dataclass, field, fields
 from typing import ClassVar, Mapping, Sequence
@@ -70,7 +71,12 @@ class LandmarkSettings:
     relation_zero: bool = False
     gain_in_context: bool = False  # the gain may also be measured within the rule's context (issue 15)
     move_nearby: bool = False  # a cut too near another rule's landmark may move it (issue 15)
-    move_margin: float = 0.0  # move_nearby: by how much the move's gain must beat the landmark's strength
+    move_margin: float = 0.0  # move_nearby: by how much the move's gain must beat its cost
+    move_cost: str = "strength"  # move_nearby: a move's cost, the landmark's strength or the rules' loss now
+
+    def __post_init__(self) -> None:
+        if self.move_cost not in ("strength", "rules"):
+            raise ValueError(f"landmarks.move_cost must be 'strength' or 'rules', got {self.move_cost!r}")
 
 
 @dataclass
@@ -459,10 +465,32 @@ class Abstraction:
                     continue
                 moved = self.spaces.codes_if_moved(variable, values[:, variable], index, value)
                 passes, gain = self._gain(column, moved, success)
-                strength = float(self.spaces.strengths[variable, index]) + self.config.landmarks.move_margin
-                if passes and gain > strength:
+                if passes and gain > self._move_cost(rule, variable, index, value) + self.config.landmarks.move_margin:
                     return variable, value, gain, index
         return None
+
+    def _move_cost(self, rule: int, variable: int, index: int, value: float) -> float:
+        """landmarks.move_nearby: what moving landmark `index` of `variable` to `value` costs. With
+        move_cost "strength", what the landmark gained the rule that drew (or last moved) it then,
+        a rule that may be gone or no longer use it; with "rules", what it costs the other rules
+        whose contexts hold the variable now: the sum of their best reliabilities' falls over
+        their contexts' cells (a hand-motion rule moved push left's face at cx = 2.09 to 1.33,
+        while a contact rule's face cut at -2.07 could not move a landmark at -2.55 drawn long
+        ago for 0.39). A landmark given at the start (strength inf) never moves."""
+        strength = float(self.spaces.strengths[variable, index])
+        if self.config.landmarks.move_cost == "strength" or math.isinf(strength):
+            return strength
+        min_count, cost = self.config.contexts.min_count, 0.0
+        users = (self.rules.context == variable).any(1)
+        users[rule] = False
+        for other in users.nonzero().reshape(-1).tolist():
+            context = self.rules.context_of(other)
+            values, success = self.rules.samples(other)
+            before = self._joint_codes(values, context)
+            after = self._joint_codes(values, context, moved=(variable, index, value))
+            loss = best_cell_reliability(before, success, min_count) - best_cell_reliability(after, success, min_count)
+            cost += max(loss, 0.0)
+        return cost
 
     def _gain(self, before: torch.Tensor, after: torch.Tensor, success: torch.Tensor) -> tuple[bool, float]:
         """Whether the best reliability of a CPT over these cells rises by landmarks.min_gain,
@@ -472,11 +500,15 @@ class Abstraction:
         best_after = best_cell_reliability(after, success, min_count)
         return best_after >= best_before + self.config.landmarks.min_gain, best_after - best_before
 
-    def _joint_codes(self, values: torch.Tensor, variables: list[int]) -> torch.Tensor:
+    def _joint_codes(self, values: torch.Tensor, variables: list[int], moved=None) -> torch.Tensor:
         """[n, V] values -> [n] one code per joint qualitative value of these variables (the
-        cell index ContextTables uses)."""
+        cell index ContextTables uses); moved = (variable, index, value): as if that landmark
+        were there."""
         chosen = torch.tensor(variables)
         codes = self.spaces.code_rows(values[:, chosen].T, chosen)  # [C, n]
+        if moved is not None and moved[0] in variables:
+            variable, index, value = moved
+            codes[variables.index(variable)] = self.spaces.codes_if_moved(variable, values[:, variable], index, value)
         return (codes.T * cells.strides(self.spaces.n_values()[chosen])).sum(-1)
 
     def insert_landmark(
