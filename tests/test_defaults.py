@@ -22,6 +22,7 @@ VARIANTS = {  # what each variant changes
     "autonomous": {  # the default: the paper's mechanisms with issue 15's measured switches
         "abstraction.stream.break_at_resets",
         "abstraction.landmarks.move_nearby",
+        "abstraction.landmarks.move_cost",
         "abstraction.contexts.positions_only",
         "abstraction.rules.state_before_e1",
         "abstraction.rules.replace_outpredicted",

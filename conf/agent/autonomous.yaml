@@ -5,8 +5,9 @@
 # 0.21 / 0.39, that row + competence progress at 0.46 / 0.52, + the goal's prior at 0.61 / 0.64,
 # + plans kept when reordered at 0.68 / 0.71 (seeds 100-104; 0.57 / 0.64 over seeds 100-109,
 # session 11), + landmarks moved to a nearby cut (session 12) at 0.61 / 0.73 over seeds
-# 100-109, + split cells inherited (session 13) at 0.66 / 0.74, and this one (+ rules judged
-# since they were reliable, + plans shelved, session 13) at the figures in benchmarks/README.md,
+# 100-109, + split cells inherited (session 13) at 0.66 / 0.74, + rules judged
+# since they were reliable + plans shelved (session 13) at 0.74 / 0.81, and this one (+ moves
+# judged by the rules using the landmark now, session 14) at the figures in benchmarks/README.md,
 # which has the ladder; the README has the ablation.
 defaults:
   - autonomous_2008
@@ -18,6 +19,7 @@ abstraction:
     break_at_resets: true        # measured (issue 15, K): a block reset breaks the stream, so no model transition spans the jump
   landmarks:
     move_nearby: true            # measured (issue 15, session 12): a cut within the separation of another rule's landmark moves it (a contact rule's face cut at cx = -2.0 next to another rule's -2.17)
+    move_cost: rules             # measured (issue 15, session 14): a move is judged by what it costs the rules whose contexts hold the variable now, not by what the landmark gained its rule back then (a contact rule's face cut at cx = -2.07 could not move a landmark at -2.55 that no rule used)
   contexts:
     positions_only: true         # measured (issue 15, O): contexts of positions, never a direction of change
   rules:
