@@ -105,6 +105,7 @@ agent:
       gain_in_context: false
       move_nearby: true
       move_margin: 0.0
+      move_cost: rules
     contexts:
       theta_sr: 0.6
       min_activations: 30
