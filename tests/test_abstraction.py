@@ -50,6 +50,11 @@ def test_one_value_codes_as_the_batched_coder_does():
     for variable in (0, 1):
         batched = spaces.code_rows(values[None, :], torch.tensor([variable]))[0].tolist()
         assert [spaces.code_value(variable, float(v)) for v in values] == batched
+    # one observation of every variable (the per-step path), and a few at once, as the batch does
+    pairs = torch.stack([values, values.flip(0)], 1)  # [n, V]
+    batched = spaces.code(pairs)
+    assert torch.equal(torch.stack([spaces.code(row) for row in pairs]), batched)
+    assert torch.equal(torch.cat([spaces.code(pairs[i : i + 5]) for i in range(0, len(pairs), 5)]), batched)
 
 
 MOTOR = Variable("m", "m", "motor", "planted motor")

@@ -90,6 +90,44 @@ def test_value_iteration_on_a_planted_grid_reaches_good():
     assert all(problem.choose(s, False, torch.Generator()) != 4 for s in range(problem.n_states - 1))
 
 
+def test_value_iteration_solves_the_docstrings_equation_on_a_planted_grid():
+    """The sweeps (sparse, on every problem at once) against the equation itself, dense: Q(s, a)
+    = sum_{s' != s} p(s' | s, a) target(s') / (1 - g p(s | s, a)), target = 1 in Good, else
+    g max_a Q(s', a); two problems planned together, each as if alone."""
+    first, second = planted_problem(3_000, seed=3), planted_problem(500, seed=4)
+    second.rule_uid = 1
+    good = torch.zeros(first.n_states, dtype=torch.bool)
+    good[[SIDE * SIDE - 1, 2]] = True
+    gamma, n, a = 0.98, first.n_states, first.n_actions
+    options.plan([first, second], GoodCells(good), {0: 0, 1: 1}, gamma, 30, "good")
+    for problem in (first, second):
+        states, actions, after = problem.model.decode(n, a)
+        counts = torch.zeros(n, a, n, dtype=torch.float64)
+        counts.index_put_((states, actions, after), problem.model.counts, accumulate=True)
+        seen = counts.sum(-1) > 0
+        p = counts / counts.sum(-1, keepdim=True).clamp(min=1)
+        stay = p[torch.arange(n), :, torch.arange(n)]  # [S, A] p(s | s, a)
+        leave = p * (1 - torch.eye(n, dtype=torch.float64))[:, None, :]
+        value = torch.zeros(n, dtype=torch.float64)
+        for _ in range(30):
+            target = torch.where(good, 1.0, gamma * value)
+            q = (leave * target).sum(-1) / (1 - gamma * stay)
+            value = torch.where(seen.any(1), torch.where(seen, q, 0.0).amax(1), 0.0)
+        for state in range(n):
+            if seen[state].any():
+                planned = problem.plan_values(state)
+                assert torch.allclose(planned[seen[state]], q[state][seen[state]], atol=1e-12), state
+
+
+def test_a_model_that_only_ever_stayed_plans_nothing():
+    """Every transition seen stayed in its cell (held, an action is worth only a way out): each
+    pair's Q is 0, with no way out to sum over."""
+    problem = RLProblem(0, [0, 1], [SIDE, SIDE], [2, 3], [3, 3], RLSettings(learner="model"))
+    problem.model.add(torch.tensor([0, 0, 7]), torch.tensor([4, 1, 2]), torch.tensor([0, 0, 7]), problem.n_states, 9)
+    options.plan([problem], GoodCells(torch.ones(problem.n_states, dtype=torch.bool)), {0: 0}, 0.98, 30, "e2")
+    assert problem.plan_values(0).tolist() == [0.0] * 9 and problem.plan_values(7).dtype == torch.float64
+
+
 def test_a_plan_aimed_at_e2_goes_round_a_failing_cell():
     """reward e2: entering the corner is E1 followed by E2 (success), entering the cell on the
     straight diagonal next to it is E1 without E2. The plan reaches the corner and passes

@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import torch
 
 from devlearn.qualitative import cells
@@ -288,14 +289,27 @@ def plan(
     staying = torch.zeros(n_pairs, dtype=torch.float64).index_add_(0, pair_index, torch.where(stay, weight, 0.0))
     staying += prior_stays / prior
     weight = torch.where(stay, 0.0, weight) / (1 - gamma * staying)[pair_index]  # the action held until s is left
-    value = torch.zeros(n_states, dtype=torch.float64)
+    # the sweeps on numpy views: bincount sums each pair's transitions in order, as index_add_
+    # would, and a pair's state is sorted (pairs are unique keys per problem, problems in turn),
+    # so each state's best Q is one reduceat: the same numbers, 2-3x faster than torch's scatter
+    starts = np.flatnonzero(np.r_[True, np.diff(pair_state.numpy()) != 0])
+    planned_states = pair_state.numpy()[starts]
+    # a stay carries weight 0 (held until s is left): it adds +0.0 to its pair's sum, so leave it out
+    live = (weight > 0).numpy()
+    weight_, pair_index_, final_ = weight.numpy()[live], pair_index.numpy()[live], final.numpy()[live]
+    moving = ~final_
+    contribution = weight_ * final_value.numpy()[live]  # an outcome's share is the same every sweep
+    weight_moving, following_moving = weight_[moving], following.numpy()[live][moving]
+    not_usable = ~usable.numpy() if not bool(usable.all()) else None
+    value = np.zeros(n_states)  # a state with no pair seen stays at 0
+    q = np.zeros(n_pairs)
     for _ in range(iterations):
-        target = torch.where(final, final_value, gamma * value[following])
-        q = torch.zeros(n_pairs, dtype=torch.float64).index_add_(0, pair_index, weight * target)
+        contribution[moving] = weight_moving * (gamma * value[following_moving])
+        q = np.bincount(pair_index_, contribution, minlength=n_pairs).astype(np.float64, copy=False)  # int if empty
         # a pair the plan may not take counts as no value (every Q is >= 0, so the max is exact)
-        best = torch.where(usable, q, 0.0)
-        value = torch.zeros(n_states, dtype=torch.float64)
-        value = value.scatter_reduce(0, pair_state, best, "amax", include_self=False)
+        best = q if not_usable is None else np.where(not_usable, 0.0, q)
+        value[planned_states] = np.maximum.reduceat(best, starts)
+    q = torch.from_numpy(q)
     for problem, (pairs, start) in zip(problems, spans):
         mine = slice(start, start + len(pairs))
         problem.set_plan(pairs // problem.n_actions, pairs % problem.n_actions, q[mine], totals[mine])

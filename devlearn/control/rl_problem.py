@@ -211,7 +211,9 @@ class RLProblem:
     def set_plan(self, states: torch.Tensor, actions: torch.Tensor, values: torch.Tensor, counts: torch.Tensor) -> None:
         """rl.learner = model: Q(s, a) and n(s, a) from the plan, for the pairs the model has seen
         (every other pair: 0)."""
-        new = [s for s in torch.unique(states).tolist() if s not in self.row_of]
+        planned, inverse = torch.unique(states, return_inverse=True)
+        planned = planned.tolist()
+        new = [s for s in planned if s not in self.row_of]
         if new:
             for state in new:
                 self.row_of[state] = len(self.row_of)  # rows are numbered in order of arrival
@@ -219,7 +221,7 @@ class RLProblem:
             for name in ("q", "visits", "trace"):
                 table = getattr(self, name)
                 setattr(self, name, torch.cat([table, torch.zeros(grow, self.n_actions, dtype=table.dtype)]))
-        rows = torch.tensor([self.row_of[s] for s in states.tolist()], dtype=torch.long)
+        rows = torch.tensor([self.row_of[s] for s in planned], dtype=torch.long)[inverse]
         self.q.zero_()
         self.visits.zero_()
         self.q[rows, actions] = values

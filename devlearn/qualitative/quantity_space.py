@@ -56,6 +56,10 @@ class QuantitySpaces:
 
     def code(self, observations: torch.Tensor) -> torch.Tensor:
         """[..., V] real values -> [..., V] long codes."""
+        if observations.dim() == 1:  # one observation (every control step): numpy, no reshaping
+            return self._count_codes(
+                self.landmarks.numpy(), observations.to(torch.float64).numpy(), self.tolerances.numpy()
+            )
         shape = observations.shape
         rows = observations.reshape(-1, self.n_variables).T  # [V, N]
         return self._code(rows, self.landmarks, self.tolerances[:, None]).T.reshape(shape)
@@ -79,15 +83,25 @@ class QuantitySpaces:
         # landmarks are sorted (padded with +inf), so both counts are binary searches
         values = values.to(torch.float64).contiguous()
         if values.shape[1] <= 8:
-            # one or a few observations (every control step): counting with numpy broadcasts
-            # is several times cheaper than two batched searchsorted calls; same counts
-            marks, low, high = landmarks.numpy(), (values - tolerance).numpy(), (values + tolerance).numpy()
-            below = (marks[:, :, None] < low[:, None, :]).sum(axis=1)
-            up_to = (marks[:, :, None] <= high[:, None, :]).sum(axis=1)
-            return torch.from_numpy(2 * below + (up_to > below)).long()
+            return QuantitySpaces._count_codes(landmarks.numpy(), values.numpy(), tolerance.numpy())
         below = torch.searchsorted(landmarks, values - tolerance, side="left")
         up_to = torch.searchsorted(landmarks, values + tolerance, side="right")
         return 2 * below + (up_to > below).long()
+
+    @staticmethod
+    def _count_codes(marks, values, tolerance) -> torch.Tensor:
+        """`_code` for one or a few observations, on numpy: [V, L] landmarks, [V] (or [V, N])
+        values and tolerances -> [V] (or [V, N]) codes. Counting with numpy broadcasts is several
+        times cheaper than two batched searchsorted calls, or than torch ops on a few numbers;
+        the same counts."""
+        low, high = values - tolerance, values + tolerance
+        if values.ndim == 1:
+            low, high = low[:, None], high[:, None]
+        else:
+            marks, low, high = marks[:, :, None], low[:, None, :], high[:, None, :]
+        below = (marks < low).sum(axis=1)
+        up_to = (marks <= high).sum(axis=1)
+        return torch.from_numpy(2 * below + (up_to > below))
 
     def value_range(self, variable: int, code: int) -> tuple[float, float]:
         """The real values a code stands for: (l, l) for a landmark, its open bounds for an
