@@ -26,6 +26,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import Enum
 
+import numpy as np
 import torch
 
 from devlearn.control import options
@@ -253,7 +254,7 @@ class RLStep:
     taken: int  # primitive actions completed this episode before this one
     landmarks_seen: int  # Knowledge.landmarks_seen when it began: a landmark since voids it
     still: int = 0  # steps the context's real values have not moved
-    previous: torch.Tensor | None = None  # the context's real values a step ago
+    previous: np.ndarray | None = None  # the context's real values a step ago
 
 
 class Controller:
@@ -302,7 +303,7 @@ class Controller:
             self._rl_step(rule, codes, values, explore)
         elif self.mode is Mode.FIRE:
             if self.attempt is not None and self.fired_at is not None and not self.attempt_succeeded:
-                variable, low, high = (int(x) for x in knowledge.abstraction.rules.e2[rule])
+                variable, low, high = knowledge.abstraction.rules.e2[rule].tolist()
                 inside = low <= int(codes[variable]) <= high
                 self.attempt_succeeded = inside and self.e2_was_inside is False  # the event E2 followed E1
                 self.e2_was_inside = inside
@@ -433,16 +434,16 @@ class Controller:
         if step.landmarks_seen != knowledge.landmarks_seen:  # a landmark re-indexed the tables under this step
             return self.idle()
         if knowledge.plans_to_e2(problem):
-            variable, low, high = (int(x) for x in knowledge.abstraction.rules.e1[rule])
+            variable, low, high = knowledge.abstraction.rules.e1[rule].tolist()
             if low <= int(codes[variable]) <= high:  # the plan brought E1 about: hold on so E2 can follow
                 if explore:
                     problem.update(state, action, 1.0, None, None)
                 self.mode, self.fired_at, self.limit = Mode.FIRE, self.age, knowledge.explore.backchain_limit
                 return
-        context_values = values[problem.context]
+        context_values = values.numpy()[problem.context]  # numpy: every step, on a few numbers
         if step.previous is not None:
-            tolerance = knowledge.abstraction.spaces.tolerances[problem.context]
-            step.still = step.still + 1 if bool(((context_values - step.previous).abs() <= tolerance).all()) else 0
+            tolerance = knowledge.abstraction.spaces.tolerances.numpy()[problem.context]
+            step.still = step.still + 1 if bool((np.abs(context_values - step.previous) <= tolerance).all()) else 0
         step.previous = context_values
         new_state = problem.state(codes)
         settings = knowledge.explore
@@ -464,7 +465,7 @@ class Controller:
     def _fire(self, rule: int, codes: torch.Tensor) -> None:
         knowledge = self.knowledge
         model = knowledge.abstraction
-        event = tuple(int(x) for x in model.rules.e1[rule])
+        event = tuple(model.rules.e1[rule].tolist())
         command = knowledge.backchainer.command(
             event, model.rules, knowledge.tables, model.spaces, codes, self.generator
         )
@@ -474,7 +475,7 @@ class Controller:
         self.limit = knowledge.explore.backchain_limit
 
     def _fire_step(self, rule: int, codes: torch.Tensor) -> None:
-        variable, low, high = (int(x) for x in self.knowledge.abstraction.rules.e1[rule])
+        variable, low, high = self.knowledge.abstraction.rules.e1[rule].tolist()
         if self.fired_at is None and low <= int(codes[variable]) <= high:
             self.fired_at = self.age  # E1 happened: hold on so E2 can follow
         if self.fired_at is not None:
