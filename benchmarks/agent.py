@@ -1,20 +1,26 @@
-"""`python -m benchmarks.agent [--steps N] [--agent autonomous|autonomous_2008]`: the autonomous
+"""`python -m benchmarks.agent [--steps N] [--agent autonomous|autonomous_2008] [--from CHECKPOINT]`: the autonomous
 learner's training speed (timesteps/s with everything on: world, activation loop, abstraction
 learning, RL problems) and where the time goes, measured by timing the session's own parts
 (nothing re-implemented here).
 
-Prints one line per report period and a breakdown at the end."""
+Prints one line per report period and a breakdown at the end. With `--from CHECKPOINT` (a
+training run's `checkpoints/step_N.pt`) it goes on from there instead, with that run's
+config.yaml: the speed late in a run, where the knowledge is large (the rules, landmarks and
+plans of 200,000 steps cost more per learning pass than those of the first 20,000)."""
 
 from __future__ import annotations
 
 import argparse
 import time
 from collections import defaultdict
+from pathlib import Path
 
 import torch
 from hydra import compose, initialize_config_dir
+from omegaconf import OmegaConf
 
 from devlearn import config as project_config
+from devlearn.checkpoints import load_learner_state
 from devlearn.learner import TrainingSetup
 from devlearn.registry import make_learner
 
@@ -37,13 +43,26 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--agent", choices=["autonomous", "autonomous_2008"], default="autonomous")
     parser.add_argument("overrides", nargs="*", help="Hydra overrides, e.g. agent.abstraction.stream.chunk=100")
+    parser.add_argument("--from", dest="start", type=Path, help="a run's checkpoints/step_N.pt to go on from")
     args = parser.parse_args()
-    with initialize_config_dir(config_dir=str(project_config.CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="config", overrides=[f"agent={args.agent}", f"seed={args.seed}", *args.overrides])
+    if args.start is None:
+        with initialize_config_dir(config_dir=str(project_config.CONF_DIR), version_base="1.3"):
+            overrides = [f"agent={args.agent}", f"seed={args.seed}", *args.overrides]
+            cfg = compose(config_name="config", overrides=overrides)
+    else:  # the run's own configuration (its seed and agent), with any overrides on top
+        cfg = OmegaConf.merge(
+            OmegaConf.load(args.start.parent.parent / "config.yaml"), OmegaConf.from_dotlist(args.overrides)
+        )
     learner = make_learner(cfg.agent, project_config.learner_context(cfg))
     session = learner.training_session(
-        TrainingSetup(project_config.world_config(cfg), project_config.task(cfg), args.seed)
+        TrainingSetup(project_config.world_config(cfg), project_config.task(cfg), int(cfg.seed))
     )
+    offset = 0  # the timestep the benchmark starts at
+    if args.start is not None:  # as `python -m devlearn.train` resumes a run
+        extra = load_learner_state(learner, args.start)
+        session.load_state_dict(extra["session"])
+        offset = int(extra["step"])
+        print(f"from {args.start} (seed {cfg.seed}, agent {cfg.agent.name}, timestep {offset})")
     seconds: dict[str, float] = defaultdict(float)
     model = learner.abstraction
     session.world.step = timed(seconds, "world (physics + perception)", session.world.step)
@@ -54,6 +73,8 @@ def main() -> None:
         timed(seconds, "CPT tables + RL problem sync", refresh) for refresh in model.on_learning_pass
     ]
     model.spaces.code = timed(seconds, "qualitative coding", model.spaces.code)
+    knowledge = session.controller.knowledge  # rl.learner model: value iteration after each pass
+    knowledge.plan = timed(seconds, "plans: value iteration (inside the sync)", knowledge.plan)
     print(f"{'timestep':>9s} {'rules':>6s} {'landmarks':>10s} {'RL problems':>12s} {'steps/s':>8s}")
     start, done = time.perf_counter(), 0
     while done < args.steps:
@@ -62,7 +83,7 @@ def main() -> None:
         done += chunk
         stats = learner.statistics()
         print(
-            f"{done:9d} {stats['rules']:6d} {stats['landmarks']:10d} {stats['rl_problems']:12d} "
+            f"{offset + done:9d} {stats['rules']:6d} {stats['landmarks']:10d} {stats['rl_problems']:12d} "
             f"{done / (time.perf_counter() - start):8.0f}",
             flush=True,
         )
@@ -70,7 +91,7 @@ def main() -> None:
     print(f"\n{args.steps / total:.0f} timesteps/s over {args.steps} steps ({total:.1f} s); where the time goes:")
     for name, value in sorted(seconds.items(), key=lambda item: -item[1]):
         print(f"  {value / total:6.1%}  {value:7.1f} s  {name}")
-    print("  (coding is also counted inside the parts that call it)")
+    print("  (coding is also counted inside the parts that call it, the plans inside the sync)")
 
 
 if __name__ == "__main__":
