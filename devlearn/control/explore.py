@@ -351,7 +351,7 @@ class Controller:
             self.attempt, self.attempt_succeeded = self.rule_uid, False
         context = rules.context_of(rule)
         problem = knowledge.problems.get(self.rule_uid) if context else None  # |C| = 1: a widened plan's
-        if not context or (bool(knowledge.tables.in_good(codes)[rule]) and not knowledge.plans_to_e2(problem)):
+        if not context or (not knowledge.plans_to_e2(problem) and bool(knowledge.tables.in_good(codes)[rule])):
             return self._fire(rule, codes)
         if len(context) == 1 and problem is None:
             good = knowledge.tables.good(rule)
@@ -450,7 +450,7 @@ class Controller:
         if new_state == state and step.still < settings.still_steps and self.age < settings.max_action_steps:
             return  # the action continues
         taken = step.taken + 1
-        if bool(knowledge.tables.in_good(codes)[rule]) and not knowledge.plans_to_e2(problem):
+        if not knowledge.plans_to_e2(problem) and bool(knowledge.tables.in_good(codes)[rule]):
             if explore:
                 problem.update(state, action, 1.0, None, None)
             return self._fire(rule, codes)

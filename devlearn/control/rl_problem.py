@@ -128,7 +128,7 @@ class RLProblem:
     # ------------------------------------------------------------------ indices
     def state(self, codes: torch.Tensor) -> int:
         """[V] codes of the current qualitative state -> state index."""
-        return cells.cell_index(codes[self.context].tolist(), self.state_sizes)
+        return cells.cell_index(codes.numpy()[self.context].tolist(), self.state_sizes)
 
     def action_codes(self, action: int) -> list[int]:
         """Action index -> one qualitative value per motor."""
