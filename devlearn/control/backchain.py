@@ -18,6 +18,7 @@ consequent, while its direction of change almost always is.
 
 from __future__ import annotations
 
+import numpy as np
 import torch
 
 from devlearn.model.context import ContextTables
@@ -74,8 +75,8 @@ class Backchainer:
     def predictors(self, rules: RuleSet, event: tuple[int, int, int]) -> torch.Tensor:
         """Rules whose consequent lies inside the event's code range."""
         variable, low, high = event
-        e2 = rules.e2
-        return ((e2[:, 0] == variable) & (e2[:, 1] >= low) & (e2[:, 2] <= high)).nonzero().reshape(-1)
+        e2 = rules.e2.numpy()  # numpy: a chain asks this at every link, of a few hundred rules
+        return torch.from_numpy(np.flatnonzero((e2[:, 0] == variable) & (e2[:, 1] >= low) & (e2[:, 2] <= high)))
 
     def command(
         self,
