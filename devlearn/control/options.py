@@ -263,7 +263,8 @@ def plan(
     for problem in problems:
         size, n_actions = problem.n_states, problem.n_actions
         states, actions, after = problem.model.decode(size, n_actions)
-        pairs, index = torch.unique(states * n_actions + actions, return_inverse=True)
+        # the model's keys are sorted, so its pairs (s, a) come in order: no sort needed
+        pairs, index = torch.unique_consecutive(states * n_actions + actions, return_inverse=True)
         outcome = after >= size  # E1 happened: its outcome is the value (reward "e2")
         ends = outcome.clone()
         if reward == "good":  # entering Good(CPT(r)) ends the episode with reward 1
