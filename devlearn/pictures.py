@@ -33,6 +33,9 @@ class Cell:
     good: bool
 
 
+FIGURE_SIZE = (5.2, 4.6)  # inches, every picture: logged together, wandb shows a list at one size
+
+
 def _edges(marks: list[float], code: int, low: float, high: float, band: float) -> tuple[float, float]:
     """The drawn extent of one qualitative value: an interval between landmarks (the open ends
     stop at the drawing's bounds), or a thin band around a landmark."""
@@ -114,7 +117,7 @@ def draw_cpt(abstraction: Abstraction, rule: int, path: str | Path) -> Path:
     from matplotlib.patches import Rectangle
 
     drawn, names, bounds = cpt_cells(abstraction, rule)
-    figure, axes = plt.subplots(figsize=(5.2, 4.6))
+    figure, axes = plt.subplots(figsize=FIGURE_SIZE)
     colours = plt.get_cmap("RdYlGn")
     for cell in drawn:
         known = not math.isnan(cell.probability)
@@ -224,7 +227,7 @@ def draw_policy(abstraction: Abstraction, problem, geometry, path: str | Path) -
     arrows, names, bounds = policy_arrows(abstraction, problem, geometry)
     rule = _rule_of(abstraction, problem)
     drawn, _, _ = cpt_cells(abstraction, rule)
-    figure, axes = plt.subplots(figsize=(5.0, 4.6))
+    figure, axes = plt.subplots(figsize=FIGURE_SIZE)
     for cell in drawn:
         if cell.good:
             axes.add_patch(

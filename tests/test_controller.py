@@ -260,6 +260,13 @@ def test_figure_3_arrows_point_the_way_the_chosen_action_moves_the_hand(tmp_path
     assert arrows[(0, 0)].direction == (1.0, 0.0) and not arrows[(0, 0)].good
     assert arrows[(2, 0)].direction == (0.0, 0.0)
     assert draw_policy(model, problem, GEOMETRY, tmp_path / "policy.png").stat().st_size > 1000
+    # a checkpoint's pictures are logged to wandb as one list, shown at one size: drawn alike
+    from PIL import Image
+
+    from devlearn.pictures import draw_cpt
+
+    with Image.open(tmp_path / "policy.png") as policy, Image.open(draw_cpt(model, 0, tmp_path / "cpt.png")) as cpt:
+        assert policy.size == cpt.size
 
 
 def test_a_one_variable_context_gets_a_plan_widened_by_its_siblings_contexts():
