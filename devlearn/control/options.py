@@ -297,16 +297,16 @@ def plan(
     planned_states = pair_state.numpy()[starts]
     # a stay carries weight 0 (held until s is left): it adds +0.0 to its pair's sum, so leave it out
     live = (weight > 0).numpy()
-    weight_, pair_index_, final_ = weight.numpy()[live], pair_index.numpy()[live], final.numpy()[live]
-    moving = ~final_
-    contribution = weight_ * final_value.numpy()[live]  # an outcome's share is the same every sweep
-    weight_moving, following_moving = weight_[moving], following.numpy()[live][moving]
-    not_usable = ~usable.numpy() if not bool(usable.all()) else None
+    sweep_weight, sweep_pair = weight.numpy()[live], pair_index.numpy()[live]
+    moving = ~final.numpy()[live]  # the transitions whose target is the next state's value
+    contribution = sweep_weight * final_value.numpy()[live]  # an outcome's share is the same every sweep
+    moving_weight, moving_to = sweep_weight[moving], following.numpy()[live][moving]
+    not_usable = None if bool(usable.all()) else ~usable.numpy()
     value = np.zeros(n_states)  # a state with no pair seen stays at 0
     q = np.zeros(n_pairs)
     for _ in range(iterations):
-        contribution[moving] = weight_moving * (gamma * value[following_moving])
-        q = np.bincount(pair_index_, contribution, minlength=n_pairs).astype(np.float64, copy=False)  # int if empty
+        contribution[moving] = moving_weight * (gamma * value[moving_to])
+        q = np.bincount(sweep_pair, contribution, minlength=n_pairs).astype(np.float64, copy=False)  # int if empty
         # a pair the plan may not take counts as no value (every Q is >= 0, so the max is exact)
         best = q if not_usable is None else np.where(not_usable, 0.0, q)
         value[planned_states] = np.maximum.reduceat(best, starts)
