@@ -205,6 +205,57 @@ def plot_sweep(sweep_dir: str | Path, out_dir: str | Path | None = None, referen
     return written
 
 
+# the README's results table sits between these two lines; `python -m devlearn.plot results
+# --readme README.md` rewrites what is between them, and a test checks it against results/
+TABLE_START, TABLE_END = "<!-- results table: python -m devlearn.plot results --readme README.md -->", "<!-- end -->"
+
+
+def readme_table(sweep_dir: str | Path) -> str:
+    """The final success rates at a glance (markdown): one row per learner, hard and uniform
+    as mean ± s.e. over its seeds, then the untrained reference levels as `plot_sweep` scored
+    them on the same trials (read back from its final_success_rates.md)."""
+    import numpy as np
+
+    def cell(values: list[float]) -> str:
+        error = np.std(values, ddof=1) / np.sqrt(len(values)) if len(values) > 1 else 0.0
+        return f"{np.mean(values):.3f} ± {error:.3f}"
+
+    runs = collect(sweep_dir)
+    if not runs:
+        raise ValueError(f"no finished runs (curve.csv + summary.json) under {sweep_dir}")
+    lines = ["| learner | seeds | hard, final (mean ± s.e.) | uniform, final |", "|---|---|---|---|"]
+    for agent, curves in sorted(runs.items(), key=lambda item: -np.mean(final_rates(item[1], "hard"))):
+        lines.append(
+            f"| `{agent}` | {len(curves)} | " + " | ".join(cell(final_rates(curves, r)) for r in FIGURES) + " |"
+        )
+    table = Path(sweep_dir) / "final_success_rates.md"
+    if table.exists():  # the references' rows, as plot_sweep wrote them
+        levels: dict[str, dict[str, str]] = {}
+        for row in table.read_text().splitlines():
+            parts = [part.strip() for part in row.strip("|").split("|")]
+            if len(parts) == 4 and parts[0].endswith("untrained, the same trials"):
+                levels.setdefault(parts[0].removesuffix(", untrained, the same trials"), {})[parts[1]] = parts
+        for label, by_regime in levels.items():
+            seeds = next(iter(by_regime.values()))[2]
+            values = " | ".join(by_regime[r][3] if r in by_regime else "—" for r in FIGURES)
+            lines.append(f"| {label}, untrained | {seeds} | {values} |")
+    return "\n".join(lines) + "\n"
+
+
+def write_readme_table(sweep_dir: str | Path, readme: str | Path) -> Path:
+    """Replace the table between TABLE_START and TABLE_END in `readme` by readme_table(sweep_dir)."""
+    from devlearn.checkpoints import atomic_write_text
+
+    readme = Path(readme)
+    text = readme.read_text()
+    if TABLE_START not in text or TABLE_END not in text.split(TABLE_START, 1)[1]:
+        raise ValueError(f"{readme} has no results table block ({TABLE_START} ... {TABLE_END})")
+    before, rest = text.split(TABLE_START, 1)
+    after = rest.split(TABLE_END, 1)[1]
+    atomic_write_text(readme, f"{before}{TABLE_START}\n{readme_table(sweep_dir)}{TABLE_END}{after}")
+    return readme
+
+
 def main() -> None:
     import argparse
 
@@ -214,8 +265,14 @@ def main() -> None:
     parser.add_argument(
         "--no-references", action="store_true", help="leave out the random-motor and scripted reference levels"
     )
+    parser.add_argument(
+        "--readme", default=None, help="only rewrite this markdown file's results table from the sweep (no figures)"
+    )
     args = parser.parse_args()
     try:
+        if args.readme:
+            print(write_readme_table(args.sweep_dir, args.readme))
+            return
         for path in plot_sweep(args.sweep_dir, args.out, references=not args.no_references):
             print(path)
     except ValueError as error:

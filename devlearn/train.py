@@ -11,6 +11,7 @@ and curve.png.
 
 from __future__ import annotations
 
+import importlib.metadata
 import json
 import platform
 import subprocess
@@ -30,6 +31,18 @@ from devlearn.registry import make_learner
 from devlearn.results import write_curve
 from devlearn.task.evaluator import evaluate
 
+# module name in provenance.json -> its distribution on the package index
+PROVENANCE_PACKAGES = {
+    "torch": "torch",
+    "torchrl": "torchrl",
+    "tensordict": "tensordict",
+    "mujoco": "mujoco",
+    "dm_control": "dm-control",
+    "gymnasium": "gymnasium",
+    "hydra": "hydra-core",
+    "numpy": "numpy",
+}
+
 
 def provenance() -> dict:
     """Git commit and package versions, recorded in every run directory."""
@@ -43,10 +56,10 @@ def provenance() -> dict:
     except (OSError, subprocess.SubprocessError):
         commit = None
     versions = {}
-    for package in ("torch", "torchrl", "tensordict", "mujoco", "dm_control", "gymnasium", "hydra", "numpy"):
-        try:
-            versions[package] = __import__(package).__version__
-        except Exception:  # a missing or oddly packaged module only loses its line
+    for package, distribution in PROVENANCE_PACKAGES.items():
+        try:  # the installed distribution's version: dm_control's module has no __version__
+            versions[package] = importlib.metadata.version(distribution)
+        except importlib.metadata.PackageNotFoundError:  # a missing package only loses its line
             versions[package] = None
     return {"git_commit": commit, "python": platform.python_version(), "packages": versions}
 
@@ -224,6 +237,9 @@ def run(cfg: DictConfig) -> dict:
         logger.finish()
 
     final = {row["regime"]: row["success_rate"] for row in curve if row["timestep"] == step}
+    # the knowledge counts as the last checkpoint holds them (knowledge.jsonl's last line), not
+    # as the last chunk left them: the checkpoint's learning pass may pose more RL problems
+    stats = {**stats, **{key: value for key, value in knowledge[-1].items() if key in stats}} if knowledge else stats
     summary = {
         "agent": learner.name,
         "seed": int(cfg.seed),

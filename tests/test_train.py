@@ -3,6 +3,7 @@
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 import torch
@@ -220,13 +221,20 @@ def test_wandb_logs_pictures_of_the_knowledge_and_a_replayed_trial_at_each_check
     assert "knowledge/pictures/_type" not in history[0]  # no rule yet at timestep 0: nothing drawn
 
 
-def test_smoke_experiment_runs_end_to_end_from_the_command_line(tmp_path):
+def test_the_smoke_run_goes_end_to_end_and_learns_what_results_seed_0_learned(tmp_path):
+    """The README's smoke run, from the command line; its knowledge at 0, 20,000 and 40,000
+    timesteps is the first three lines of results/autonomous/seed_0/knowledge.jsonl (training
+    does not depend on evaluation, and the smoke run evaluates on fewer trials), so a change of
+    the default agent's behaviour cannot pass unnoticed: it must re-run results/autonomous."""
     done = cli("devlearn.train", "+experiment=smoke", f"train.run_dir={tmp_path}/smoke", "train.progress=false")
     assert done.returncode == 0, done.stderr
     assert "curve:" in done.stdout and (tmp_path / "smoke" / "curve.png").exists()
     rows = read_curve(tmp_path / "smoke" / "curve.csv")
     assert [r["timestep"] for r in rows] == [0, 0, 20000, 20000, 40000, 40000]
     assert (tmp_path / "smoke" / "checkpoints" / "step_0040000.pt").exists()
+    learned = [json.loads(line) for line in (tmp_path / "smoke" / "knowledge.jsonl").read_text().splitlines()]
+    committed = Path(__file__).resolve().parent.parent / "results" / "autonomous" / "seed_0" / "knowledge.jsonl"
+    assert learned == [json.loads(line) for line in committed.read_text().splitlines()[:3]]
 
 
 def test_joblib_multirun_of_two_learners_and_two_seeds_gives_the_figures(tmp_path):

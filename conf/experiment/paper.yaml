@@ -16,5 +16,5 @@ train:
 hydra:
   sweeper:
     params:
-      agent: autonomous,autonomous_2008,dqn,ppo,tile_sarsa   # the longest first, so parallel workers finish together
+      agent: autonomous,autonomous_2008,dqn,ppo,tile_sarsa,tile_sarsa_paper   # every learner compared, the longest first
       seed: 0,1,2,3,4                    # paper 5: five agents of each kind
