@@ -1,6 +1,6 @@
 """`python -m benchmarks.neural_diagnosis RUN_DIR [--regime hard] [--out FILE.md]`
 
-Why a neural reference (ppo, dqn) does or does not learn the task (issue 16), read off a
+Why a neural reference (ppo, dqn) does or does not learn the task, read off a
 training run's checkpoints. At each checkpoint the learner plays the run's own evaluation
 trials twice: greedy (as the evaluator scores it) and sampling as it trains, and we count
 

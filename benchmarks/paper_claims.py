@@ -1,7 +1,7 @@
-"""`python -m benchmarks.paper_claims RUNS [--toward DIR] [--trials N]`
+"""`python -m benchmarks.paper_claims RUNS [--agent autonomous|autonomous_2008] [--toward DIR] [--trials N]`
 
 The paper's claims about what its agent learns (sections 5-6), each measured on a sweep's
-autonomous runs: RUNS holds `autonomous/seed_K/` run directories (knowledge.jsonl and their
+autonomous runs: RUNS holds `<agent>/seed_K/` run directories (knowledge.jsonl and their
 checkpoints, e.g. runs/paper from `python -m devlearn.train -m +experiment=paper`). Each
 claim is read from the final checkpoint of every seed; `--toward DIR` adds the transfer
 claim against learners trained on the new goal (`python -m devlearn.train -m
@@ -28,13 +28,13 @@ HAND_MOTION = set(perception.indices(["hx_dot", "hy_dot"]))
 NEAR = 1.0  # a landmark "at" a place of the world: within 1.0 (the hand's half-width)
 
 
-def final_checkpoints(runs: Path) -> dict[int, Path]:
-    """{seed: run directory} of every finished autonomous run under RUNS."""
+def final_checkpoints(runs: Path, agent: str = "autonomous") -> dict[int, Path]:
+    """{seed: run directory} of every finished run of `agent` under RUNS."""
     found = {}
-    for summary in sorted((runs / "autonomous").glob("seed_*/summary.json")):
+    for summary in sorted((runs / agent).glob("seed_*/summary.json")):
         found[int(json.loads(summary.read_text())["seed"])] = summary.parent
     if not found:
-        raise SystemExit(f"error: no finished autonomous runs under {runs / 'autonomous'}")
+        raise SystemExit(f"error: no finished {agent} runs under {runs / agent}")
     return found
 
 
@@ -123,7 +123,7 @@ def evaluate_on_toward(run_dir: Path, trials: int, agent: str = "autonomous") ->
                     f"seed={seed}",
                     f"eval.regime={regime}",
                     f"eval.trials={trials}",
-                    *([f"checkpoint={last_checkpoint(run_dir)}"] if agent == "autonomous" else []),
+                    *([f"checkpoint={last_checkpoint(run_dir)}"] if agent != "random" else []),
                 ],
             )
         rates[regime] = run(cfg)["success_rate"]
@@ -152,19 +152,20 @@ def main(argv=None) -> None:
     parser.add_argument("runs", type=Path)
     parser.add_argument("--toward", type=Path, default=None, help="runs of learners trained on the toward goal")
     parser.add_argument("--trials", type=int, default=100, help="evaluation trials per regime on the toward goal")
+    parser.add_argument("--agent", default="autonomous", help="whose runs: autonomous (default) or autonomous_2008")
     args = parser.parse_args(argv)
     torch.set_num_threads(1)
     from devlearn.config import geometry as world_geometry
 
     geometry = world_geometry()
-    seeds = final_checkpoints(args.runs)
+    seeds = final_checkpoints(args.runs, args.agent)
     per_seed, orders, toward, floor = {}, {}, {}, {}
     for seed, run_dir in seeds.items():
         abstraction, _ = load_knowledge(last_checkpoint(run_dir))
         rows = [json.loads(line) for line in (run_dir / "knowledge.jsonl").read_text().splitlines() if line]
         per_seed[seed] = {**measure_seed(abstraction, geometry), "rl_problems": rows[-1]["rl_problems"]}
         orders[seed] = developmental_order(run_dir)
-        toward[seed] = evaluate_on_toward(run_dir, args.trials)
+        toward[seed] = evaluate_on_toward(run_dir, args.trials, agent=args.agent)
         floor[seed] = evaluate_on_toward(run_dir, args.trials, agent="random")
     for seed in seeds:
         print(

@@ -71,3 +71,33 @@ def read_wandb_history(run_file: str | Path) -> list[dict]:
                     {item.key or "/".join(item.nested_key): json.loads(item.value_json) for item in record.history.item}
                 )
     return rows
+
+
+# results/README.md's table of committed runs sits between these two lines; `python -m
+# devlearn.results RESULTS_DIR` prints it, and a test checks it against the runs' provenance.json
+RUNS_START, RUNS_END = "<!-- runs table: python -m devlearn.results results -->", "<!-- end -->"
+
+
+def runs_table(results_dir: str | Path) -> str:
+    """Every finished run directly under results_dir (<agent>/seed_<k>/), grouped by learner,
+    commit and MuJoCo version (from its provenance.json), with the command that makes it."""
+    import json
+
+    groups: dict[tuple[str, str, str], list[int]] = {}
+    for summary_path in sorted(Path(results_dir).glob("*/seed_*/summary.json")):
+        summary = json.loads(summary_path.read_text())
+        provenance = json.loads((summary_path.parent / "provenance.json").read_text())
+        key = (summary["agent"], str(provenance["git_commit"])[:7], str(provenance["packages"].get("mujoco")))
+        groups.setdefault(key, []).append(int(summary["seed"]))
+    lines = ["| learner | seeds | commit | MuJoCo | command |", "|---|---|---|---|---|"]
+    for (agent, commit, mujoco), seeds in sorted(groups.items()):
+        listed = ",".join(str(s) for s in sorted(seeds))
+        command = f"python -m devlearn.train -m +experiment=paper agent={agent} seed={listed} wandb.mode=disabled"
+        lines.append(f"| `{agent}` | {listed} | {commit} | {mujoco} | `{command}` |")
+    return "\n".join(lines) + "\n"
+
+
+if __name__ == "__main__":
+    import sys
+
+    print(runs_table(sys.argv[1] if len(sys.argv) > 1 else "results"), end="")

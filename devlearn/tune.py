@@ -1,4 +1,4 @@
-"""Tuning studies with Hydra's Optuna sweeper (issue 16), the same budget for every learner.
+"""Tuning studies with Hydra's Optuna sweeper, the same budget for every learner.
 
     python -m devlearn.tune -m +experiment=tune_dqn        # or tune_ppo, tune_tile_sarsa
     python -m devlearn.tune report runs/tune_dqn/multirun  # the study as a table (markdown)

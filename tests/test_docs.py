@@ -74,3 +74,12 @@ def test_the_readme_results_table_is_what_results_holds():
     assert TABLE_START in text, "the README has no generated results table"
     shown = text.split(TABLE_START, 1)[1].split(TABLE_END, 1)[0].strip()
     assert shown == readme_table(ROOT / "results").strip(), "run `python -m devlearn.plot results --readme README.md`"
+
+
+def test_the_results_readme_lists_every_committed_run_as_its_provenance_says():
+    from devlearn.results import RUNS_END, RUNS_START, runs_table
+
+    text = (ROOT / "results" / "README.md").read_text()
+    assert RUNS_START in text, "results/README.md has no generated table of runs"
+    shown = text.split(RUNS_START, 1)[1].split(RUNS_END, 1)[0].strip()
+    assert shown == runs_table(ROOT / "results").strip(), "run `python -m devlearn.results results`"
