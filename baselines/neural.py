@@ -192,7 +192,7 @@ class CollectorTraining(TrainingSession):
 
     def load_state_dict(self, state: dict) -> None:
         self.timesteps, self.episodes, self.successes = state["timesteps"], state["episodes"], state["successes"]
-        self.wrong = state.get("wrong", 0)  # counted since issue 16
+        self.wrong = state.get("wrong", 0)  # checkpoints older than the wrong-hit count have none
         self.env.base_env.task.load_state_dict(state["task"])
 
     def close(self) -> None:

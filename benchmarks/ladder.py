@@ -29,7 +29,7 @@ Prints one JSON line per evaluation (timestep 0 = before any practice) with `run
 `practice_steps`, `hard`, `uniform` and their wrong-direction and time-out counts, and a
 last line with the final rates. Overrides are Hydra's (e.g. agent.rl.epsilon=0.1), on the
 paper's configuration (`--agent autonomous_2008`, which the tables' rows name their switches
-against) unless `--agent autonomous` (the default agent, issue 15's switches on).
+against) unless `--agent autonomous` (the default agent, its measured switches on).
 
 This is a benchmark fixture: nothing in training can reach the knowledge built here.
 """

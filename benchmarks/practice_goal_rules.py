@@ -4,7 +4,7 @@ CHECKPOINT: an autonomous agent's (devlearn.train) or an abstraction alone
 (benchmarks.abstraction --out, e.g. after random babbling): its RL problems are then posed
 from its rules, untrained.
 
-A diagnostic of the autonomous agent's failure on the task (issue 5): is it what the agent
+A diagnostic of the autonomous agent's failure on the task: is it what the agent
 chooses to practise, or what its knowledge is?
 
 The agent's abstraction is frozen as the checkpoint left it (no new landmarks, rules or

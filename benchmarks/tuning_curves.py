@@ -5,14 +5,14 @@ A rung-2 run (`python -m benchmarks.ladder --rung 2 --seed K --run-dir D ...`) t
 minutes, and a switch is judged on ten tuning seeds against the default on the same ten. The
 run directories are scratch; their curves are small. `add` stores each run's curve
 (curve.csv: success rate per checkpoint and regime) in benchmarks/tuning_curves.csv under a
-configuration name, so a later session compares a new switch with the stored default
+configuration name, so a later change compares a new switch with the stored default
 instead of re-running it (and a re-run at the head can be checked against the stored one).
 Only tuning seeds (>= 100) are kept: the results' seeds 0-4 stay unseen until the final sweep.
 
 `compare A B` prints, per seed both hold and paired: the final success rate and the mean over
 the checkpoints from `--late` on (240,000 by default: six checkpoints, less at the mercy of
 one checkpoint's swing than the final alone), B - A, and the paired t statistic with its
-two-sided p (scipy). The issue's bar is the final rate; the late mean is a second view. A
+two-sided p (scipy). The final rate decides a switch; the late mean is a second view. A
 third, the curves' swings: the drops of at least `--drop` (0.2 by default) from one checkpoint
 to the next, counted over the paired seeds (a plan that a landmark or a context change broke).
 """

@@ -9,7 +9,7 @@ defaults:
   - train: default
   - wandb: default
   - tune: default
-  - agent: autonomous   # the paper's learner with issue 15's measured switches; agent=autonomous_2008 (the paper read literally) | tile_sarsa | tile_sarsa_paper | ppo | dqn | scripted | random
+  - agent: autonomous   # the default learner; or autonomous_2008 | tile_sarsa | tile_sarsa_paper | dqn | ppo | scripted | random (README: The learners)
   - _self_
 
 seed: 0              # one seed drives everything: trials, world resets, the learner

@@ -268,7 +268,7 @@ def test_the_chain_gate_admits_an_antecedent_only_through_rules_grounded_in_the_
 
 
 def test_babbling_in_the_real_world_finds_contact_rules_with_the_hand_block_context():
-    """Within 100,000 babbling timesteps (issue 4's horizon) the abstraction learns that touching
+    """Within 100,000 babbling timesteps the abstraction learns that touching
     the block moves it (rules d -> 0 => bx' / by' -> ...), with the hand's position relative to
     the block (cx or cy) as context and a landmark on cx within 0.1 of -2.0, where the two
     squares touch. (A context cell counts from 20 activations: at 50,000 steps the contact

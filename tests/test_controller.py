@@ -297,7 +297,7 @@ def test_a_one_variable_context_gets_a_plan_widened_by_its_siblings_contexts():
 
 
 def test_a_centre_command_takes_each_plan_action_to_one_value_the_centre_of_its_cells():
-    """rl.command centre (issue 15, mechanism 6): the motors' landmarks at -300, 0, 300 make
+    """rl.command centre: the motors' landmarks at -300, 0, 300 make
     seven values, (-inf, -300), -300, (-300, 0), 0, ...; within the motor range [-1000, 1000]
     their centres are -650, -300, -150, 0, 150, 300, 650, and every plan action is exactly
     those. Drawn uniformly (paper 3) the same action takes many values."""
@@ -336,7 +336,7 @@ def _values(model, ux: float = 0.0, hx_dot: float = 0.0):
 
 
 def test_a_training_attempt_counts_as_competent_when_e2_follows_the_e1_it_brought_about():
-    """explore.competence_progress (issue 15, mechanism 5): the rule <ux -> (300, inf) =>
+    """explore.competence_progress: the rule <ux -> (300, inf) =>
     hx' -> (0, inf)>; an attempt whose E1 (ux > 300) is followed by the hand starting to move
     right is recorded as a success, one after which the hand stays still as a failure, and an
     evaluation's attempts (explore=False) are not recorded at all."""

@@ -19,7 +19,7 @@ from devlearn.world.world import WorldConfig
 
 VARIANTS = {  # what each variant changes
     "tile_sarsa_paper": {"state_variables", "tile_widths.cx", "tile_widths.cy"},
-    "autonomous": {  # the default: the paper's mechanisms with issue 15's measured switches
+    "autonomous": {  # the default: the paper's mechanisms with the measured switches
         "abstraction.stream.break_at_resets",
         "abstraction.landmarks.move_nearby",
         "abstraction.landmarks.move_cost",

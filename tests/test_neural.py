@@ -1,4 +1,4 @@
-"""The neural references' shared parts and the DQN (issue 16): discrete motor choices, the
+"""The neural references' shared parts and the DQN: discrete motor choices, the
 task's rewards and episode ends as they train on them, DQN learning a small planted task,
 resuming bit for bit, and HitBlock-v0 usable by an off-the-shelf library."""
 

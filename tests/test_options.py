@@ -659,7 +659,7 @@ def test_a_split_cells_transitions_are_counted_again_from_the_kept_stream():
 
 
 def test_a_plan_of_intervals_never_takes_a_landmarks_own_value():
-    """rl.actions intervals (issue 15, mechanism 6): with the motors' landmarks at -300, 0, 300
+    """rl.actions intervals: with the motors' landmarks at -300, 0, 300
     (7 values each), a state whose best Q is a landmark value's action (ux = 0 exactly, a
     command babbling hardly ever issues, so one lucky transition gives it full value) is
     planned by its best interval action instead, and exploration draws only intervals;

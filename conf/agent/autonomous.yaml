@@ -1,14 +1,5 @@
-# The autonomous learner, the best configuration measured (issue 15): the paper's mechanisms
-# (agent=autonomous_2008, which documents every knob) with the switches below, each measured on
-# the tuning seeds (100-104) and written up in docs/interpretation.md. On those seeds the 2008
-# configuration ends at 0.01 / 0.01 (hard / uniform, seeds 100-101), the ladder's best row at
-# 0.21 / 0.39, that row + competence progress at 0.46 / 0.52, + the goal's prior at 0.61 / 0.64,
-# + plans kept when reordered at 0.68 / 0.71 (seeds 100-104; 0.57 / 0.64 over seeds 100-109,
-# session 11), + landmarks moved to a nearby cut (session 12) at 0.61 / 0.73 over seeds
-# 100-109, + split cells inherited (session 13) at 0.66 / 0.74, + rules judged
-# since they were reliable + plans shelved (session 13) at 0.74 / 0.81, and this one (+ moves
-# judged by the rules using the landmark now, session 14) at the figures in benchmarks/README.md,
-# which has the ladder; the README has the ablation.
+# The default autonomous learner: the paper's learner (agent=autonomous_2008, which documents
+# every knob) with the switches below, each measured on tuning seeds (docs/ablations.md).
 defaults:
   - autonomous_2008
   - _self_
@@ -16,26 +7,26 @@ defaults:
 name: autonomous
 abstraction:
   stream:
-    break_at_resets: true        # measured (issue 15, K): a block reset breaks the stream, so no model transition spans the jump
+    break_at_resets: true        # a block reset breaks the stream, so no transition spans the jump; measured: docs/ablations.md#break-at-resets
   landmarks:
-    move_nearby: true            # measured (issue 15, session 12): a cut within the separation of another rule's landmark moves it (a contact rule's face cut at cx = -2.0 next to another rule's -2.17)
-    move_cost: rules             # measured (issue 15, session 14): a move is judged by what it costs the rules whose contexts hold the variable now, not by what the landmark gained its rule back then (a contact rule's face cut at cx = -2.07 could not move a landmark at -2.55 that no rule used)
+    move_nearby: true            # a cut too near another rule's landmark moves that landmark; measured: docs/ablations.md#move-nearby
+    move_cost: rules             # a move is judged by what it costs the rules using the landmark now; measured: docs/ablations.md#move-cost
   contexts:
-    positions_only: true         # measured (issue 15, O): contexts of positions, never a direction of change
+    positions_only: true         # contexts of positions, never a direction of change; measured: docs/ablations.md#positions-only
   rules:
-    state_before_e1: true        # measured (issue 15, B): an activation records the state E1 was brought about from
-    replace_outpredicted: true   # measured (issue 15): a full rule set gives up only an outpredicted rule
-    reject_for: 50000            # measured (issue 15): a dropped contingency may be made a rule again after 50,000 timesteps
-    judge_since_reliable: true   # measured (issue 15, session 13, with the two below): a rule is judged on 200 activations since it last stood reliable (a contact rule's one good cell of ~20 kept activations thinned to 19 and the rule was dropped at once)
+    state_before_e1: true        # an activation records the state E1 was brought about from; measured: docs/ablations.md#state-before-e1
+    replace_outpredicted: true   # a full rule set gives up only an outpredicted rule; measured: docs/ablations.md#replace-outpredicted
+    reject_for: 50000            # a dropped contingency may become a rule again after 50,000 timesteps; measured: docs/ablations.md#reject-for
+    judge_since_reliable: true   # a rule is judged on its activations since it last stood reliable; measured: docs/ablations.md#judge-and-shelve
 explore:
-  competence_progress: true      # measured (issue 15, mechanism 5): w_r = max(epsilon, I_r P_r + CP_r), practice while a rule's own success changes
+  competence_progress: true      # w_r = max(epsilon, I_r P_r + CP_r): practise while a rule's own success changes; measured: docs/ablations.md#competence-progress
 rl:
-  learner: model                 # measured (issue 15, M): options learned from all experience (a transition model, planned)
-  reward: e2                     # measured (issue 15, M): the plan is aimed at the rule's outcome, E2
-  reach_unplanned: true          # measured (issue 15, R): where the plan knows no way on, backchain toward Good
-  plan_variables: 2              # measured (issue 15, V): a one-variable context gets a two-variable plan
-  settle_steps: 1                # measured (issue 15): the step after a command switch is not counted in the model
-  keep_reordered: true           # measured (issue 15): a plan over the same variables in another order keeps its model
-  inherit_splits: true           # measured (issue 15, session 13): a landmark's new cells take the transitions of the plan cell it split (a motor landmark at uy = 396 cut the push forward's action: forward 30 of 30 -> 0)
-  shelve_plans: true             # measured (issue 15, session 13, with inherit_splits and judge_since_reliable): a plan given up for a new context is taken back when the context returns
-  goal_prior_failures: 1.0       # measured (issue 15, mechanism 7): acting for a goal, each (state, action) counts one phantom failure, so the plan takes a tried way over one lucky transition
+  learner: model                 # plans from a transition model of all experience, by value iteration; measured: docs/ablations.md#model-plans
+  reward: e2                     # the plan aims at the rule's outcome, E2; measured: docs/ablations.md#model-plans
+  reach_unplanned: true          # where the plan knows no way on, backchain toward Good; measured: docs/ablations.md#reach-unplanned
+  plan_variables: 2              # a one-variable context gets a two-variable plan; measured: docs/ablations.md#plan-variables
+  settle_steps: 1                # the step after a command switch is not counted in the model; measured: docs/ablations.md#settle-steps
+  keep_reordered: true           # a plan over the same variables in another order keeps its model; measured: docs/ablations.md#keep-reordered
+  inherit_splits: true           # a split cell's new cells take its transitions; measured: docs/ablations.md#inherit-splits
+  shelve_plans: true             # a plan given up for a new context is taken back when the context returns; measured: docs/ablations.md#judge-and-shelve
+  goal_prior_failures: 1.0       # acting for a goal, each (state, action) counts one phantom failure; measured: docs/ablations.md#goal-prior-failures

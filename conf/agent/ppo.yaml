@@ -16,8 +16,8 @@ epochs: 10                # our choice: passes over each batch
 minibatch: 256            # our choice: 2000 / 256 ~ 8 gradient steps per epoch
 max_grad_norm: 0.5        # our choice: gradient clipping, PPO default
 action_hold: 10           # our choice after trying 1 and 10: both stay at the floor, 10 is 3x faster (docs/interpretation.md)
-motors: continuous        # our choice: the force pair through a TanhNormal; bins (the tile coder's 10 x 10 centres) or signs (-1000/0/+1000 per motor) = a Categorical
-motor_bins: 10            # paper 5.1: bins per motor, when motors = bins
+motors: continuous        # the force pair through a TanhNormal (bins or signs: a Categorical over discrete commands); our choice
+motor_bins: 10            # paper §5.1: bins per motor, when motors = bins
 training_worlds: 20       # our choice: worlds collected side by side (one batched torchrl env)
 timesteps_per_batch: 2000 # our choice: timesteps per update (env steps x action_hold); divides the 20,000 checkpoint period
 normalisation_frames: 2000  # our choice: random-motor env steps for ObservationNorm's statistics

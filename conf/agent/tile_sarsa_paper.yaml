@@ -1,14 +1,13 @@
-# The paper's hand-built learner read literally (paper 5.1): every one of the 17 variables is an
+# The paper's hand-built learner read literally (paper §5.1): every one of the 17 variables is an
 # input, tiled jointly with the goal and the action (motors 10 bins, direction-of-change 3
 # bins, the rest continuous). Measured: it does not rise above the random floor in 340,000
-# timesteps on our world (docs/interpretation.md); kept for the record and for comparison.
+# timesteps on our world (docs/baselines.md); kept for the record and for comparison.
 defaults:
   - tile_sarsa
   - _self_
 
 name: tile_sarsa_paper
-state_variables: [ux, uy, hx, hy, bx, by, ba, cx, cy, d, hx_dot, hy_dot, bx_dot, by_dot, cx_dot, cy_dot, d_dot]
-# cx, cy at the widths its results/ runs used (tile_sarsa's were tuned to 4.0 later, on tile_sarsa only)
+state_variables: [ux, uy, hx, hy, bx, by, ba, cx, cy, d, hx_dot, hy_dot, bx_dot, by_dot, cx_dot, cy_dot, d_dot]   # all 17; paper §5.1
 tile_widths:
-  cx: 2.0
-  cy: 2.0
+  cx: 2.0   # the width before tile_sarsa's tuning study, which tuned tile_sarsa only; our choice
+  cy: 2.0   # as cx

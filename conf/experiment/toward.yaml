@@ -1,5 +1,5 @@
 # @package _global_
-# A goal added only here, in conf (paper 6: "the agent can use the knowledge learned during
+# A goal added only here, in conf (paper §6: "the agent can use the knowledge learned during
 # one task to learn another"): the block pushed toward the agent. The autonomous agent's
 # checkpoints are evaluated on it as they are (training never sees a goal); a learner trained
 # on the task must be trained again on it:

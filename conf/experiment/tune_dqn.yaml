@@ -1,5 +1,5 @@
 # @package _global_
-# The DQN's tuning study (issue 16): Hydra's Optuna sweeper over four knobs, a fixed budget of
+# The DQN's tuning study: Hydra's Optuna sweeper over four knobs, a fixed budget of
 # 6 trials, each trained on tune.seeds (100-102) for the full 340,000 timesteps and scored by the
 # mean final success rate over those seeds and both regimes (devlearn/tune.py):
 #   python -m devlearn.tune -m +experiment=tune_dqn

@@ -1,5 +1,5 @@
 # @package _global_
-# PPO's tuning study (issue 16): the same budget as tune_dqn (Hydra's Optuna sweeper, 6 trials,
+# PPO's tuning study: the same budget as tune_dqn (Hydra's Optuna sweeper, 6 trials,
 # each trained on tune.seeds 100-102 for 340,000 timesteps, scored by the mean final success):
 #   python -m devlearn.tune -m +experiment=tune_ppo
 defaults:

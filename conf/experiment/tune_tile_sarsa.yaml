@@ -1,5 +1,5 @@
 # @package _global_
-# The tile coder's tuning study (issue 16): the same budget as tune_dqn and tune_ppo (Hydra's
+# The tile coder's tuning study: the same budget as tune_dqn and tune_ppo (Hydra's
 # Optuna sweeper, 6 trials, each trained on tune.seeds 100-102 for 340,000 timesteps, scored by
 # the mean final success), over the tile widths the paper leaves open:
 #   python -m devlearn.tune -m +experiment=tune_tile_sarsa

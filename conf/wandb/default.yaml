@@ -4,5 +4,5 @@
 mode: offline     # offline | online | disabled
 project: devlearn
 entity: null      # your wandb team or user, for mode=online
-media: true       # our choice: at each checkpoint, log pictures of what the learner knows (devlearn/pictures.py: the goals' rules' CPTs and plans) and one evaluation trial of the first regime as an animation (devlearn/replays.py); kept in the run's media/ too
+media: true       # log pictures of the goals' rules and one replayed trial at each checkpoint (also in the run's media/); our choice
 media_rules: 4    # our choice: pictures of at most 4 rules (the goals' rules first) per checkpoint

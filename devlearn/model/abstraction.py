@@ -69,8 +69,8 @@ class LandmarkSettings:
     max_per_variable: int = 16
     direction_landmarks: bool = False
     relation_zero: bool = False
-    gain_in_context: bool = False  # the gain may also be measured within the rule's context (issue 15)
-    move_nearby: bool = False  # a cut too near another rule's landmark may move it (issue 15)
+    gain_in_context: bool = False  # the gain may also be measured within the rule's context
+    move_nearby: bool = False  # a cut too near another rule's landmark may move it
     move_margin: float = 0.0  # move_nearby: by how much the move's gain must beat its cost
     move_cost: str = "strength"  # move_nearby: a move's cost, the landmark's strength or the rules' loss now
 
