@@ -9,10 +9,10 @@ env:
 eval:
   regime: uniform
   trials: 100
-  steps: 300
-  motion_threshold: 0.02
-  approach_margin: 0.5
-  goal_names: null
+  replay_dir: null
+  replay_trials: 4
+  replay_grid: 12
+task:
   goals:
     left:
       target:
@@ -47,7 +47,10 @@ eval:
         - 1
       - - bx_dot
         - -1
-task:
+  goal_names: null
+  steps: 300
+  motion_threshold: 0.02
+  approach_margin: 0.5
   success_reward: 1.0
   wrong_reward: -1.0
   step_reward: 0.0
@@ -62,13 +65,20 @@ train:
   - uniform
   evaluate_at_start: true
   resume: true
-  progress: true
+  progress: false
   threads: 1
   run_dir: runs/paper/ppo/seed_3
 wandb:
-  mode: offline
+  mode: disabled
   project: devlearn
   entity: null
+  media: true
+  media_rules: 4
+tune:
+  seeds:
+  - 100
+  - 101
+  - 102
 agent:
   name: ppo
   hidden: 64
@@ -83,6 +93,8 @@ agent:
   minibatch: 256
   max_grad_norm: 0.5
   action_hold: 10
+  motors: continuous
+  motor_bins: 10
   training_worlds: 20
   timesteps_per_batch: 2000
   normalisation_frames: 2000
