@@ -244,16 +244,9 @@ def readme_table(sweep_dir: str | Path) -> str:
 
 def write_readme_table(sweep_dir: str | Path, readme: str | Path) -> Path:
     """Replace the table between TABLE_START and TABLE_END in `readme` by readme_table(sweep_dir)."""
-    from devlearn.checkpoints import atomic_write_text
+    from devlearn.results import write_block
 
-    readme = Path(readme)
-    text = readme.read_text()
-    if TABLE_START not in text or TABLE_END not in text.split(TABLE_START, 1)[1]:
-        raise ValueError(f"{readme} has no results table block ({TABLE_START} ... {TABLE_END})")
-    before, rest = text.split(TABLE_START, 1)
-    after = rest.split(TABLE_END, 1)[1]
-    atomic_write_text(readme, f"{before}{TABLE_START}\n{readme_table(sweep_dir)}{TABLE_END}{after}")
-    return readme
+    return write_block(readme, TABLE_START, TABLE_END, readme_table(sweep_dir))
 
 
 def main() -> None:

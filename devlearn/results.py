@@ -73,9 +73,23 @@ def read_wandb_history(run_file: str | Path) -> list[dict]:
     return rows
 
 
+def write_block(path: str | Path, start: str, end: str, body: str) -> Path:
+    """Replace what lies between the lines `start` and `end` of a markdown file by `body`."""
+    path = Path(path)
+    text = path.read_text()
+    if start not in text or end not in text.split(start, 1)[1]:
+        raise ValueError(f"{path} has no generated block ({start} ... {end})")
+    before, rest = text.split(start, 1)
+    atomic_write_text(path, f"{before}{start}\n{body}{end}{rest.split(end, 1)[1]}")
+    return path
+
+
 # results/README.md's table of committed runs sits between these two lines; `python -m
-# devlearn.results RESULTS_DIR` prints it, and a test checks it against the runs' provenance.json
-RUNS_START, RUNS_END = "<!-- runs table: python -m devlearn.results results -->", "<!-- end -->"
+# devlearn.results results --write results/README.md` rewrites it, and a test checks it
+RUNS_START, RUNS_END = (
+    "<!-- runs table: python -m devlearn.results results --write results/README.md -->",
+    "<!-- end -->",
+)
 
 
 def runs_table(results_dir: str | Path) -> str:
@@ -97,7 +111,18 @@ def runs_table(results_dir: str | Path) -> str:
     return "\n".join(lines) + "\n"
 
 
-if __name__ == "__main__":
-    import sys
+def main() -> None:
+    import argparse
 
-    print(runs_table(sys.argv[1] if len(sys.argv) > 1 else "results"), end="")
+    parser = argparse.ArgumentParser(description="the table of committed runs, from their provenance.json")
+    parser.add_argument("results_dir")
+    parser.add_argument("--write", default=None, help="rewrite this markdown file's runs table instead of printing it")
+    args = parser.parse_args()
+    if args.write:
+        print(write_block(args.write, RUNS_START, RUNS_END, runs_table(args.results_dir)))
+    else:
+        print(runs_table(args.results_dir), end="")
+
+
+if __name__ == "__main__":
+    main()

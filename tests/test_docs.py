@@ -82,4 +82,6 @@ def test_the_results_readme_lists_every_committed_run_as_its_provenance_says():
     text = (ROOT / "results" / "README.md").read_text()
     assert RUNS_START in text, "results/README.md has no generated table of runs"
     shown = text.split(RUNS_START, 1)[1].split(RUNS_END, 1)[0].strip()
-    assert shown == runs_table(ROOT / "results").strip(), "run `python -m devlearn.results results`"
+    assert shown == runs_table(ROOT / "results").strip(), (
+        "run `python -m devlearn.results results --write results/README.md`"
+    )
