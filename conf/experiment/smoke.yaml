@@ -1,6 +1,6 @@
 # @package _global_
 # A short end-to-end run of the whole pipeline (train, checkpoints, evaluation, curve, figure):
-# our choice of 40,000 timesteps and 20 trials per checkpoint, well under a minute here.
+# our choice of 40,000 timesteps and 20 trials per checkpoint, about two minutes on 2 cores.
 experiment_name: smoke
 train:
   steps: 40000
