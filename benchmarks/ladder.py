@@ -219,10 +219,7 @@ def full_run(args) -> None:
     print(json.dumps({"rung": 2, "seed": args.seed, **summary["final_success_rate"], "run_dir": run_dir}), flush=True)
 
 
-RESCORABLE = (
-    "agent.rl.goal_prior_failures",
-    "agent.explore.goal_best_cell",
-)  # act only for a goal: a run's training is the same under any value
+RESCORABLE = ("agent.rl.goal_prior_failures",)  # acts only for a goal: a run's training is the same under any value
 
 
 def rescore(args) -> None:

@@ -16,6 +16,15 @@ FORMAT = "devlearn-checkpoint"
 VERSION = 2  # 2: the abstraction's settings nested by concern, checkpoints loaded weights-only
 
 
+def expect_shape(where: str, tensor, shape: tuple[int | None, ...]) -> None:
+    """A checkpoint's tensor must have this shape (None: any size on that axis): one clear
+    error, not a broadcasting failure deep inside the first step that reads it."""
+    actual = tuple(getattr(tensor, "shape", ()))
+    if len(actual) != len(shape) or any(want is not None and want != got for want, got in zip(shape, actual)):
+        wanted = "[" + ", ".join("*" if want is None else str(want) for want in shape) + "]"
+        raise ValueError(f"the checkpoint's {where} has shape {list(actual)}, expected {wanted}: another configuration")
+
+
 def atomic_write(path: str | Path, write) -> None:
     """Call write(tmp_path) on a temporary file beside `path`, then rename it into place."""
     path = Path(path)
@@ -73,5 +82,10 @@ def load_learner_state(learner: Learner, path: str | Path) -> dict[str, Any]:
     payload = read_checkpoint(path)
     if payload["agent"] != learner.name and payload["agent"] not in learner.also_loads:
         raise ValueError(f"checkpoint {path} holds a {payload['agent']!r} learner, not {learner.name!r}")
-    learner.load_state_dict(payload["learner"])
+    try:
+        learner.load_state_dict(payload["learner"])
+    except (RuntimeError, IndexError) as error:  # a tensor that fits no table here
+        raise ValueError(
+            f"checkpoint {path} does not fit agent {learner.name!r}: {str(error).splitlines()[0]}"
+        ) from None
     return payload["extra"]

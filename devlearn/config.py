@@ -64,10 +64,10 @@ CONF_DIR = Path(__file__).resolve().parent.parent / "conf"
 schema.register()  # the structured configs conf/ names (config_schema, <agent>_schema)
 
 
-def check_overrides(argv: list[str], config_name: str) -> None:
-    """Before Hydra runs: an unknown group choice, key or value type ends the program with
-    one line (Hydra itself would print a page). Sweeps (-m) and hydra.* overrides are left
-    to Hydra."""
+def check_overrides(argv: list[str], config_name: str, validate=None) -> None:
+    """Before Hydra runs (and writes anything): an unknown group choice, key or value type,
+    or a value `validate(cfg)` refuses (a malformed goal, say), ends the program with one line
+    (Hydra itself would print a page). Sweeps (-m) and hydra.* overrides are left to Hydra."""
     check_group_choices(argv)
     if any(a in ("-m", "--multirun") or a.startswith("-") for a in argv):
         return
@@ -76,10 +76,19 @@ def check_overrides(argv: list[str], config_name: str) -> None:
 
     try:
         with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-            compose(config_name=config_name, overrides=overrides)
+            cfg = compose(config_name=config_name, overrides=overrides)
     except Exception as error:  # hydra and omegaconf raise several kinds; all mean bad input
         print(f"error: {first_line(error)}", file=sys.stderr)
         sys.exit(2)
+    if validate is not None:
+        with one_line_errors():
+            validate(cfg)
+
+
+def check_task(cfg: DictConfig) -> None:
+    """The task and world a run would use are well formed (goals, world knobs)."""
+    goals(cfg)
+    world_config(cfg)
 
 
 def first_line(error: BaseException) -> str:

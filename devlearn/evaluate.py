@@ -32,6 +32,10 @@ def run(cfg: DictConfig) -> dict:
         learner, trials, project_config.world_config(cfg), project_config.task(cfg), record=replay_dir is not None
     )
     summary = {"agent": learner.name, "seed": int(cfg.seed), "checkpoint": cfg.checkpoint, **result.summary()}
+    # what was evaluated: the learner's knowledge counts (rules, landmarks, ... for the agent)
+    counts = {k: v for k, v in learner.knowledge_summary().items() if isinstance(v, (int, float))}
+    if counts:
+        summary["knowledge"] = counts
     if replay_dir is not None:
         from devlearn.replays import write_replays
 

@@ -87,6 +87,7 @@ def start_wandb(cfg: DictConfig, run_dir: Path, agent: str):
 
 
 def check(cfg: DictConfig) -> None:
+    project_config.check_task(cfg)
     if int(cfg.train.steps) <= 0:
         raise ValueError(f"train.steps must be positive, got {cfg.train.steps}")
     if int(cfg.train.checkpoint_every) <= 0:
@@ -277,5 +278,5 @@ def main(cfg: DictConfig) -> None:
 
 
 if __name__ == "__main__":
-    project_config.check_overrides(sys.argv[1:], "config")
+    project_config.check_overrides(sys.argv[1:], "config", validate=check)
     main()

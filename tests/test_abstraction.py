@@ -176,27 +176,24 @@ def test_babbling_in_the_real_world_finds_the_dead_zone_and_motor_rules(tmp_path
     assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1
 
 
-def _full_rule_set(replace_redundant):
+def _full_rule_set(reliabilities=(0.8, 0.4)):
     """Two judged rules fill the set (max_rules = 2), both predicting y' -> (0, inf) from an
     event that never happens (c has no landmark yet, so c never changes value)."""
     model = Abstraction(
-        settings(
-            {"m": 2000.0, "x_dot": 2.0, "y_dot": 2.0, "c": 10.0}, max_rules=2, replace_redundant=replace_redundant
-        ),
-        [MOTOR, RESPONSE, NOISE, CONTEXT],
+        settings({"m": 2000.0, "x_dot": 2.0, "y_dot": 2.0, "c": 10.0}, max_rules=2), [MOTOR, RESPONSE, NOISE, CONTEXT]
     )
     y_up = model.spaces.codes_with_sign(2, +1)
     model.rules.add(torch.tensor([[3, 0, 0], [3, 0, 0]]), torch.tensor([[2, *y_up], [2, *y_up]]), 0)
     model.rules.activations[:] = 250
-    model.rules.best_reliability[:] = torch.tensor([0.8, 0.4], dtype=torch.float64)
+    model.rules.best_reliability[:] = torch.tensor(reliabilities, dtype=torch.float64)
     return model
 
 
 def test_a_full_rule_set_makes_room_for_an_event_no_rule_predicts():
     """With the rule set full, a planted contingency m -> (0, inf) => x' -> ... (an event no
-    rule predicts) replaces the less reliable of two rules for the same event; with
-    replacement off no rule for x' is ever learned."""
-    model = _full_rule_set(replace_redundant=True)
+    rule predicts) replaces the less reliable of two rules for the same event; while y' is
+    still served by an unjudged rule, no room is made."""
+    model = _full_rule_set()
     feed(model, planted_stream(20_000, seed=2))
     model.flush()
     described = [model.describe_rule(r) for r in range(len(model.rules))]
@@ -204,14 +201,15 @@ def test_a_full_rule_set_makes_room_for_an_event_no_rule_predicts():
     assert any(": m -> (0, inf) => x' -> " in d for d in described), described
     assert model.rules.best_reliability.tolist().count(0.8) == 1  # the more reliable one stays
     assert any(h["kind"] == "replaced" for h in model.history)
-    kept = _full_rule_set(replace_redundant=False)
+    kept = _full_rule_set()
+    kept.rules.activations[:] = 10  # neither rule judged yet: neither may be replaced
     feed(kept, planted_stream(20_000, seed=2))
     kept.flush()
     assert not any("=> x'" in kept.describe_rule(r) for r in range(len(kept.rules)))
 
 
 def test_a_position_is_reachable_once_its_direction_is_predicted_both_ways():
-    """move_by_direction: every event on c counts as a possible antecedent once rules reliably
+    """Every event on c counts as a possible antecedent once rules reliably
     predict c' -> (-inf, 0) and c' -> (0, inf); one sign alone is not enough."""
     position = Variable("c", "c", "continuous", "a position")
     rate = Variable("c_dot", "c'", "direction", "its change")
@@ -228,43 +226,6 @@ def test_a_position_is_reachable_once_its_direction_is_predicted_both_ways():
     assert model.reachable()[on_c].all()
     model.rules.best_reliability[1] = 0.5  # no longer reliable
     assert not model.reachable()[on_c].any()
-    off = Abstraction(
-        settings({"m": 2000.0, "c": 10.0, "c_dot": 2.0}, move_by_direction=False), [MOTOR, position, rate]
-    )
-    assert off.rates == {}
-
-
-def test_the_chain_gate_admits_an_antecedent_only_through_rules_grounded_in_the_motors():
-    """rules.chain_gate: x' -> (-inf, 0) is reliably predicted from y' -> (0, inf), which nothing
-    brings about: reachable under the paper's gate (some rule predicts it), not under the
-    chain gate, until a rule x' -> (0, inf) => y' -> (0, inf) grounds y' in the motor through
-    m -> (0, inf) => x' -> (0, inf) (two rounds to the fixed point)."""
-
-    def event(model, variable, sign):
-        low, _ = model.spaces.codes_with_sign(variable, sign)
-        return int(model.table.index.offsets[variable]) + low
-
-    def with_rules(chain: bool, grounded: bool):
-        model = Abstraction(
-            settings({"m": 2000.0, "x_dot": 2.0, "y_dot": 2.0, "c": 10.0}, chain_gate=chain),
-            [MOTOR, RESPONSE, NOISE, CONTEXT],
-        )
-        spaces = model.spaces
-        planted = [((0, 1), (1, 1)), ((2, 1), (1, -1))] + ([((1, 1), (2, 1))] if grounded else [])
-        for (v1, s1), (v2, s2) in planted:
-            model.rules.add(
-                torch.tensor([[v1, *spaces.codes_with_sign(v1, s1)]]),
-                torch.tensor([[v2, *spaces.codes_with_sign(v2, s2)]]),
-                0,
-            )
-        model.rules.best_reliability[:] = 0.9
-        return model, model.reachable()
-
-    for chain, grounded, expected in ((False, False, True), (True, False, False), (True, True, True)):
-        model, reachable = with_rules(chain, grounded)
-        assert bool(reachable[event(model, 1, 1)])  # one rule from the motor: reachable either way
-        assert bool(reachable[event(model, 1, -1)]) == expected, (chain, grounded)
-        assert bool(reachable[event(model, 2, 1)]) == grounded  # only rule 3 predicts it
 
 
 def test_babbling_in_the_real_world_finds_contact_rules_with_the_hand_block_context():
@@ -327,56 +288,10 @@ def test_inspect_names_a_checkpoint_from_another_version_in_one_line(tmp_path):
     assert "a_setting_from_the_future" in shown.stderr
 
 
-def test_the_entropy_score_picks_the_variable_that_decides_success_everywhere():
-    """Success is decided by the side (90% on one side, 10% on the other); another variable,
-    the motion, has one small pure pocket (25 activations, all successes, all on the good
-    side) and is uninformative elsewhere. The best-cell score (paper 2) takes the pocket;
-    the entropy score takes the side, and its Good cells lie on the good side."""
-    from devlearn.model.context import ContextSettings, ContextTables, learn_contexts
-    from devlearn.model.rules import RuleSet
-
-    generator = torch.Generator().manual_seed(0)
-    side = torch.where(torch.arange(200) % 2 == 0, 1.0, -1.0)
-    success = torch.rand(200, generator=generator) < torch.where(side > 0, 0.9, 0.1)
-    motion = torch.rand(200, generator=generator) * 2 - 1  # in (-1, 1): uninformative
-    pocket = torch.arange(0, 50, 2)  # 25 activations on the good side
-    motion[pocket], success[pocket] = 3.0, True
-    values = torch.stack([side, motion], dim=1).to(torch.float64)
-    spaces = QuantitySpaces(2, torch.full((2,), 1e-6))
-    spaces.insert(0, 0.0)
-    spaces.insert(1, 2.0)  # the pocket's landmark
-    chosen = {}
-    for score in ("best_cell", "entropy"):
-        rules = RuleSet(n_variables=2, memory=200, max_context=2)
-        rules.add(torch.tensor([[0, 0, 0]]), torch.tensor([[1, 0, 0]]), 0)
-        rules.record(torch.ones(200, 1, dtype=torch.bool), success[:, None], values)
-        settings = ContextSettings(min_gain=0.05, min_count=20, max_variables=1, score=score)
-        learn_contexts(rules, [0], spaces, torch.ones(1, 2, dtype=torch.bool), settings)
-        chosen[score] = rules.context_of(0)
-        if score == "entropy":
-            good = ContextTables(rules, spaces, settings).good(0)
-    assert chosen == {"best_cell": [1], "entropy": [0]}, chosen
-    assert good == [[2]]  # side in (0, inf)
-
-
-def test_the_relations_start_with_the_landmark_zero_when_asked():
-    from devlearn.model.abstraction import LandmarkSettings, default_ranges
-    from devlearn.world import perception
-    from devlearn.world.physics import Geometry, load_model
-
-    ranges = default_ranges(Geometry.from_model(load_model()))
-    cx, cy, hx = perception.indices(["cx", "cy", "hx"])
-    plain = Abstraction(AbstractionConfig(variable_ranges=ranges))
-    sided = Abstraction(AbstractionConfig(landmarks=LandmarkSettings(relation_zero=True), variable_ranges=ranges))
-    assert plain.spaces.values(cx) == [] and plain.spaces.values(cy) == []
-    assert sided.spaces.values(cx) == [0.0] and sided.spaces.values(cy) == [0.0] and sided.spaces.values(hx) == []
-
-
-def test_an_activation_records_the_state_its_command_was_issued_on_when_asked():
+def test_an_activation_records_the_state_before_e1_when_asked():
     """E1 = c -> (0, inf), brought about by a command issued at c = -3 and held while c rises
-    -3, -2, -1, +1: the activation stores c = +1 (the row E1 is seen, the paper's reading),
-    -1 (state_before_e1: the row before) or -3 (state_from_command: the command's row), also
-    when the command began in an earlier chunk of the stream."""
+    -3, -2, -1, +1: the activation stores c = +1 (the row E1 is seen, the paper's reading) or
+    -1 (state_before_e1: the row before), also when E1 is seen in a later chunk of the stream."""
     position = Variable("c", "c", "continuous", "a position")
     rate = Variable("c_dot", "c'", "direction", "its change")
 
@@ -402,7 +317,6 @@ def test_an_activation_records_the_state_its_command_was_issued_on_when_asked():
     for chunk in (100, 4):  # one pass, or the command's row in an earlier chunk than E1
         assert stored(chunk) == 1.0
         assert stored(chunk, state_before_e1=True) == -1.0
-        assert stored(chunk, state_from_command=True) == -3.0
 
 
 def test_positions_only_keeps_directions_of_change_out_of_contexts():
@@ -504,57 +418,20 @@ def test_a_rule_that_was_reliable_is_judged_on_the_activations_since_when_asked(
     assert passes(True) == [[0, 1], [0], [0], []]
 
 
-def test_a_face_landmark_counts_within_the_rules_context_when_asked():
-    """A push works from below the block (a < 0) on the near side of its face (b < 0): 30 of
-    30 there, 0 of 50 below on the far side, and 0 of 120 contacts from elsewhere, whose b all
-    lie on the near side too. Over b alone the cut at the face (b = 0) is proposed and passes
-    the MDL test, but they dilute it: its best cell rises by less than landmarks.min_gain, so
-    it is refused. Within the rule's context {a} it rises from 30 of 80 to 30 of 30, and
-    gain_in_context takes it; without a context the switch changes nothing."""
-    from devlearn.model.abstraction import LandmarkSettings
-
-    level = Variable("a", "a", "continuous", "the level: below the block or not")
-    along = Variable("b", "b", "continuous", "along the face")
-
-    def landmark(gain_in_context: bool, context: bool):
-        config = AbstractionConfig(
-            landmarks=LandmarkSettings(gain_in_context=gain_in_context),
-            variable_ranges={"m": 2000.0, "a": 10.0, "b": 10.0},
-        )
-        model = Abstraction(config, [MOTOR, level, along])
-        model.insert_landmark(1, 0.0)
-        a = torch.cat([torch.full((80,), -1.0), torch.full((120,), 1.0)])
-        b = torch.cat([torch.linspace(-0.9, -0.1, 30), torch.linspace(0.1, 0.9, 50), torch.linspace(-0.9, -0.1, 120)])
-        success = torch.arange(200) < 30
-        model.rules.add(torch.tensor([[0, 0, 0]]), torch.tensor([[1, 0, 0]]), 0)
-        values = torch.stack([torch.zeros(200), a, b], dim=1).to(torch.float64)
-        model.rules.record(torch.ones(200, 1, dtype=torch.bool), success[:, None], values)
-        if context:
-            model.rules.context[0, 0] = 1
-        proposals = model.rules.cutpoints([0], [2])[0]
-        assert [(variable, value) for _, variable, value in proposals] == [(2, 0.0)]
-        found = model._landmark_for(0, proposals)
-        return None if found is None else found[:2]
-
-    assert landmark(gain_in_context=False, context=True) is None
-    assert landmark(gain_in_context=True, context=True) == (2, 0.0)
-    assert landmark(gain_in_context=True, context=False) is None
-
-
 def test_a_cut_near_another_rules_landmark_moves_it_when_asked():
     """A movement rule drew c = -1.65 (gaining its rule 0.06); a push succeeds exactly when
     c < -2.0, the block's face. Its cut at -2.0 is within the separation (2% of the span,
     0.88) of -1.65, so by default it is refused as a boundary already drawn. With
     move_nearby the landmark moves to the face: the codes keep their places (one landmark,
     the same tables), the rule's CPT splits cleanly, and a landmark given at the start (or
-    one its rule gained more from, by move_margin) stays where it is."""
+    one its rule gained more from) stays where it is."""
     from devlearn.model.abstraction import LandmarkSettings
     from devlearn.qualitative.quantity_space import QuantitySpaces
 
     relation = Variable("c", "c", "continuous", "the hand in the block's frame")
 
-    def model(move_nearby: bool, strength: float, margin: float = 0.0):
-        landmarks = LandmarkSettings(move_nearby=move_nearby, move_margin=margin)
+    def model(move_nearby: bool, strength: float):
+        landmarks = LandmarkSettings(move_nearby=move_nearby)
         config = AbstractionConfig(landmarks=landmarks, variable_ranges={"m": 2000.0, "c": 44.0})
         built = Abstraction(config, [MOTOR, relation])
         built.insert_landmark(1, -1.65, strength=strength)
@@ -571,8 +448,6 @@ def test_a_cut_near_another_rules_landmark_moves_it_when_asked():
     variable, value, gain, index = found
     assert (variable, index) == (1, 0) and abs(value + 2.0) < 0.05 and gain > 0.06
     assert model(move_nearby=True, strength=gain + 0.01)[1] is None  # its rule gained more from it
-    assert model(move_nearby=True, strength=0.06, margin=gain - 0.07)[1] == found  # beats it by the margin
-    assert model(move_nearby=True, strength=0.06, margin=gain - 0.05)[1] is None  # short of it
     built.move_landmark(variable, index, value, 0, gain)
     assert built.spaces.values(1) == [value] and built.history[-1]["kind"] == "landmark_moved"
     assert built.spaces.code_value(1, -1.8) == 2  # now beyond the landmark, as -1.0 is

@@ -269,9 +269,8 @@ def test_a_resumed_run_keeps_its_training_attempts_for_competence_progress(tmp_p
 
 
 def test_the_goals_prior_leaves_training_as_it_was(tmp_path):
-    """rl.goal_prior_failures and explore.goal_best_cell act only when the agent acts greedily
-    for a goal: a run with them learns exactly what a run without does, evaluations in between
-    included, and its
+    """rl.goal_prior_failures acts only when the agent acts greedily for a goal: a run with it
+    learns exactly what a run without does, evaluations in between included, and its
     checkpoints hold the exploring plans. So `benchmarks.ladder --rescore` may score a run's
     checkpoints again under it, and does, where it refuses a setting that trains."""
     from benchmarks import ladder
@@ -282,7 +281,7 @@ def test_the_goals_prior_leaves_training_as_it_was(tmp_path):
     model = ["agent.rl.learner=model", "agent.rl.reward=e2", "agent.rl.plan_variables=2", "train.steps=4000"]
     plain, shrunk = tmp_path / "plain", tmp_path / "shrunk"
     run(_config(plain, *model))
-    run(_config(shrunk, *model, "agent.rl.goal_prior_failures=2", "agent.explore.goal_best_cell=true"))
+    run(_config(shrunk, *model, "agent.rl.goal_prior_failures=2"))
     for step in (3000, 4000):
         a, b = (read_checkpoint(d / "checkpoints" / f"step_{step:07d}.pt")["learner"] for d in (plain, shrunk))
         for name in ("e1", "e2", "context", "values", "activations"):
@@ -338,7 +337,12 @@ def test_the_practice_diagnostic_runs_from_a_checkpoint(tmp_path):
     reports = lines[1:]
     assert [r["practice_steps"] for r in reports] == [0, 200, 400]
     assert all(set(r) >= {"hard", "uniform", "goal_rules"} for r in reports)
-    assert reports[0]["goal_rules"].keys() == reports[-1]["goal_rules"].keys()  # frozen knowledge
+    # frozen knowledge: every goal's rules are the ones it started with, described alike
+    rules_of = [
+        {goal: [r["rule"] for r in rules] for goal, rules in report["goal_rules"].items()} for report in reports
+    ]
+    assert all(rules == rules_of[0] for rules in rules_of)
+    assert rules_of[0] == {goal: rules for goal, rules in lines[0]["rules_for_each_goal"].items() if rules}
     bad = subprocess.run(
         [sys.executable, "-m", "benchmarks.practice_goal_rules", str(checkpoint), "--every", "0"],
         capture_output=True,

@@ -296,35 +296,32 @@ def test_a_one_variable_context_gets_a_plan_widened_by_its_siblings_contexts():
     assert posed(0)[2] is None
 
 
-def test_a_centre_command_takes_each_plan_action_to_one_value_the_centre_of_its_cells():
-    """rl.command centre: the motors' landmarks at -300, 0, 300 make
-    seven values, (-inf, -300), -300, (-300, 0), 0, ...; within the motor range [-1000, 1000]
-    their centres are -650, -300, -150, 0, 150, 300, 650, and every plan action is exactly
-    those. Drawn uniformly (paper 3) the same action takes many values."""
-    centres = dict(enumerate([-650.0, -300.0, -150.0, 0.0, 150.0, 300.0, 650.0]))
-    taken = {}
-    for command_kind in ("centre", "uniform"):
-        model, knowledge = knowledge_with([CX, CY], rl=RLSettings(command=command_kind))
-        problem = knowledge.problems.get(int(model.rules.uid[0]))
-        controller = Controller(knowledge, torch.Generator().manual_seed(0))
-        commands: dict[tuple[int, ...], set[tuple[float, float]]] = {}
-        for _ in range(200):
-            controller.idle()
-            command = controller.act(*state(model, -1.0, -1.0), None, explore=True)
-            assert controller.mode is Mode.RL
-            codes = tuple(problem.action_codes(controller.rl.action))
-            commands.setdefault(codes, set()).add(tuple(command.tolist()))
-        taken[command_kind] = commands
-    assert len(taken["centre"]) >= 10  # epsilon-greedy over an untrained plan tries many actions
-    for codes, values in taken["centre"].items():
-        assert values == {(centres[codes[0]], centres[codes[1]])}
-    intervals = [values for codes, values in taken["uniform"].items() if codes[0] % 2 == 0 and len(values) > 1]
-    assert intervals  # the paper's draw: one action, several commands
+def test_a_plan_action_takes_a_random_value_inside_its_cells():
+    """Paper 3: the motors' landmarks at -300, 0, 300 make seven values, (-inf, -300), -300,
+    (-300, 0), 0, ...; a plan action's command lies inside its action's cells (within the
+    motor range [-1000, 1000]), and an interval action takes many values."""
+    model, knowledge = knowledge_with([CX, CY])
+    problem = knowledge.problems.get(int(model.rules.uid[0]))
+    controller = Controller(knowledge, torch.Generator().manual_seed(0))
+    commands: dict[tuple[int, ...], set[tuple[float, float]]] = {}
+    for _ in range(200):
+        controller.idle()
+        command = controller.act(*state(model, -1.0, -1.0), None, explore=True)
+        assert controller.mode is Mode.RL
+        codes = tuple(problem.action_codes(controller.rl.action))
+        commands.setdefault(codes, set()).add(tuple(command.tolist()))
+    assert len(commands) >= 10  # epsilon-greedy over an untrained plan tries many actions
+    for codes, values in commands.items():
+        for motor, code in enumerate(codes):
+            low, high = model.spaces.value_range(problem.motors[motor], code)
+            low, high = max(low, -1000.0), min(high, 1000.0)
+            assert all(low <= value[motor] <= high for value in values), (codes, values)
+    assert [values for codes, values in commands.items() if codes[0] % 2 == 0 and len(values) > 1]
 
 
-def test_a_plan_command_other_than_uniform_or_centre_is_refused():
-    with pytest.raises(ValueError, match="rl.command"):
-        RLSettings(command="middle")
+def test_bad_controller_settings_are_refused():
+    with pytest.raises(ValueError, match="goal_prior_failures"):
+        RLSettings(goal_prior_failures=-1.0)
     with pytest.raises(ValueError, match="competence_window"):
         ExploreSettings(competence_window=0)
 

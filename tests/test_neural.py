@@ -25,7 +25,14 @@ def test_motor_choices_signs_all_leave_the_dead_zone_and_bins_are_the_tile_coder
     assert signs.shape == (9, 2)
     moving = signs[(signs != 0).any(1)]
     assert len(moving) == 8 and bool((moving.abs().max(1).values > geometry.dead_zone).all())
-    assert torch.equal(motor_choices(geometry, "bins", 10), TileSarsa(context).actions)
+    # bins: every pair of the centres of 10 equal-width bins over each motor's range (paper 5.1)
+    low, high = geometry.motor_low, geometry.motor_high
+    centres = low + (torch.arange(10, dtype=torch.float64) + 0.5) * (high - low) / 10
+    bins = motor_choices(geometry, "bins", 10)
+    assert bins.shape == (100, 2) and len(torch.unique(bins, dim=0)) == 100
+    for motor in range(2):
+        assert torch.allclose(torch.unique(bins[:, motor]).to(torch.float64), centres)
+    assert torch.equal(bins, TileSarsa(context).actions)  # the tile coder's actions are these
     with pytest.raises(ValueError, match="bins"):
         motor_choices(geometry, "thirds")
 

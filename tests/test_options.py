@@ -115,7 +115,7 @@ def test_value_iteration_solves_the_docstrings_equation_on_a_planted_grid():
             value = torch.where(seen.any(1), torch.where(seen, q, 0.0).amax(1), 0.0)
         for state in range(n):
             if seen[state].any():
-                planned = problem.plan_values(state)
+                planned = problem.values(state)
                 assert torch.allclose(planned[seen[state]], q[state][seen[state]], atol=1e-12), state
 
 
@@ -125,7 +125,7 @@ def test_a_model_that_only_ever_stayed_plans_nothing():
     problem = RLProblem(0, [0, 1], [SIDE, SIDE], [2, 3], [3, 3], RLSettings(learner="model"))
     problem.model.add(torch.tensor([0, 0, 7]), torch.tensor([4, 1, 2]), torch.tensor([0, 0, 7]), problem.n_states, 9)
     options.plan([problem], GoodCells(torch.ones(problem.n_states, dtype=torch.bool)), {0: 0}, 0.98, 30, "e2")
-    assert problem.plan_values(0).tolist() == [0.0] * 9 and problem.plan_values(7).dtype == torch.float64
+    assert problem.values(0).tolist() == [0.0] * 9 and problem.values(7).dtype == torch.float64
 
 
 def test_a_plan_aimed_at_e2_goes_round_a_failing_cell():
@@ -138,10 +138,18 @@ def test_a_plan_aimed_at_e2_goes_round_a_failing_cell():
     outcome = {corner: True, trap: False}
     rate = greedy_trials(problem, lambda s: outcome.get(s))
     assert rate >= 0.95, rate
+    # reward "good": both cells where E1 happens are Good (Good says nothing of the way in), so
+    # the plan takes whichever is nearer, and the trap lies on the way to the corner
+    blind = planted_problem(40_000, seed=0)
+    good = torch.zeros(blind.n_states, dtype=torch.bool)
+    good[[corner, trap]] = True
+    options.plan([blind], GoodCells(good), {0: 0}, 0.98, 30, "good")
+    blind_rate = greedy_trials(blind, lambda s: outcome.get(s))
+    assert blind_rate <= rate - 0.3, (blind_rate, rate)
 
 
 def test_prior_failures_trusts_a_tried_way_over_one_lucky_transition():
-    """rl.prior_failures: from one cell, action 8 was seen once and led to E1 then E2; action
+    """rl.goal_prior_failures: from one cell, action 8 was seen once and led to E1 then E2; action
     2 was seen 10 times, E1 then E2 in 9 of them. The counts alone take the lucky one (1.0
     against 0.9); one phantom failure per (s, a) takes the tried way (1/2 against 9/11).
     On the planted grid the plan still reaches Good with it."""
@@ -159,8 +167,8 @@ def test_prior_failures_trusts_a_tried_way_over_one_lucky_transition():
     assert problem.choose(0, False, torch.Generator()) == 8
     options.plan([problem], no_good, {0: 0}, 0.98, 30, "e2", prior_failures=1.0)
     assert problem.choose(0, False, torch.Generator()) == 2
-    assert float(problem.plan_values(0)[2]) == pytest.approx(9 / 11)
-    assert float(problem.plan_values(0)[8]) == pytest.approx(1 / 2)
+    assert float(problem.values(0)[2]) == pytest.approx(9 / 11)
+    assert float(problem.values(0)[8]) == pytest.approx(1 / 2)
 
     grid = planted_problem(20_000, seed=0)
     good = torch.zeros(grid.n_states, dtype=torch.bool)
@@ -169,19 +177,16 @@ def test_prior_failures_trusts_a_tried_way_over_one_lucky_transition():
     assert greedy_trials(grid, lambda s: True if good[s] else None) >= 0.95
 
 
-@pytest.mark.parametrize("prior", ["prior_stays", "prior_failures", "goal_prior_failures"])
-def test_rl_priors_below_zero_are_refused(prior):
-    with pytest.raises(ValueError, match=f"rl.{prior} = -1.0"):
-        RLSettings(**{prior: -1.0})
+def test_a_goal_prior_below_zero_is_refused():
+    with pytest.raises(ValueError, match="rl.goal_prior_failures must be >= 0, got -1.0"):
+        RLSettings(goal_prior_failures=-1.0)
 
 
-def _hand_cells(hand_landmarks, stream=None):
+def _hand_cells(hand_landmarks):
     """A frozen abstraction with the motors' landmarks at +-300 and the hand's (hx, hy) at
     `hand_landmarks`; returns it and a maker of model-learned problems over the hand's cells."""
-    from devlearn.model.abstraction import StreamSettings
-
     geometry = Geometry.from_model(load_model())
-    config = AbstractionConfig(stream=stream or StreamSettings(), variable_ranges=default_ranges(geometry))
+    config = AbstractionConfig(variable_ranges=default_ranges(geometry))
     model = Abstraction(config)
     model.learning = False
     hx, hy, ux, uy = perception.indices(["hx", "hy", "ux", "uy"])
@@ -288,17 +293,17 @@ def test_rl_problems_are_posed_reposed_on_a_new_context_and_gone_with_their_rule
     assert len(knowledge.problems) == 0
 
 
-@pytest.mark.parametrize("prior_stays, prior_failures", [(0.0, 0.0), (0.0, 1.0), (4.0, 0.0)])
-def test_the_agents_plans_use_its_rl_priors(prior_stays, prior_failures):
-    """Knowledge.refresh plans with rl.prior_stays and rl.prior_failures (the first was once a
-    knob that never reached the plan): one (s, a) seen twice, E1 then E2 both times."""
+@pytest.mark.parametrize("goal_prior_failures", [0.0, 1.0, 3.0])
+def test_the_plans_for_a_goal_hold_the_goal_prior_and_the_exploring_plans_none(goal_prior_failures):
+    """One (s, a) seen twice, E1 then E2 both times: exploring, Q = 1; acting for a goal,
+    Q = 2 / (2 + rl.goal_prior_failures); back to exploring, Q = 1 exactly as before."""
     geometry = Geometry.from_model(load_model())
     model = Abstraction(AbstractionConfig(variable_ranges=default_ranges(geometry)))
     cx, cy, ux, uy = perception.indices(["cx", "cy", "ux", "uy"])
     for variable, landmark in ((ux, 300.0), (uy, 300.0), (cx, 0.0), (cy, 0.0)):
         model.insert_landmark(variable, landmark)
     _rule_with_context(model, [cx, cy])
-    settings = RLSettings(learner="model", reward="e2", prior_stays=prior_stays, prior_failures=prior_failures)
+    settings = RLSettings(learner="model", reward="e2", goal_prior_failures=goal_prior_failures)
     knowledge = Knowledge(model, [ux, uy], (-1000.0, 1000.0), settings, _explore())
     problem = knowledge.problems.get(int(model.rules.uid[0]))
     problem.model.add(
@@ -309,10 +314,11 @@ def test_the_agents_plans_use_its_rl_priors(prior_stays, prior_failures):
         problem.n_actions,
     )
     knowledge.refresh()
-    gamma = settings.step_gamma
-    stay = prior_stays / (2 + prior_stays + prior_failures)
-    expected = (2 / (2 + prior_stays + prior_failures)) / (1 - gamma * stay)
-    assert float(problem.plan_values(0)[3]) == pytest.approx(expected)
+    assert float(problem.values(0)[3]) == 1.0
+    knowledge.use_plans(for_goals=True)
+    assert float(problem.values(0)[3]) == pytest.approx(2 / (2 + goal_prior_failures))
+    knowledge.use_plans(for_goals=False)
+    assert float(problem.values(0)[3]) == 1.0
 
 
 def test_cells_reorder_moves_each_digit_and_leaves_its_input_alone():
@@ -403,60 +409,6 @@ def test_a_plan_given_up_for_another_context_is_taken_back_when_the_context_retu
         model.rules.keep(torch.zeros(1, dtype=torch.bool))
         knowledge.refresh()
         assert len(knowledge.problems) == 0 and len(knowledge.problems.shelf) == 0
-
-
-def test_a_plan_aimed_at_e2_may_be_posed_before_its_good_set_has_a_cell():
-    """rl.pose_without_good: a rule over (cx, cy) that succeeds in half its activations on one
-    side (Wilson bound under theta_sr: Good is empty) gets no RL problem by default and one
-    with the switch, and the agent then acts on its plan instead of firing E1 where it stands;
-    the switch is refused where the plan's target is Good (Sarsa, or reward good)."""
-    from devlearn.control.explore import Controller, Mode
-
-    geometry = Geometry.from_model(load_model())
-    cx, cy, ux, uy = perception.indices(["cx", "cy", "ux", "uy"])
-    for pose in (False, True):
-        model = Abstraction(AbstractionConfig(variable_ranges=default_ranges(geometry)))
-        for variable, landmark in ((ux, 300.0), (uy, 300.0), (cx, 0.0), (cy, 0.0)):
-            model.insert_landmark(variable, landmark)
-        _rule_with_context(model, [cx, cy])
-        values, _ = model.rules.samples(0)
-        half = (values[:, cx] > 0) & (torch.arange(len(values)) % 4 == 0)  # 25 of the 50 on the right
-        model.rules.success[0, : len(values)] = half
-        settings = RLSettings(learner="model", reward="e2", pose_without_good=pose)
-        knowledge = Knowledge(model, [ux, uy], (-1000.0, 1000.0), settings, _explore())
-        assert not knowledge.tables.good_mask(0).any()
-        assert (knowledge.problems.get(int(model.rules.uid[0])) is not None) == pose
-        controller = Controller(knowledge, torch.Generator().manual_seed(0))
-        controller._begin(0, model.spaces.code(values[0].to(torch.float64)[None, :])[0], explore=True)
-        assert (controller.mode is Mode.RL) == pose
-    for learner, reward in (("sarsa", "e2"), ("model", "good")):
-        with pytest.raises(ValueError, match="pose_without_good"):
-            RLSettings(learner=learner, reward=reward, pose_without_good=True)
-
-
-def test_acting_for_a_goal_a_rule_without_good_aims_at_its_best_known_cell():
-    """explore.goal_best_cell: a rule over (cx) that succeeds in 25 of its 50 activations right
-    of the block and never left (Good empty: Wilson bound under theta_sr). Exploring, Good stays
-    empty; acting for a goal it is the right-hand cell alone, and exploring again empties it."""
-    from devlearn.control.explore import ExploreSettings
-
-    geometry = Geometry.from_model(load_model())
-    cx, ux, uy = perception.indices(["cx", "ux", "uy"])
-    model = Abstraction(AbstractionConfig(variable_ranges=default_ranges(geometry)))
-    for variable, landmark in ((ux, 300.0), (uy, 300.0), (cx, 0.0)):
-        model.insert_landmark(variable, landmark)
-    _rule_with_context(model, [cx])
-    values, _ = model.rules.samples(0)
-    model.rules.success[0, : len(values)] = (values[:, cx] > 0) & (torch.arange(len(values)) % 4 == 0)
-    right = model.spaces.code_value(cx, 1.0)
-    for on in (False, True):
-        knowledge = Knowledge(model, [ux, uy], (-1000.0, 1000.0), RLSettings(), ExploreSettings(goal_best_cell=on))
-        codes = model.spaces.code(values[:2].to(torch.float64))  # cx = +1, then -1
-        for for_goals in (False, True, False):
-            knowledge.use_plans(for_goals)
-            aims = on and for_goals
-            assert knowledge.tables.good(0) == ([[right]] if aims else [])
-            assert [bool(knowledge.tables.in_good(c)[0]) for c in codes] == [aims, False]
 
 
 def _explore():
@@ -559,36 +511,6 @@ def test_a_plan_keeps_its_way_through_a_motor_split_only_when_the_split_is_inher
     assert float(values[True][:2].max()) == 0.0
 
 
-def test_inherited_and_restored_splits_together_are_refused():
-    with pytest.raises(ValueError, match="inherit_splits"):
-        RLSettings(learner="model", inherit_splits=True, restore_splits=True)
-
-
-def test_a_problem_counted_from_the_kept_stream_has_the_model_of_one_that_lived_it():
-    """stream.replay: 20,000 babbling timesteps (with a break in the stream) feed one problem's
-    model as they happen; a second problem over the same cells, counted afterwards from the
-    abstraction's kept stream, holds the same transitions, count for count. With a shorter
-    replay it holds only the later part of them."""
-    from devlearn.model.abstraction import StreamSettings
-
-    def run(replay: int):
-        model, problem = _hand_cells((0.0,), StreamSettings(replay=replay))
-        lived, replayed = problem(), problem()
-        no_rules = torch.zeros(0, dtype=torch.bool)
-        model.on_stream.append(lambda codes, a, s: options.observe([lived], {0: 0}, no_rules, codes, a, s, False))
-        babble(model, 12_000, seed=0)
-        model.restart_stream()
-        babble(model, 8_000, seed=1)
-        for codes, activated, succeeded in model.replay([]):
-            options.observe([replayed], {0: 0}, no_rules, codes, activated, succeeded, False)
-        return lived.model, replayed.model
-
-    lived, replayed = run(100_000)
-    assert len(lived) > 50 and torch.equal(lived.keys, replayed.keys) and torch.equal(lived.counts, replayed.counts)
-    lived, replayed = run(5_000)
-    assert 4_000 <= float(replayed.counts.sum()) < 0.5 * float(lived.counts.sum())
-
-
 def test_a_rest_that_only_carries_the_last_commands_motion_is_worth_nothing_once_settled():
     """A planted line of cells where a command moves the hand one cell with probability 0.3
     a step, and in the step after a switch to rest the last command's motion carries it on
@@ -624,81 +546,3 @@ def test_a_rest_that_only_carries_the_last_commands_motion_is_worth_nothing_once
     rest, plus = 1 * 3 + 1, 2 * 3 + 1  # (motor 0 code, motor 1 code) -> action index
     assert values[0][rest] > 0.3 * values[0][plus]  # the carried motion made rest look useful
     assert values[1][rest] == 0.0 and values[1][plus] > 0.9  # settled: rest goes nowhere
-
-
-def test_a_split_cells_transitions_are_counted_again_from_the_kept_stream():
-    """rl.restore_splits: a problem lives 12,000 babbling steps; then landmarks split one of its
-    state variables (hx at 3.0) and a motor (ux at 700). The remap drops every transition
-    through a split cell; counting just those again from the kept stream gives the model of a
-    problem counted from the whole stream at the new landmarks, count for count."""
-    from devlearn.model.abstraction import StreamSettings
-
-    model, problem = _hand_cells((0.0,), StreamSettings(replay=100_000))
-    lived = problem()
-    no_rules = torch.zeros(0, dtype=torch.bool)
-    model.on_stream.append(lambda codes, a, s: options.observe([lived], {0: 0}, no_rules, codes, a, s, False))
-    model.on_landmark.append(lived.remap)
-    babble(model, 12_000, seed=0)
-    hx, ux = perception.indices(["hx", "ux"])
-    model.insert_landmark(hx, 3.0)
-    model.insert_landmark(ux, 700.0)
-    assert [cell[:2] for cell in lived.split_cells] == [(True, 0), (False, 0)]
-    dropped = float(lived.model.counts.sum())
-    for codes, activated, succeeded in model.replay([]):
-        options.observe([lived], {0: 0}, no_rules, codes, activated, succeeded, False, split_cells_only=True)
-    sizes = model.spaces.n_values()
-    hy, uy = perception.indices(["hy", "uy"])
-    fresh = RLProblem(  # posed now: over the new landmarks' cells
-        0, [hx, hy], [int(sizes[hx]), int(sizes[hy])], [ux, uy], [int(sizes[ux]), int(sizes[uy])], lived.settings
-    )
-    for codes, activated, succeeded in model.replay([]):
-        options.observe([fresh], {0: 0}, no_rules, codes, activated, succeeded, False)
-    assert fresh.state_sizes == lived.state_sizes and fresh.action_sizes == lived.action_sizes
-    assert dropped < 0.95 * float(fresh.model.counts.sum())  # the split lost transitions ...
-    assert torch.equal(lived.model.keys, fresh.model.keys) and torch.equal(lived.model.counts, fresh.model.counts)
-
-
-def test_a_plan_of_intervals_never_takes_a_landmarks_own_value():
-    """rl.actions intervals: with the motors' landmarks at -300, 0, 300
-    (7 values each), a state whose best Q is a landmark value's action (ux = 0 exactly, a
-    command babbling hardly ever issues, so one lucky transition gives it full value) is
-    planned by its best interval action instead, and exploration draws only intervals;
-    with all actions (paper 3) the landmark action is taken."""
-    point, interval = 3 * 7 + 4, 4 * 7 + 4  # (ux = 0, uy in (0, 300)), (ux in (0, 300), uy in (0, 300))
-    chosen = {}
-    for actions in ("all", "intervals"):
-        problem = RLProblem(0, [0], [5], [1, 2], [7, 7], RLSettings(learner="model", actions=actions))
-        problem.set_plan(
-            torch.tensor([2, 2]),
-            torch.tensor([point, interval]),
-            torch.tensor([0.9, 0.5], dtype=torch.float64),
-            torch.tensor([1.0, 40.0], dtype=torch.float64),
-        )
-        generator = torch.Generator().manual_seed(0)
-        chosen[actions] = problem.choose(2, False, generator)
-        explored = [problem.choose(2, True, generator) for _ in range(400)]
-        codes = torch.tensor([problem.action_codes(a) for a in explored])
-        assert (codes % 2 == 0).all() == (actions == "intervals")
-    assert chosen == {"all": point, "intervals": interval}
-
-
-def test_a_plan_action_set_other_than_all_or_intervals_is_refused():
-    with pytest.raises(ValueError, match="rl.actions"):
-        RLSettings(actions="points")
-
-
-def test_a_plan_of_intervals_values_a_state_only_by_the_actions_it_may_take():
-    """rl.actions intervals: two states on the way to E2; from state 0 an interval action
-    leads to state 1, from which only ux = 0 exactly (a landmark's own value) brings E1 about
-    and E2 follows. With all actions (paper 3) state 0 has value through it; with intervals
-    neither state has any (the plan would be led to a state it cannot leave)."""
-    interval, point = 0 * 3 + 0, 1 * 3 + 0  # motor codes (0, 0) and (1, 0): ux in (-inf, 0) / ux = 0
-    values = {}
-    for actions in ("all", "intervals"):
-        problem = RLProblem(0, [0], [2], [1, 2], [3, 3], RLSettings(learner="model", reward="e2", actions=actions))
-        e2 = problem.n_states + 1  # "E1, then E2"
-        problem.model.add(torch.tensor([0, 1]), torch.tensor([interval, point]), torch.tensor([1, e2]), 2, 9)
-        options.plan([problem], GoodCells(torch.zeros(2, dtype=torch.bool)), {0: 0}, 0.98, 30, "e2")
-        values[actions] = (float(problem.plan_values(0).max()), float(problem.plan_values(1).max()))
-    assert values["all"][0] > 0.9 and values["all"][1] == 1.0
-    assert values["intervals"] == (0.0, 0.0)

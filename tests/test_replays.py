@@ -118,3 +118,6 @@ def test_the_babbling_benchmarks_knowledge_is_evaluated_and_replayed_as_the_agen
     with Image.open(tmp_path / "replays" / "trial_000_uniform.gif") as gif:
         first_trial_steps = gif.n_frames - 1
     assert record["trials"] == 3 and 1 <= first_trial_steps <= 300
+    # the knowledge evaluated is the checkpoint's, not an empty agent's
+    saved = torch.load(babbled_knowledge, weights_only=True)["learner"]["abstraction"]["rules"]["e1"]
+    assert record["knowledge"]["rules"] == len(saved) > 0

@@ -129,17 +129,26 @@ def test_a_crafted_checkpoint_is_refused_without_running_its_payload(tmp_path):
 
 
 def test_evaluate_reads_a_trained_checkpoint(tmp_path):
-    run(config(tmp_path, "train.steps=400"))
+    """devlearn.evaluate of a checkpoint repeats the training curve's evaluation at it, which
+    differs from the untrained learner's on these trials (so the checkpoint was read)."""
+    from devlearn import evaluate as evaluate_cli
+
+    run(config(tmp_path, "train.steps=4000", "train.checkpoint_every=4000", "train.evaluate_at_start=false"))
     done = cli(
         "devlearn.evaluate",
         "agent=tile_sarsa",
-        f"checkpoint={tmp_path}/checkpoints/step_0000400.pt",
+        f"checkpoint={tmp_path}/checkpoints/step_0004000.pt",
         "eval.regime=hard",
         "eval.trials=10",
     )
     assert done.returncode == 0, done.stderr
     record = json.loads(done.stdout)
     assert record["agent"] == "tile_sarsa" and record["trials"] == 10 and record["regime"] == "hard"
+    recorded = [r for r in read_curve(tmp_path / "curve.csv") if r["timestep"] == 4000 and r["regime"] == "hard"]
+    assert record["successes"] == recorded[0]["successes"]
+    untrained = evaluate_cli.run(config(tmp_path, "eval.regime=hard", "eval.trials=10"))
+    summary = ("successes", "wrong_direction", "timeouts", "per_goal")
+    assert [record[k] for k in summary] != [untrained[k] for k in summary]
 
 
 @pytest.mark.parametrize(

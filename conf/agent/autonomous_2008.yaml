@@ -13,7 +13,6 @@ abstraction:                   # the learned abstraction (devlearn/model), one s
     tolerance_fraction: 0.001    # "at a landmark" within this fraction of the variable's range; design §5
     direction_dead_band: 0.01    # |change| per step up to this reads as 0; our choice (above the 0.006 joint-limit rebound)
     break_at_resets: false       # off: a block reset's jump is perceived as motion; measured: docs/ablations.md#break-at-resets
-    replay: 0                    # off (0): rows kept to count a new plan's model from; measured: docs/ablations.md#measured-and-not-adopted
   contingencies:               # when E1 => E2 is a contingency
     min_occurrences: 25          # occurrences of E1 needed; design §5
     min_cooccurrences: 5         # times E2 followed E1 needed; our choice
@@ -25,11 +24,7 @@ abstraction:                   # the learned abstraction (devlearn/model), one s
     min_gain: 0.05               # a landmark must raise the best reliability of the rule's CPT over its variable by this; our choice
     separation_fraction: 0.02    # no new landmark within this fraction of the range of another; our choice
     max_per_variable: 16         # landmarks per variable (bounds every table); our choice
-    direction_landmarks: false   # off: direction-of-change variables keep their one landmark, 0; measured: docs/ablations.md#measured-and-not-adopted
-    relation_zero: false         # off: cx, cy start with no landmark; measured: docs/ablations.md#measured-and-not-adopted
-    gain_in_context: false       # off: a landmark's gain is measured over its variable alone (paper §2); measured: docs/ablations.md#measured-and-not-adopted
     move_nearby: false           # off: a cut too near another rule's landmark is refused; measured: docs/ablations.md#move-nearby
-    move_margin: 0.0             # a move's gain must beat its cost by this (move_nearby only); not measured: docs/ablations.md#measured-and-not-adopted
     move_cost: strength          # a move must beat the gain the landmark gave its drawing rule (move_nearby only); measured: docs/ablations.md#move-cost
   contexts:                    # contexts, CPTs and Good (devlearn/model/context.py)
     theta_sr: 0.6                # Good(CPT(r)) = {q : Pr(succeeds(r) | q) > theta_sr}; paper §3, eq. 1
@@ -37,25 +32,17 @@ abstraction:                   # the learned abstraction (devlearn/model), one s
     min_gain: 0.05               # a context variable must raise the best reliability by this; design §5
     min_count: 20                # activations for a CPT cell to count; our choice (design §5 starts at 5: docs/interpretation.md)
     max_variables: 3             # context variables at most; design §5
-    score: best_cell             # a variable joins the context if it raises the best cell's reliability (paper §2); entropy: docs/ablations.md#measured-and-not-adopted
-    min_information: 0.05        # bits a variable must remove from H(succeeds | C) (score entropy only); our choice
     positions_only: false        # off: any sensor may be a context variable (paper §2); measured: docs/ablations.md#positions-only
   rules:                       # which contingencies become rules, their memory, which rules go
     memory: 200                  # real values of all variables kept for the last 200 activations; paper §2
     search_every: 20             # landmark and context search every 20 activations; design §5
     tau: 20                      # I_r = brel_t - brel_(t - tau) over tau activations; design §5, paper eq. 2
-    antecedent_gate: true        # E1 must be a motor event or reliably predicted; paper §4
-    chain_gate: false            # off: any rule's reliable prediction makes its E2 reachable (paper §4); measured: docs/ablations.md#measured-and-not-adopted
     predicted_reliability: 0.6   # "reliably predicted" = a rule for the event with this best reliability; design §5
-    move_by_direction: true      # an event on a magnitude (d -> 0) is reachable by moving it through its direction; our choice (docs/interpretation.md)
-    interval_consequents: true   # E2 may be a magnitude entering an interval, not only reaching a landmark; our choice (docs/interpretation.md)
     state_before_e1: false       # off: an activation records the row at which E1 is seen; measured: docs/ablations.md#state-before-e1
-    state_from_command: false    # off (true: an activation records the row its command was issued on); measured: docs/ablations.md#measured-and-not-adopted
     drop_reliability: 0.3        # drop a rule whose best reliability is below this ...; design §5
     drop_after: 200              # ... after this many activations; design §5
     max_rules: 300               # rules at most, the top of the paper's 250-300; our choice (paper §6)
     max_new_rules: 10            # rules made per learning pass, strongest contingencies first; our choice
-    replace_redundant: true      # at the cap, a contingency for an event no rule predicts replaces a redundant rule; our choice (docs/interpretation.md)
     replace_outpredicted: false  # off: at the cap any rule whose consequent another predicts may be replaced; measured: docs/ablations.md#replace-outpredicted
     reject_for: 0                # off (0): a dropped contingency never becomes a rule again; measured: docs/ablations.md#reject-for
     judge_since_reliable: false  # off: a rule is judged on all its activations (design §5); measured: docs/ablations.md#judge-and-shelve
@@ -68,19 +55,13 @@ rl:                            # the RL problem of each rule with |C| > 1 and Go
   reward: good                 # 1 on entering Good (paper §3); e2 = the rule's outcome: docs/ablations.md#model-plans
   iterations: 30               # value-iteration sweeps after each learning pass (learner model); our choice (0.9^30 = 0.04)
   step_gamma: 0.98             # the model's discount per timestep (0.9 per 5-step window); our choice
-  prior_stays: 0.0             # phantom stays per (state, action) before any data (0: none); measured: docs/ablations.md#measured-and-not-adopted
-  prior_failures: 0.0          # phantom failures per (state, action), in training too (0: none); measured: docs/ablations.md#measured-and-not-adopted
   goal_prior_failures: 0.0     # phantom failures per (state, action) when acting for a goal (0: none); measured: docs/ablations.md#goal-prior-failures
   keep_reordered: false        # off: a context in another order poses a new problem; measured: docs/ablations.md#keep-reordered
-  pose_without_good: false     # off: a problem only once Good has a cell (paper §3); measured: docs/ablations.md#measured-and-not-adopted
   reach_unplanned: false       # off: where no action has value, the plan's choice (ties at random); measured: docs/ablations.md#reach-unplanned
   plan_variables: 0            # off (0): a plan's state is its context alone; measured: docs/ablations.md#plan-variables
   settle_steps: 0              # off (0): every timestep counts in the model; measured: docs/ablations.md#settle-steps
-  restore_splits: false        # off: a split's dropped transitions are lost; measured: docs/ablations.md#measured-and-not-adopted
   inherit_splits: false        # off: a split cell's transitions are dropped; measured: docs/ablations.md#inherit-splits
   shelve_plans: false          # off: a plan given up for a new context is gone; measured: docs/ablations.md#judge-and-shelve
-  command: uniform             # a plan action's motor value, drawn inside its qualitative value (paper §3); centre: docs/ablations.md#measured-and-not-adopted
-  actions: all                 # the plan's actions Q(ux) x Q(uy) (paper §3); intervals: docs/ablations.md#measured-and-not-adopted
 explore:                       # the activation loop (paper §4)
   babble_probability: 0.2      # a random motor babbling action with this probability; paper §4
   min_weight: 0.001            # w_r = max(epsilon, I_r P_r), epsilon = 0.001; paper §4
@@ -94,4 +75,3 @@ explore:                       # the activation loop (paper §4)
   max_action_steps: 50         # ... or after this many steps (2.5 s); our choice
   competence_progress: false   # off: w_r = max(epsilon, I_r P_r) (paper §4); measured: docs/ablations.md#competence-progress
   competence_window: 10        # training attempts per window of the competence progress CP_r; our choice
-  goal_best_cell: false        # off: a goal's rule with an empty Good fires E1 where the hand is; measured: docs/ablations.md#measured-and-not-adopted

@@ -49,14 +49,6 @@ def sample_motor(
     return low + (high - low) * float(torch.rand((), generator=generator, dtype=torch.float64))
 
 
-def centre_motor(spaces: QuantitySpaces, motor: int, code: int, bounds: tuple[float, float]) -> float:
-    """The centre of a qualitative value of `motor` within its range (rl.command centre)."""
-    low, high = motor_range(spaces, motor, code, bounds)
-    if low >= high:
-        return float(min(low, bounds[1]))
-    return 0.5 * (low + high)
-
-
 class Backchainer:
     def __init__(
         self,

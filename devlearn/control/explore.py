@@ -30,7 +30,7 @@ import numpy as np
 import torch
 
 from devlearn.control import options
-from devlearn.control.backchain import Backchainer, centre_motor, sample_motor
+from devlearn.control.backchain import Backchainer, sample_motor
 from devlearn.control.rl_problem import RLProblem, RLProblems, RLSettings
 from devlearn.model.abstraction import Abstraction
 
@@ -51,7 +51,6 @@ class ExploreSettings:
     max_action_steps: int = 50
     competence_progress: bool = False  # w_r = max(epsilon, I_r P_r + CP_r): practice while competence changes
     competence_window: int = 10  # CP_r compares the success of the last this many attempts with the ones before
-    goal_best_cell: bool = False  # acting for a goal, a rule whose Good set is empty aims at its best known cell
 
     def __post_init__(self) -> None:
         if self.competence_window < 1:
@@ -129,29 +128,6 @@ class Knowledge:
                 settle_steps=settings.settle_steps,
             )
 
-    def _count_from_replay(self, posed, split_cells_only: bool = False) -> None:
-        """stream.replay: a newly posed problem's model counts the kept stream at once, so a rule
-        whose context changed does not start its plan from nothing (options learned from all
-        the experience kept, not only the experience since the problem was posed); with
-        split_cells_only (rl.restore_splits), a problem whose cells a landmark split this pass
-        counts again just the transitions the split dropped."""
-        model = self.abstraction
-        rules = [self.index_of[problem.rule_uid] for problem in posed]
-        column_of = {problem.rule_uid: column for column, problem in enumerate(posed)}
-        motor_e1 = model.motor[model.rules.e1[rules, 0]]
-        for codes, activated, succeeded in model.replay(rules):
-            options.observe(
-                posed,
-                column_of,
-                motor_e1,
-                codes,
-                activated,
-                succeeded,
-                with_outcomes=self.problems.settings.reward == "e2",
-                settle_steps=self.problems.settings.settle_steps,
-                split_cells_only=split_cells_only,
-            )
-
     def record_attempt(self, rule_uid: int, succeeded: bool) -> None:
         """One training attempt at a rule (explore.competence_progress)."""
         window = self.explore.competence_window
@@ -174,25 +150,16 @@ class Knowledge:
     def refresh(self) -> None:
         model = self.abstraction
         self.tables = model.context_tables()
-        posed = self.problems.sync(model.rules, self.tables, model.spaces)
+        self.problems.sync(model.rules, self.tables, model.spaces)
         self.index_of = {uid: i for i, uid in enumerate(model.rules.uid.tolist())}
         self.improvement = model.rules.improvement()
-        settings = self.problems.settings
-        if settings.learner == "model" and posed and model.config.stream.replay > 0:
-            self._count_from_replay(posed)
-        split = [p for p in self.problems.problems.values() if p.split_cells and p not in posed]
-        if settings.learner == "model" and settings.restore_splits and split and model.config.stream.replay > 0:
-            self._count_from_replay(split, split_cells_only=True)
-        for problem in self.problems.problems.values():
-            problem.split_cells = []
-        if settings.learner == "model":
+        if self.problems.settings.learner == "model":
             self.exploring_plans = None  # planned afresh: nothing to restore
             self.plan()
 
     def plan(self) -> None:
-        """rl.learner = model: every problem's plan from its model at once, with the priors of
-        the use at hand: exploring (rl.prior_failures) or acting greedily for a goal
-        (rl.goal_prior_failures)."""
+        """rl.learner = model: every problem's plan from its model at once, with the prior of
+        the use at hand: none exploring, rl.goal_prior_failures acting greedily for a goal."""
         settings = self.problems.settings
         options.plan(
             self.problems.problems.values(),
@@ -201,8 +168,7 @@ class Knowledge:
             settings.step_gamma,
             settings.iterations,
             settings.reward,
-            settings.prior_stays,
-            settings.goal_prior_failures if self.planned_for_goals else settings.prior_failures,
+            settings.goal_prior_failures if self.planned_for_goals else 0.0,
         )
 
     def use_plans(self, for_goals: bool) -> None:
@@ -210,12 +176,11 @@ class Knowledge:
         plans back afterwards exactly as they were, so an evaluation leaves training as it
         would have gone without it. Exploration should try the way a lucky transition suggests
         (it is how the model learns it is not one); a goal should take the way tried often."""
-        self.tables.best_when_empty = for_goals and self.explore.goal_best_cell
         settings = self.problems.settings
         if settings.learner != "model" or for_goals == self.planned_for_goals:
             return
         self.planned_for_goals = for_goals
-        if settings.goal_prior_failures == settings.prior_failures:
+        if settings.goal_prior_failures == 0.0:
             return
         if for_goals:
             problems = self.problems.problems
@@ -388,10 +353,7 @@ class Controller:
             self.command = toward
         else:
             motor_codes = zip(problem.motors, problem.action_codes(action))
-            if problem.settings.command == "centre":  # one command per action: the plan's steps show what it does
-                motor_values = [centre_motor(spaces, m, c, knowledge.bounds) for m, c in motor_codes]
-            else:
-                motor_values = [sample_motor(spaces, m, c, c, knowledge.bounds, self.generator) for m, c in motor_codes]
+            motor_values = [sample_motor(spaces, m, c, c, knowledge.bounds, self.generator) for m, c in motor_codes]
             self.command = torch.tensor(motor_values, dtype=torch.float64)
         self.age = 0
         self.rl = RLStep(problem, state, action, taken, knowledge.landmarks_seen)
@@ -402,7 +364,7 @@ class Controller:
         it, by backchaining (as a one-variable context is reached); None where the plan has a
         way, Good is empty or no chain moves that variable."""
         knowledge = self.knowledge
-        if float(problem.plan_values(state).max()) > 0:
+        if float(problem.values(state).max()) > 0:
             return None
         context = knowledge.abstraction.rules.context_of(rule)  # Good's variables: the plan's first ones
         if problem.context[: len(context)] != context:

@@ -184,16 +184,13 @@ def observe(
     succeeded: torch.Tensor,
     with_outcomes: bool,
     settle_steps: int = 0,
-    split_cells_only: bool = False,
 ) -> None:
     """Feed a resolved stretch of the stream to every problem's model.
 
     codes [T + 1, V]: rows 0..T (the command issued at row t in its motor columns);
     activated, succeeded [T, R]: rule r's E1 seen at row t + 1, and whether E2 followed.
     Transition t goes from row t to row t + 1 under row t's command; with settle_steps k it
-    counts only once that command's qualitative action has been held k rows. With
-    split_cells_only, only the transitions a landmark's split dropped are counted (from a split
-    state or action, or into a split state: rl.restore_splits)."""
+    counts only once that command's qualitative action has been held k rows."""
     if len(codes) < 2:
         return
     keep = None
@@ -212,29 +209,11 @@ def observe(
                 fired = torch.cat([torch.zeros(1, dtype=torch.bool), fired[:-1]])
                 outcome = torch.cat([torch.zeros(1, dtype=torch.long), outcome[:-1]])
             following = torch.where(fired, problem.n_states + outcome, following)
-        chosen = None
         if settle_steps > 0:
             if keep is None:  # every problem acts on the same motors
                 keep = settled(codes[:, problem.motors], settle_steps)
-            chosen = keep
-        if split_cells_only:
-            split = split_transitions(problem, codes, following >= problem.n_states)
-            chosen = split if chosen is None else chosen & split
-        if chosen is not None:
-            now, actions, following = now[chosen], actions[chosen], following[chosen]
+            now, actions, following = now[keep], actions[keep], following[keep]
         problem.model.add(now, actions, following, problem.n_states, problem.n_actions)
-
-
-def split_transitions(problem, codes: torch.Tensor, terminal: torch.Tensor) -> torch.Tensor:
-    """[T] the transitions of codes [T + 1, V] that touch the problem's split cells, as
-    TransitionModel.remap drops them: from a split state or action, or into a split state
-    (not an outcome)."""
-    touching = torch.zeros(len(codes) - 1, dtype=torch.bool)
-    for on_states, axis, low, high in problem.split_cells:
-        column = codes[:, problem.context[axis] if on_states else problem.motors[axis]]
-        inside = (column >= low) & (column <= high)
-        touching |= inside[:-1] | (inside[1:] & ~terminal) if on_states else inside[:-1]
-    return touching
 
 
 def plan(
@@ -244,21 +223,18 @@ def plan(
     gamma: float,
     iterations: int,
     reward: str,
-    prior_stays: float = 0.0,
     prior_failures: float = 0.0,
 ) -> None:
     """Value iteration over every problem's model at once; writes Q into the problems.
 
-    gamma: the discount per timestep. Priors, in phantom transitions of every (s, a) before
-    any data, so an action seen a few times is not trusted at once: prior_stays stayed in s
-    (a delay), prior_failures ended the plan with nothing (value 0), which shrinks Q(s, a)
-    toward 0 by n / (n + prior_failures): the max over 81-195 actions otherwise takes the
-    one lucky transition seen once."""
+    gamma: the discount per timestep. prior_failures: phantom transitions of every (s, a),
+    before any data, that ended the plan with nothing (value 0), so an action seen a few times
+    is not trusted at once: Q(s, a) shrinks toward 0 by n / (n + prior_failures), where the max
+    over 81-195 actions otherwise takes the one lucky transition seen once."""
     problems = [p for p in problems if len(p.model) and p.rule_uid in rule_of]
     if not problems:
         return
     pair_index, pair_state, following, final, final_value, counts, stays, spans = [], [], [], [], [], [], [], []
-    usable = []  # per pair: may the plan take its action (rl.actions)? V(s) is the max over those only
     n_states = n_pairs = 0
     for problem in problems:
         size, n_actions = problem.n_states, problem.n_actions
@@ -277,18 +253,13 @@ def plan(
         final_value.append(torch.where(outcome, (after - size).to(torch.float64), 1.0))
         counts.append(problem.model.counts)
         spans.append((pairs, n_pairs))
-        allowed = problem.allowed()
-        usable.append(torch.ones(len(pairs), dtype=torch.bool) if allowed is None else allowed[pairs % n_actions])
         n_states += size
         n_pairs += len(pairs)
     pair_index, pair_state, following = torch.cat(pair_index), torch.cat(pair_state), torch.cat(following)
     final, final_value, counts, stay = torch.cat(final), torch.cat(final_value), torch.cat(counts), torch.cat(stays)
-    usable = torch.cat(usable)
     totals = torch.zeros(n_pairs, dtype=torch.float64).index_add_(0, pair_index, counts)
-    prior = totals + prior_stays + prior_failures
-    weight = counts / prior[pair_index]  # p(s' | s, a); the phantom failures' share leads to value 0
+    weight = counts / (totals + prior_failures)[pair_index]  # p(s' | s, a); the phantom failures' share: value 0
     staying = torch.zeros(n_pairs, dtype=torch.float64).index_add_(0, pair_index, torch.where(stay, weight, 0.0))
-    staying += prior_stays / prior
     weight = torch.where(stay, 0.0, weight) / (1 - gamma * staying)[pair_index]  # the action held until s is left
     # the sweeps on numpy views: bincount sums each pair's transitions in order, as index_add_
     # would, and a pair's state is sorted (pairs are unique keys per problem, problems in turn),
@@ -301,15 +272,12 @@ def plan(
     moving = ~final.numpy()[live]  # the transitions whose target is the next state's value
     contribution = sweep_weight * final_value.numpy()[live]  # an outcome's share is the same every sweep
     moving_weight, moving_to = sweep_weight[moving], following.numpy()[live][moving]
-    not_usable = None if bool(usable.all()) else ~usable.numpy()
     value = np.zeros(n_states)  # a state with no pair seen stays at 0
     q = np.zeros(n_pairs)
     for _ in range(iterations):
         contribution[moving] = moving_weight * (gamma * value[moving_to])
         q = np.bincount(sweep_pair, contribution, minlength=n_pairs).astype(np.float64, copy=False)  # int if empty
-        # a pair the plan may not take counts as no value (every Q is >= 0, so the max is exact)
-        best = q if not_usable is None else np.where(not_usable, 0.0, q)
-        value[planned_states] = np.maximum.reduceat(best, starts)
+        value[planned_states] = np.maximum.reduceat(q, starts)
     q = torch.from_numpy(q)
     for problem, (pairs, start) in zip(problems, spans):
         mine = slice(start, start + len(pairs))

@@ -6,9 +6,8 @@ For a rule r = <C : E1 => E2> with |C| > 1 and Good(CPT(r)) non-empty the agent 
                                         (the same mixed-radix cells as CPT(r):
                                         devlearn/qualitative/cells.py)
   actions  A = Q(ux) x Q(uy)            a qualitative value per motor; the motor takes a
-                                        random real value inside it (rl.command centre: the
-                                        cell's centre), held until the state changes or the
-                                        context's real values stop changing
+                                        random real value inside it, held until the state
+                                        changes or the context's real values stop changing
   reward   1 on reaching Good(CPT(r)) (goal-reward representation), which ends the episode
   learner  tabular Sarsa(lambda), lambda = 0.9, gamma = 0.9, alpha = 1 / n(s, a),
            epsilon-greedy with epsilon = 0.25, episodes of at most 20 actions
@@ -44,37 +43,21 @@ class RLSettings:
     reward: str = "good"  # model: "good" (1 on entering Good, paper 3) or "e2" (E1's outcome: 1 if E2 followed)
     iterations: int = 30  # model: value-iteration sweeps after each learning pass
     step_gamma: float = 0.98  # model: the discount per timestep
-    prior_stays: float = 0.0  # model: phantom timesteps each (s, a) stayed in s, before any data
-    prior_failures: float = 0.0  # model: phantom transitions of each (s, a) that ended the plan with nothing
-    goal_prior_failures: float = 0.0  # model: the same, in the plans the agent acts on greedily for a goal
+    goal_prior_failures: float = 0.0  # model: phantom failures of each (s, a) in the plans acted on for a goal
     keep_reordered: bool = False  # a plan whose variables come back in another order keeps its problem
-    pose_without_good: bool = False  # model + e2: a rule's plan is posed before its Good set has a cell
     reach_unplanned: bool = False  # where no action has value (the plan knows no way on), backchain toward Good
     plan_variables: int = 0  # model + e2: a plan's state has at least this many variables (0: the context's)
     settle_steps: int = 0  # model: a timestep counts once its command's qualitative action was held this long
-    restore_splits: bool = False  # model + stream.replay: a landmark's split cells recount their transitions
     inherit_splits: bool = False  # model: a landmark's new cells take the transitions of the cell it split
     shelve_plans: bool = False  # a rule's plan given up for a new context is kept, and taken back if it returns
-    command: str = "uniform"  # a plan action's motor value: "uniform" in its cell (paper 3) or the cell's "centre"
-    actions: str = "all"  # the plan's actions: "all" of Q(ux) x Q(uy) (paper 3) or its "intervals" (no landmark value)
 
     def __post_init__(self) -> None:
         if self.learner not in ("sarsa", "model"):
             raise ValueError(f"rl.learner must be sarsa or model, got {self.learner!r}")
         if self.reward not in ("good", "e2"):
             raise ValueError(f"rl.reward must be good or e2, got {self.reward!r}")
-        if self.command not in ("uniform", "centre"):
-            raise ValueError(f"rl.command must be uniform or centre, got {self.command!r}")
-        priors = ("prior_stays", "prior_failures", "goal_prior_failures")
-        negative = [f"rl.{name} = {getattr(self, name)}" for name in priors if getattr(self, name) < 0]
-        if negative:
-            raise ValueError(f"priors must be >= 0, got {', '.join(negative)}")
-        if self.actions not in ("all", "intervals"):
-            raise ValueError(f"rl.actions must be all or intervals, got {self.actions!r}")
-        if self.inherit_splits and self.restore_splits:
-            raise ValueError("rl.inherit_splits and rl.restore_splits both refill a split cell: choose one")
-        if self.pose_without_good and (self.learner != "model" or self.reward != "e2"):
-            raise ValueError("rl.pose_without_good needs a plan aimed at E2 (rl.learner=model, rl.reward=e2)")
+        if self.goal_prior_failures < 0:
+            raise ValueError(f"rl.goal_prior_failures must be >= 0, got {self.goal_prior_failures}")
 
 
 def split_index(size: int, insertion: Insertion) -> torch.Tensor:
@@ -109,13 +92,9 @@ class RLProblem:
         self.visits = torch.zeros(0, self.n_actions, dtype=torch.long)
         self.trace = torch.zeros(0, self.n_actions, dtype=torch.float64)
         self.traced: list[int] = []  # flat (row, action) cells with a trace this episode
-        self._allowed: torch.Tensor | None = None  # rl.actions: cached mask of allowed actions
         self.episodes = 0
         self.reached = 0  # episodes that reached Good
         self.model = TransitionModel()  # rl.learner = model: n(s, a, s') from every timestep
-        # cells split by landmarks since the last learning pass, whose transitions the model
-        # dropped: (on_states, axis, low code, high code) in today's codes (rl.restore_splits)
-        self.split_cells: list[tuple[bool, int, int, int]] = []
 
     @property
     def n_states(self) -> int:
@@ -139,22 +118,6 @@ class RLProblem:
         row = self.row_of.get(state)
         return torch.zeros(self.n_actions, dtype=torch.float64) if row is None else self.q[row]
 
-    def allowed(self) -> torch.Tensor | None:
-        """[A] the actions the plan may take (rl.actions intervals: those whose every motor value
-        is an open interval, never a landmark's own value, a command within 1e-3 of the range of
-        one point that babbling hardly ever issues); None = all of them."""
-        if self.settings.actions == "all":
-            return None
-        if self._allowed is None or len(self._allowed) != self.n_actions:
-            codes = torch.stack(cells.cell_codes(torch.arange(self.n_actions), self.action_sizes))
-            self._allowed = (codes % 2 == 0).all(dim=0)
-        return self._allowed
-
-    def plan_values(self, state: int) -> torch.Tensor:
-        """[A] Q(s, .) over the actions allowed; -inf where an action is not (rl.actions)."""
-        values, allowed = self.values(state), self.allowed()
-        return values if allowed is None else values.masked_fill(~allowed, float("-inf"))
-
     def _row(self, state: int) -> int:
         row = self.row_of.get(state)
         if row is None:
@@ -167,13 +130,9 @@ class RLProblem:
     # ------------------------------------------------------------------ Sarsa(lambda)
     def choose(self, state: int, explore: bool, generator: torch.Generator) -> int:
         """epsilon-greedy (greedy when not exploring); ties broken at random."""
-        allowed = self.allowed()
         if explore and float(torch.rand((), generator=generator)) < self.settings.epsilon:
-            if allowed is not None:
-                choices = allowed.nonzero().reshape(-1)
-                return int(choices[torch.randint(len(choices), (), generator=generator)])
             return int(torch.randint(self.n_actions, (), generator=generator))
-        values = self.plan_values(state)
+        values = self.values(state)
         best = (values == values.max()).nonzero().reshape(-1)
         return int(best[torch.randint(len(best), (), generator=generator)])
 
@@ -229,8 +188,7 @@ class RLProblem:
 
     def greedy_policy(self) -> dict[int, int]:
         """{state: best action} over the states where some action has been tried."""
-        allowed = self.allowed()
-        best = (self.q if allowed is None else self.q.masked_fill(~allowed, float("-inf"))).argmax(dim=1).tolist()
+        best = self.q.argmax(dim=1).tolist()
         tried = (self.visits.sum(dim=1) > 0).tolist()
         return {state: best[row] for state, row in sorted(self.row_of.items()) if tried[row]}
 
@@ -239,18 +197,7 @@ class RLProblem:
         """Split the axis of the variable that got a landmark (context or motor): the split
         value's row (or action column) is copied into the three that replace it; the model's
         transitions through the split value are dropped, or handed to the new cells with
-        rl.inherit_splits (and noted in `split_cells`)."""
-        axes = {True: self.context, False: self.motors}
-        self.split_cells = [
-            (on_states, axis, *insertion.new_range(low, high))
-            if axes[on_states][axis] == insertion.variable
-            else (on_states, axis, low, high)
-            for on_states, axis, low, high in self.split_cells
-        ]
-        for on_states, variables in axes.items():
-            if insertion.variable in variables:
-                split = insertion.split_code
-                self.split_cells.append((on_states, variables.index(insertion.variable), split, split + 2))
+        rl.inherit_splits."""
         if insertion.variable in self.motors:
             axis = self.motors.index(insertion.variable)
             self.model.remap(insertion, axis, False, self.state_sizes, self.action_sizes, self.settings.inherit_splits)
@@ -294,10 +241,6 @@ class RLProblem:
         states = torch.tensor(list(self.row_of), dtype=torch.long)
         moved = cells.reorder(states, self.state_sizes, order).tolist() if len(states) else []
         self.row_of = dict(zip(moved, self.row_of.values()))
-        self.split_cells = [
-            (on_states, order.index(axis) if on_states else axis, low, high)
-            for on_states, axis, low, high in self.split_cells
-        ]
         self.context = list(context)
         self.state_sizes = [self.state_sizes[i] for i in order]
 
@@ -322,7 +265,11 @@ class RLProblem:
         problem = cls(
             state["rule_uid"], state["context"], state["state_sizes"], state["motors"], state["action_sizes"], settings
         )
+        from devlearn.checkpoints import expect_shape
+
         problem.row_of = dict(state["row_of"])
+        for name in ("q", "visits", "trace"):  # a row per state visited, a column per action
+            expect_shape(f"RL problem's {name}", state[name], (len(problem.row_of), problem.n_actions))
         problem.q, problem.visits, problem.trace = state["q"].clone(), state["visits"].clone(), state["trace"].clone()
         problem.episodes, problem.reached = state["episodes"], state["reached"]
         problem.model.load_state_dict(state["model"])
@@ -334,8 +281,7 @@ class RLProblems:
     """The agent's RL problems, kept in step with its rules.
 
     After each learning pass `sync` poses a problem for every rule with |C| > 1 and a
-    non-empty Good set (rl.pose_without_good, with a plan aimed at E2: Good empty or not, since
-    such a plan's target is E2 and it needs no Good cell); a problem stays while its rule
+    non-empty Good set; a problem stays while its rule
     lives with the same context (a rule whose context changes poses a new problem over the
     new state space: our choice, the paper is silent; with rl.keep_reordered, one over the
     same variables in another order is kept, its axes reordered). With rl.shelve_plans, the
@@ -401,7 +347,7 @@ class RLProblems:
             shelved = self.shelf.get(uid)
             if existing is not None and self.settings.shelve_plans:
                 self.shelf[uid] = existing  # the plan given up, in place of an older one
-            if len(context) > 1 and (self.settings.pose_without_good or bool(tables.good_mask(r).any())):
+            if len(context) > 1 and bool(tables.good_mask(r).any()):
                 if shelved is not None and sorted(shelved.context) == sorted(context):
                     if shelved.context != context:
                         shelved.reorder(context)

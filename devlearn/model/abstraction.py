@@ -45,7 +45,6 @@ class StreamSettings:
     tolerance_fraction: float = 1e-3
     direction_dead_band: float = 0.01
     break_at_resets: bool = False
-    replay: int = 0
 
 
 @dataclass
@@ -67,11 +66,7 @@ class LandmarkSettings:
     min_gain: float = 0.05
     separation_fraction: float = 0.02
     max_per_variable: int = 16
-    direction_landmarks: bool = False
-    relation_zero: bool = False
-    gain_in_context: bool = False  # the gain may also be measured within the rule's context
     move_nearby: bool = False  # a cut too near another rule's landmark may move it
-    move_margin: float = 0.0  # move_nearby: by how much the move's gain must beat its cost
     move_cost: str = "strength"  # move_nearby: a move's cost, the landmark's strength or the rules' loss now
 
     def __post_init__(self) -> None:
@@ -86,18 +81,12 @@ class RuleSettings:
     memory: int = 200
     search_every: int = 20
     tau: int = 20
-    antecedent_gate: bool = True
-    chain_gate: bool = False
     predicted_reliability: float = 0.6
-    move_by_direction: bool = True
-    interval_consequents: bool = True
     state_before_e1: bool = False
-    state_from_command: bool = False
     drop_reliability: float = 0.3
     drop_after: int = 200
     max_rules: int = 300
     max_new_rules: int = 10
-    replace_redundant: bool = True
     replace_outpredicted: bool = False  # a replaced rule's consequent has a predictor at least as reliable
     reject_for: int = 0  # timesteps a dropped contingency stays out (0: for good)
     judge_since_reliable: bool = False  # a rule is judged on drop_after activations since it was last reliable
@@ -151,9 +140,6 @@ _SECTIONS = {
 }
 
 
-RELATIONS = ("cx", "cy")  # the hand's position in the block's frame
-
-
 def default_ranges(geometry) -> dict[str, float]:
     """Span of each variable in the arm/block world, for tolerances and landmark spacing."""
     reach = max(high - low for low, high in zip(geometry.reach_low, geometry.reach_high))
@@ -197,24 +183,15 @@ class Abstraction:
                 self.spaces.insert(i, 0.0)
             elif kind == "boolean":
                 self.spaces.insert(i, 0.5)
-            elif landmarks.relation_zero and self.names[i] in RELATIONS:
-                self.spaces.insert(i, 0.0)  # which side of the block the hand is on
         self.table = ContingencyTable(EventIndex(self.spaces.n_values()), stream.window)
         self.rules = RuleSet(n, config.rules.memory, config.contexts.max_variables, config.rules.tau)
         self.motor = torch.tensor([k == "motor" for k in self.kinds])
         # a direction of change is -, 0 or +: no speed thresholds unless configured
-        self.learns_landmarks = [landmarks.direction_landmarks or kind != "direction" for kind in self.kinds]
+        self.learns_landmarks = [kind != "direction" for kind in self.kinds]
         # magnitude variable -> its direction-of-change variable: how a position is moved
-        self.rates = perception.rates_of(self.variables) if config.rules.move_by_direction else {}
+        self.rates = perception.rates_of(self.variables)
         self.motor_columns = self.motor.nonzero().reshape(-1).numpy()
         self.carry = torch.zeros(0, n, dtype=torch.float64)  # last window + 1 rows, unresolved
-        # stream.replay: the last rows of real values lived, as segments of an unbroken stream
-        # (a new problem's transition model is counted from them: Knowledge.refresh)
-        self.replay_segments: list[torch.Tensor] = []
-        self.replay_breaks: list[bool] = []  # whether each segment starts a new stream
-        self.replay_break_next = True
-        # rules.state_from_command: the row at which the command in force at carry[0] was issued
-        self.command_origin: torch.Tensor | None = None
         self.buffer = np.zeros((stream.chunk, n), dtype=np.float64)  # rows not yet processed
         self.buffered = 0
         self.timestep = 0
@@ -262,45 +239,6 @@ class Abstraction:
         window span the jump (the last `window` rows' activations are not resolved)."""
         self.flush()
         self.carry = self.carry[:0]
-        self.command_origin = None
-        self.replay_break_next = True
-
-    def _keep_for_replay(self, rows: torch.Tensor) -> None:
-        limit = self.config.stream.replay
-        if limit <= 0:
-            return
-        self.replay_segments.append(rows.clone())
-        self.replay_breaks.append(self.replay_break_next)
-        self.replay_break_next = False
-        kept = sum(len(segment) for segment in self.replay_segments)
-        while kept - len(self.replay_segments[0]) >= limit:  # keep at least `limit` rows
-            kept -= len(self.replay_segments[0])
-            self.replay_segments.pop(0)
-            self.replay_breaks.pop(0)
-            self.replay_breaks[0] = True  # what came before it is forgotten
-
-    def replay(self, rules: list[int]) -> list[tuple[torch.Tensor, torch.Tensor, torch.Tensor]]:
-        """The kept stream (stream.replay rows), read with today's landmarks: per unbroken stretch,
-        codes [T + 1, V] and, for the given rules, activated and succeeded [T, len(rules)] (E1
-        seen at row t + 1, E2 within the window after), as the stream callbacks give them."""
-        stretches, current = [], []
-        for segment, starts in zip(self.replay_segments, self.replay_breaks):
-            if starts and current:
-                stretches.append(torch.cat(current))
-                current = []
-            current.append(segment)
-        if current:
-            stretches.append(torch.cat(current))
-        window, picked = self.config.stream.window, torch.tensor(rules, dtype=torch.long)
-        out = []
-        for values in stretches:
-            resolvable = len(values) - 1 - window
-            if resolvable <= 0:
-                continue
-            codes = self.spaces.code(values)
-            activated, succeeded = self._outcomes(codes, resolvable, picked)
-            out.append((codes[: resolvable + 1], activated, succeeded))
-        return out
 
     def _outcomes(self, codes: torch.Tensor, resolvable: int, rules: torch.Tensor | None = None):
         """[resolvable, R] activated (E1 entered at row t + 1) and succeeded (E2 entered within
@@ -316,7 +254,6 @@ class Abstraction:
 
     def _update(self, rows: torch.Tensor) -> None:
         window = self.config.stream.window
-        self._keep_for_replay(rows)
         values = torch.cat([self.carry, rows])
         self.timestep += len(rows)
         if len(values) < 2:
@@ -324,18 +261,12 @@ class Abstraction:
             return
         codes = self.spaces.code(values)
         occurrences = self.table.index.occurrences(codes)  # rows 1.. of values
-        origins = self._command_origins(values) if self.config.rules.state_from_command else None
         # rows whose window [t, t + window] is complete; the rest wait in the carry
         resolvable = max(0, len(occurrences) - window)
         self.table.add(occurrences, resolvable)
         if len(self.rules) and resolvable:
             activated, succeeded = self._outcomes(codes, resolvable)
-            if self.config.rules.state_from_command:
-                # the state the command that brought E1 about was issued on: for E1 seen at row
-                # t + 1, the last row <= t at which the motors changed (a motor event's own row)
-                from_before = ~self.motor[self.rules.e1[:, 0]]
-                self.rules.record(activated, succeeded, values[1:][:resolvable], origins[:-1][:resolvable], from_before)
-            elif self.config.rules.state_before_e1:
+            if self.config.rules.state_before_e1:
                 # the state E1 was brought about from: a sensor event's previous row (its cause,
                 # the command, was issued there), a motor event's own row
                 from_before = ~self.motor[self.rules.e1[:, 0]]
@@ -347,23 +278,7 @@ class Abstraction:
                 activated = succeeded = torch.zeros(resolvable, 0, dtype=torch.bool)
             for callback in self.on_stream:
                 callback(codes[: resolvable + 1], activated, succeeded)
-        if origins is not None:
-            self.command_origin = origins[resolvable].clone()
         self.carry = values[resolvable:]
-
-    def _command_origins(self, values: torch.Tensor) -> torch.Tensor:
-        """[T, V] for each row of `values`, the row at which its command was issued (the last
-        row at or before it where a motor changed; the stream's first row starts a command)."""
-        steps = torch.arange(len(values))
-        motors = values[:, self.motor_columns]
-        changed = torch.zeros(len(values), dtype=torch.bool)
-        changed[1:] = (motors[1:] != motors[:-1]).any(1)
-        changed[0] = self.command_origin is None
-        latest = torch.where(changed, steps, torch.full_like(steps, -1)).cummax(0).values
-        origins = values[latest.clamp(min=0)]
-        if self.command_origin is not None:
-            origins[latest < 0] = self.command_origin
-        return origins
 
     # ------------------------------------------------------------------ learning
     def learn(self) -> None:
@@ -444,28 +359,17 @@ class Abstraction:
                 passes, gain = self._gain(column, after, success)
                 if passes:
                     return variable, value, gain, None
-                # landmarks.gain_in_context: or within the rule's context, where the other context
-                # variables set apart the activations that dilute this variable's cells (a push
-                # forward's cx cut at a face of the block counts only below the block, its cy)
-                if self.config.landmarks.gain_in_context:
-                    others = [v for v in self.rules.context_of(rule) if v != variable]
-                    if others:
-                        rest = self._joint_codes(values, others) * (int(self.spaces.n_values(variable)) + 2)
-                        passes, gain = self._gain(rest + column, rest + after, success)
-                        if passes:
-                            return variable, value, gain, None
             elif self.config.landmarks.move_nearby and not self.motor[variable]:
                 # landmarks.move_nearby: a cut refused for lying within the separation of a
                 # landmark another rule drew moves that landmark here, if that raises this
-                # rule's best cell by min_gain and by more than the landmark gained its own
-                # rule plus move_margin (a contact rule's face cut at cx = -2.0 next to another
-                # rule's -2.17)
+                # rule's best cell by min_gain and by more than the move costs (a contact rule's
+                # face cut at cx = -2.0 next to another rule's -2.17)
                 index = self.spaces.movable(variable, value)
                 if index is None or abs(self.spaces.values(variable)[index] - value) > separation:
                     continue
                 moved = self.spaces.codes_if_moved(variable, values[:, variable], index, value)
                 passes, gain = self._gain(column, moved, success)
-                if passes and gain > self._move_cost(rule, variable, index, value) + self.config.landmarks.move_margin:
+                if passes and gain > self._move_cost(rule, variable, index, value):
                     return variable, value, gain, index
         return None
 
@@ -577,13 +481,10 @@ class Abstraction:
                 self.rejected[(tuple(rules.e1[r].tolist()), tuple(rules.e2[r].tolist()))] = self.timestep
             rules.keep(~drop)
 
-    def predicted(self, usable: torch.Tensor | None = None) -> torch.Tensor:
-        """[E] bool: events some rule reliably predicts (best reliability >= threshold); usable
-        [R] bool: only those rules count."""
+    def predicted(self) -> torch.Tensor:
+        """[E] bool: events some rule reliably predicts (best reliability >= threshold)."""
         index, rules = self.table.index, self.rules
         reliable = rules.best_reliability >= self.config.rules.predicted_reliability  # [R]
-        if usable is not None:
-            reliable = reliable & usable
         variable, low, high = rules.e2[:, 0:1], rules.e2[:, 1:2], rules.e2[:, 2:3]  # [R, 1]
         covers = (
             (variable == index.variable_of[None, :])
@@ -595,31 +496,10 @@ class Abstraction:
     def reachable(self) -> torch.Tensor:
         """[E] bool: events the agent can bring about, the antecedents a new rule may have
         (paper 4: learning spreads outward from the motors): motor events, events a rule
-        reliably predicts, and (move_by_direction) every event on a magnitude variable whose
-        direction of change is reliably predicted both ways (d -> 0 by making d' < 0).
-
-        rules.chain_gate: a rule's prediction counts only if its own antecedent is reachable,
-        grown outward from the motors to a fixed point, so an event is admitted when a chain
-        of reliable rules brings it about from the motors, not when some rule with an
-        unreachable antecedent happens to predict it."""
-        index = self.table.index
-        motor = self.motor[index.variable_of]
-        if not self.config.rules.chain_gate:
-            return self._with_magnitudes(motor | self.predicted())
-        reachable = motor
-        for _ in range(len(self.rules) + 1):  # each round adds at least one event, or stops
-            usable = self._events_reachable(self.rules.e1, reachable)
-            grown = self._with_magnitudes(motor | self.predicted(usable))
-            if torch.equal(grown, reachable):
-                break
-            reachable = grown
-        return reachable
-
-    def _events_reachable(self, events: torch.Tensor, reachable: torch.Tensor) -> torch.Tensor:
-        """[R] bool: whether some code of each event (variable, low, high) is reachable."""
-        offsets = self.table.index.offsets[events[:, 0]]
-        before = torch.cat([torch.zeros(1, dtype=torch.long), reachable.long().cumsum(0)])
-        return (before[offsets + events[:, 2] + 1] - before[offsets + events[:, 1]]) > 0
+        reliably predicts, and every event on a magnitude variable whose direction of change
+        is reliably predicted both ways (d -> 0 by making d' < 0)."""
+        motor = self.motor[self.table.index.variable_of]
+        return self._with_magnitudes(motor | self.predicted())
 
     def _with_magnitudes(self, reachable: torch.Tensor) -> torch.Tensor:
         index = self.table.index
@@ -636,9 +516,7 @@ class Abstraction:
         config, evidence = self.config.rules, self.config.contingencies
         table, index = self.table, self.table.index
         room = min(config.max_new_rules, config.max_rules - len(self.rules))
-        replacing = room <= 0 and config.replace_redundant
-        if room <= 0 and not replacing:
-            return
+        replacing = room <= 0  # the rule set is full: a new rule takes a redundant rule's place
         limit = config.max_new_rules if replacing else room  # each replacement makes its own room
         base = table.base_rate()[None, :]
         lift = table.conditional() - base
@@ -646,13 +524,8 @@ class Abstraction:
         # E1 occurrences, so a handful of chance co-occurrences makes no rule
         spread = torch.sqrt(base * (1 - base) / table.event_counts[:, None].clamp(min=1)).clamp(min=1e-12)
         significant = lift / spread >= evidence.min_z
-        reachable = self.reachable() if config.antecedent_gate else True
-        antecedent_ok = reachable & (table.event_counts >= evidence.min_occurrences)
+        antecedent_ok = self.reachable() & (table.event_counts >= evidence.min_occurrences)
         consequent_ok = ~self.motor[index.variable_of]
-        if not config.interval_consequents:
-            # E2 on a magnitude variable only at a landmark (d -> 0: contact), not "enters an interval"
-            magnitude = torch.tensor([k == "continuous" for k in self.kinds])[index.variable_of]
-            consequent_ok &= ~magnitude | (index.code_of % 2 == 1)
         different = index.variable_of[:, None] != index.variable_of[None, :]
         candidate = (
             antecedent_ok[:, None]
@@ -795,12 +668,6 @@ class Abstraction:
             "table": self.table.state_dict(),
             "rules": self.rules.state_dict(),
             "carry": self.carry.clone(),
-            "command_origin": self.command_origin,
-            "replay": {
-                "segments": [segment.clone() for segment in self.replay_segments],
-                "breaks": list(self.replay_breaks),
-                "break_next": self.replay_break_next,
-            },
             "timestep": self.timestep,
             "rejected": sorted(self.rejected),
             "rejected_at": [self.rejected[pair] for pair in sorted(self.rejected)],
@@ -811,14 +678,11 @@ class Abstraction:
         if state["names"] != self.names:
             raise ValueError("the checkpoint's abstraction was learned over other variables")
         self.spaces.load_state_dict(state["spaces"])
+        if not torch.equal(torch.as_tensor(state["table"]["n_values"]), self.spaces.n_values()):
+            raise ValueError("the checkpoint's contingency table is over other quantity spaces than its landmarks")
         self.table.load_state_dict(state["table"])
         self.rules.load_state_dict(state["rules"])
         self.carry = state["carry"].clone()
-        replay = state.get("replay", {"segments": [], "breaks": [], "break_next": True})
-        self.replay_segments = [segment.clone() for segment in replay["segments"]]
-        self.replay_breaks, self.replay_break_next = list(replay["breaks"]), replay["break_next"]
-        origin = state.get("command_origin")
-        self.command_origin = None if origin is None else origin.clone()
         self.timestep = state["timestep"]
         when = state.get("rejected_at", [0] * len(state["rejected"]))  # older checkpoints: no timesteps
         self.rejected = {tuple(tuple(e) for e in pair): int(t) for pair, t in zip(state["rejected"], when)}

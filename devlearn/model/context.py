@@ -12,7 +12,6 @@ The acting agent reads `Abstraction.context_tables()`, never these settings.
 
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -34,13 +33,7 @@ class ContextSettings:
     min_gain: float = 0.05
     min_count: int = 20
     max_variables: int = 3
-    score: str = "best_cell"  # "best_cell": the best cell's reliability (paper 2); "entropy": H(succeeds | C)
-    min_information: float = 0.05  # entropy: bits a new variable must remove from H(succeeds | C)
     positions_only: bool = False  # contexts over magnitude and boolean variables only, no direction of change
-
-    def __post_init__(self) -> None:
-        if self.score not in ("best_cell", "entropy"):
-            raise ValueError(f"contexts.score must be best_cell or entropy, got {self.score!r}")
 
 
 def reliability_estimate(successes: torch.Tensor, counts: torch.Tensor, z: float = 1.0) -> torch.Tensor:
@@ -52,27 +45,6 @@ def reliability_estimate(successes: torch.Tensor, counts: torch.Tensor, z: float
     centre = p + z * z / (2 * n)
     spread = z * torch.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
     return torch.where(counts > 0, (centre - spread) / (1 + z * z / n), torch.zeros_like(p))
-
-
-def entropy_bits(p: torch.Tensor) -> torch.Tensor:
-    """H(p) of a Bernoulli(p) in bits (0 at p = 0 or 1)."""
-    q = 1 - p
-    return -(torch.special.xlogy(p, p) + torch.special.xlogy(q, q)) / torch.log(torch.tensor(2.0, dtype=p.dtype))
-
-
-def information_score(
-    counts: torch.Tensor, wins: torch.Tensor, known: torch.Tensor, owner: torch.Tensor, n_owners: int
-) -> torch.Tensor:
-    """[owners] -H(succeeds | cell) in bits, each owner's cells weighted by their activations;
-    the cells with too few activations to know (known False) are pooled into one."""
-    rate = wins / counts.clamp(min=1)
-    part = torch.where(known, counts * entropy_bits(rate), torch.zeros_like(rate))
-    zeros = torch.zeros(n_owners, dtype=torch.float64)
-    total = zeros.index_add(0, owner, counts)
-    pooled = zeros.index_add(0, owner, torch.where(known, 0.0, counts))
-    pooled_wins = zeros.index_add(0, owner, torch.where(known, 0.0, wins))
-    entropy = zeros.index_add(0, owner, part) + pooled * entropy_bits(pooled_wins / pooled.clamp(min=1))
-    return -entropy / total.clamp(min=1)
 
 
 def best_cell_reliability(codes: torch.Tensor, success: torch.Tensor, min_count: int) -> float:
@@ -128,9 +100,6 @@ class ContextTables:
         self.overall = reliability_estimate(
             rules.successes[pick].to(torch.float64), rules.activations[pick].to(torch.float64)
         )
-        # explore.goal_best_cell: acting for a goal, a rule whose Good set is empty aims at its
-        # best known cell instead (set by Knowledge.use_plans; exploring, Good is eq. 1 alone)
-        self.best_when_empty = False
         self.owner = torch.repeat_interleave(torch.arange(n_rules), self.cells)  # [cells] the rule of each
         self.best_known = torch.full((n_rules,), -1.0, dtype=torch.float64).scatter_reduce(
             0, self.owner, torch.nan_to_num(self.probability, nan=-1.0), "amax"
@@ -152,33 +121,12 @@ class ContextTables:
     def in_good(self, codes: torch.Tensor) -> torch.Tensor:
         """[V] codes -> [R] bool: the state lies in Good(CPT(r)) (an empty context: the rule's
         one cell)."""
-        cell = self.cell(codes)
-        good = self.probability[self.offsets + cell] > self.theta
-        if self.best_when_empty:
-            good = good | (cell == self.stand_in_cell)
-        return good
+        return self.probability[self.offsets + self.cell(codes)] > self.theta
 
     def good_mask(self, rule: int) -> torch.Tensor:
-        """[cells] bool: Good(CPT(r)) = {q : Pr(succeeds(r) | q) > theta_sr} (paper eq. 1); with
-        best_when_empty, the best known cell where that set is empty."""
+        """[cells] bool: Good(CPT(r)) = {q : Pr(succeeds(r) | q) > theta_sr} (paper eq. 1)."""
         start = int(self.offsets[rule])
-        mask = self.probability[start : start + int(self.cells[rule])] > self.theta
-        if self.best_when_empty and int(self.stand_in_cell[rule]) >= 0:
-            mask[int(self.stand_in_cell[rule])] = True
-        return mask
-
-    @functools.cached_property
-    def stand_in_cell(self) -> torch.Tensor:
-        """[R] explore.goal_best_cell: the first best known cell of each rule whose Good set is
-        empty, -1 where Good has a cell or no cell is known (computed only when a goal asks)."""
-        total = len(self.probability)
-        known = torch.nan_to_num(self.probability, nan=-1.0)
-        best = (known == self.best_known[self.owner]) & (known >= 0)
-        first = torch.full((len(self.cells),), total, dtype=torch.long).scatter_reduce(
-            0, self.owner, torch.where(best, torch.arange(total), total), "amin"
-        )
-        wanted = (first < total) & (self.best_known <= self.theta)
-        return torch.where(wanted, first - self.offsets, -1)
+        return self.probability[start : start + int(self.cells[rule])] > self.theta
 
     def cell_codes(self, rule: int, cell: int) -> list[int]:
         """The context codes of one cell of a rule's table."""
@@ -191,12 +139,6 @@ class ContextTables:
         counts = torch.zeros(len(self.cells), dtype=torch.float64).index_add_(0, self.owner, self.counts)
         wins = torch.zeros(len(self.cells), dtype=torch.float64).index_add_(0, self.owner, self.wins)
         return torch.where(self.best_known < 0, reliability_estimate(wins, counts), self.best_known)
-
-    def information(self) -> torch.Tensor:
-        """[R] -H(succeeds(r) | C) in bits over each rule's stored activations (contexts.score =
-        entropy: a context predicts success in every cell, not only in its best one)."""
-        known = ~torch.isnan(self.probability)
-        return information_score(self.counts, self.wins, known, self.owner, len(self.cells))
 
     def good(self, rule: int) -> list[list[int]]:
         """Good(CPT(r)) as lists of context codes."""
@@ -220,12 +162,10 @@ def learn_contexts(
     A rule keeps the context it has unless the new one is better by `min_gain` on the
     same activations (our choice): contexts that flip on noise would re-pose the rule's
     RL problem over another state space each time."""
-    by_entropy = settings.score == "entropy"
-    min_gain = settings.min_information if by_entropy else settings.min_gain
+    min_gain = settings.min_gain
     result = torch.zeros(len(due), dtype=torch.float64)
     previous = rules.context[due].clone()
-    before = ContextTables(rules, spaces, settings, due)
-    previous_best = before.information() if by_entropy else before.best()
+    previous_best = ContextTables(rules, spaces, settings, due).best()
     groups: dict[int, list[int]] = {}
     for position, rule in enumerate(due):
         groups.setdefault(int(rules.stored[rule]), []).append(position)
@@ -242,9 +182,6 @@ def learn_contexts(
         rules.context[kept] = previous[keep]
         rules.best_reliability[kept] = previous_best[keep]
         result[keep] = previous_best[keep]
-    if by_entropy:  # chosen by information; the best reliability is still the best cell's
-        result = ContextTables(rules, spaces, settings, due).best()
-        rules.best_reliability[due] = result
     return result
 
 
@@ -257,20 +194,15 @@ def _greedy_contexts(
     allowed: torch.Tensor,
     settings: ContextSettings,
 ) -> torch.Tensor:
-    """The greedy search for rules that all have n stored activations; returns the score of
-    the context found (best cell reliability, or -H(succeeds | C) with contexts.score entropy)."""
-    by_entropy = settings.score == "entropy"
-    min_count = settings.min_count
-    min_gain = settings.min_information if by_entropy else settings.min_gain
+    """The greedy search for rules that all have n stored activations; returns the best cell
+    reliability of the context found."""
+    min_count, min_gain = settings.min_count, settings.min_gain
     k, v = len(members), rules.n_variables
     values = rules.values[members, :n].to(torch.float64)  # [K, n, V]
     success = rules.success[members, :n].to(torch.float64)  # [K, n]
     codes = spaces.code(values)  # [K, n, V]
     allowed = allowed & (sizes > 1)[None, :]
-    if by_entropy:
-        best = -entropy_bits(success.sum(1) / max(n, 1))
-    else:
-        best = reliability_estimate(success.sum(1), torch.full((k,), float(n), dtype=torch.float64))
+    best = reliability_estimate(success.sum(1), torch.full((k,), float(n), dtype=torch.float64))
     base = torch.zeros(k, n, dtype=torch.long)  # each sample's context cell, ranked within its rule
     contexts = [[] for _ in range(k)]
     active = torch.ones(k, dtype=torch.bool)
@@ -283,15 +215,11 @@ def _greedy_contexts(
         flat = ((rows[:, None, None] * v + torch.arange(v)[None, None, :]) * width + joint).reshape(-1)
         counts = torch.bincount(flat, minlength=k * v * width)
         wins = torch.bincount(flat, weights=success[:, :, None].expand(k, n, v).reshape(-1), minlength=k * v * width)
-        if by_entropy:  # cells below min_count pooled into one
-            owner = torch.arange(k * v * width) // width
-            score = information_score(counts.to(torch.float64), wins, counts >= min_count, owner, k * v)
-            score = score.reshape(k, v).masked_fill(~allowed, -float("inf"))  # [K, V]
-        else:  # only cells with enough activations count (at most n / min_count per rule and variable)
-            known = (counts >= min_count).nonzero().reshape(-1)
-            rate = reliability_estimate(wins[known], counts[known].to(torch.float64))
-            score = torch.full((k * v,), -1.0, dtype=torch.float64).scatter_reduce(0, known // width, rate, "amax")
-            score = score.reshape(k, v).masked_fill(~allowed, -1.0)  # [K, V]
+        # only cells with enough activations count (at most n / min_count per rule and variable)
+        known = (counts >= min_count).nonzero().reshape(-1)
+        rate = reliability_estimate(wins[known], counts[known].to(torch.float64))
+        score = torch.full((k * v,), -1.0, dtype=torch.float64).scatter_reduce(0, known // width, rate, "amax")
+        score = score.reshape(k, v).masked_fill(~allowed, -1.0)  # [K, V]
         score, choice = score.max(dim=1)
         take = active & (score >= best + min_gain)
         if not take.any():

@@ -116,6 +116,16 @@ class ContingencyTable:
         }
 
     def load_state_dict(self, state: dict) -> None:
+        from devlearn.checkpoints import expect_shape
+
+        e = EventIndex(state["n_values"]).n_events
+        for name, shape in (
+            ("pair_counts", (e, e)),
+            ("same_counts", (e, e)),
+            ("event_counts", (e,)),
+            ("soon_counts", (e,)),
+        ):
+            expect_shape(f"contingency table's {name}", state[name], shape)
         self.index = EventIndex(state["n_values"])
         self.pair_counts = state["pair_counts"].clone()
         self.same_counts = state["same_counts"].clone()

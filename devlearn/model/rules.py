@@ -165,7 +165,11 @@ class RuleSet:
         return {**{name: getattr(self, name).clone() for name in self._PER_RULE}, "next_uid": self.next_uid}
 
     def load_state_dict(self, state: dict) -> None:
+        from devlearn.checkpoints import expect_shape
+
         state = {"reliable_at": torch.zeros(len(state["uid"]), dtype=torch.long), **state}  # older checkpoints
+        for name in self._PER_RULE:  # a row per rule; the other axes as this configuration makes them
+            expect_shape(f"rules.{name}", state[name], (len(state["uid"]), *getattr(self, name).shape[1:]))
         for name in self._PER_RULE:
             setattr(self, name, state[name].clone())
         self.next_uid = int(state["next_uid"])

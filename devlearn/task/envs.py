@@ -20,7 +20,7 @@ from torchrl.envs import EnvBase, Transform
 
 from devlearn.task.config import TaskConfig
 from devlearn.task.hit_block import HitBlockTask, observation_bounds, observation_size, task_observation
-from devlearn.world.world import WorldConfig
+from devlearn.world.world import WorldConfig, refuse_non_finite
 
 
 def motor_choices(geometry, kind: str = "bins", bins: int = 10) -> torch.Tensor:
@@ -176,6 +176,7 @@ class HitBlockGymEnv(gym.Env):
         return self._observation(), {"goal": self.goals[int(self.env.task.goal[0])].name}
 
     def step(self, action):
+        refuse_non_finite(action)  # before the clip, which would turn infinity into full force
         forces = np.clip(np.asarray(action, dtype=np.float32), -1.0, 1.0) * self.force_scale
         td = TensorDict({"action": torch.as_tensor(forces).reshape(1, 2)}, batch_size=[1])
         out = self.env._step(td)

@@ -38,6 +38,8 @@ class Goal:
 
 
 def _goal_event(goal: str, pair, what: str) -> tuple[str, int]:
+    if isinstance(pair, (str, bytes)) or not isinstance(pair, Sequence) or len(pair) != 2:
+        raise ValueError(f"goal {goal!r}: {what} must be [variable, sign], e.g. [bx_dot, -1]; got {pair!r}")
     variable, sign = pair
     perception.index(variable)  # unknown variable: clear error
     if sign not in (-1, 1):
@@ -49,6 +51,9 @@ def goals_from_config(goals: Mapping[str, Mapping]) -> list[Goal]:
     """Goals from config entries {name: {target: [var, sign], wrong: [[var, sign], ...]}}."""
     parsed = []
     for name, entry in goals.items():
+        missing = [key for key in ("target", "wrong") if not isinstance(entry, Mapping) or key not in entry]
+        if missing:
+            raise ValueError(f"goal {name!r} needs a target and a list of wrong motions; it lacks {', '.join(missing)}")
         target = _goal_event(name, entry["target"], "target")
         parsed.append(Goal(name, target, tuple(_goal_event(name, w, "wrong") for w in entry["wrong"])))
     if not parsed:

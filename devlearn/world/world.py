@@ -23,6 +23,12 @@ _BLOCK_CHANGE = perception.indices(["bx_dot", "by_dot"])
 _BLOCK_POSITION = perception.indices(["bx", "by"])
 
 
+def refuse_non_finite(values) -> None:
+    """A motor command with NaN or infinity is an error, never clipped into range."""
+    if not np.isfinite(np.asarray(values, dtype=np.float64)).all():
+        raise ValueError("motor command contains NaN or infinity; nothing was stepped")
+
+
 def clip_motors(motors, geometry: Geometry, n_worlds: int) -> torch.Tensor:
     """Motor commands as the world applies them: NaN or infinity is rejected (nothing is
     stepped); values outside [-1000, 1000] are clipped, as MuJoCo's ctrlrange would."""
@@ -30,8 +36,7 @@ def clip_motors(motors, geometry: Geometry, n_worlds: int) -> torch.Tensor:
     values = np.asarray(values, dtype=np.float64)  # numpy: this runs every control step
     if values.shape != (n_worlds, 2):
         raise ValueError(f"motors must have shape ({n_worlds}, 2), got {tuple(values.shape)}")
-    if not np.isfinite(values).all():
-        raise ValueError("motor command contains NaN or infinity; nothing was stepped")
+    refuse_non_finite(values)
     return torch.from_numpy(np.clip(values, geometry.motor_low, geometry.motor_high))
 
 
