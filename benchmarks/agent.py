@@ -1,12 +1,14 @@
-"""`python -m benchmarks.agent [--steps N] [--agent autonomous|autonomous_2008] [--from CHECKPOINT]`: the autonomous
-learner's training speed (timesteps/s with everything on: world, activation loop, abstraction
+"""`python -m benchmarks.agent [--steps N] [--agent autonomous|autonomous_2008] [--from CHECKPOINT] [--evaluate]`: the
+autonomous learner's training speed (timesteps/s with everything on: world, activation loop, abstraction
 learning, RL problems) and where the time goes, measured by timing the session's own parts
 (nothing re-implemented here).
 
 Prints one line per report period and a breakdown at the end. With `--from CHECKPOINT` (a
 training run's `checkpoints/step_N.pt`) it goes on from there instead, with that run's
 config.yaml: the speed late in a run, where the knowledge is large (the rules, landmarks and
-plans of 200,000 steps cost more per learning pass than those of the first 20,000)."""
+plans of 200,000 steps cost more per learning pass than those of the first 20,000). With
+`--evaluate` it trains nothing and times one evaluation of the checkpoint (`eval.trials` hard
+trials, 100 by default), the physics' share apart."""
 
 from __future__ import annotations
 
@@ -44,6 +46,7 @@ def main() -> None:
     parser.add_argument("--agent", choices=["autonomous", "autonomous_2008"], default="autonomous")
     parser.add_argument("overrides", nargs="*", help="Hydra overrides, e.g. agent.abstraction.stream.chunk=100")
     parser.add_argument("--from", dest="start", type=Path, help="a run's checkpoints/step_N.pt to go on from")
+    parser.add_argument("--evaluate", action="store_true", help="time one evaluation of the checkpoint instead")
     args = parser.parse_args()
     if args.start is None:
         with initialize_config_dir(config_dir=str(project_config.CONF_DIR), version_base="1.3"):
@@ -64,6 +67,8 @@ def main() -> None:
         offset = int(extra["step"])
         print(f"from {args.start} (seed {cfg.seed}, agent {cfg.agent.name}, timestep {offset})")
     seconds: dict[str, float] = defaultdict(float)
+    if args.evaluate:
+        return time_evaluation(learner, cfg, seconds)
     model = learner.abstraction
     session.world.step = timed(seconds, "world (physics + perception)", session.world.step)
     session.controller.act = timed(seconds, "activation loop (backchaining, RL problems)", session.controller.act)
@@ -92,6 +97,24 @@ def main() -> None:
     for name, value in sorted(seconds.items(), key=lambda item: -item[1]):
         print(f"  {value / total:6.1%}  {value:7.1f} s  {name}")
     print("  (coding is also counted inside the parts that call it, the plans inside the sync)")
+
+
+def time_evaluation(learner, cfg, seconds: dict) -> None:
+    """One evaluation of the learner on the shared evaluator, hard trials, timed whole and in
+    its physics (which steps every world, finished or not, until the last trial ends)."""
+    from devlearn.task.evaluator import evaluate
+    from devlearn.world import physics
+
+    physics.BatchedPhysics.step = timed(seconds, "physics", physics.BatchedPhysics.step)
+    trials = project_config.trials(cfg, "hard")
+    start = time.perf_counter()
+    result = evaluate(learner, trials, project_config.world_config(cfg), project_config.task(cfg))
+    total = time.perf_counter() - start
+    print(
+        f"one evaluation of {len(trials)} hard trials: {total:.2f} s, {result.successes} successes; "
+        f"physics {seconds['physics']:.2f} s, the rest (the agent acting, perception, outcomes) "
+        f"{total - seconds['physics']:.2f} s; {int(result.steps.max())} steps"
+    )
 
 
 if __name__ == "__main__":

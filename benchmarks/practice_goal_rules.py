@@ -106,7 +106,7 @@ def main() -> None:
     for t in tqdm(range(1, args.steps + 1), desc="practice", unit="step", mininterval=2.0):
         # the goals take turns, one per activation (or babble, when no rule predicts the goal)
         goal = goals[(controller.activations + controller.babbles) % len(goals)]
-        command = controller.act(model.spaces.code(variables), variables, goal, explore=True)
+        command = controller.act(model.spaces.code(variables)[None], variables[None], [goal], explore=True)[0]
         variables = world.step(command[None])[0]
         if t % args.every == 0:
             report(t)

@@ -60,7 +60,7 @@ class AutonomousLearner(Learner):
             _settings(RLSettings, rl, "rl"),
             _settings(ExploreSettings, explore, "explore"),
         )
-        self.controllers: list[Controller] = []  # one per evaluation world, drawing from evaluation_generator
+        self.controller: Controller | None = None  # the evaluation worlds', drawing from evaluation_generator
 
     # ------------------------------------------------------------------ acting on a goal
     def goal_event(self, goal: int) -> tuple[int, int, int]:
@@ -70,23 +70,16 @@ class AutonomousLearner(Learner):
         return (variable, *self.abstraction.spaces.codes_with_sign(variable, sign))
 
     def reset(self, worlds: torch.Tensor) -> None:
-        while len(self.controllers) < len(worlds):
-            self.controllers.append(Controller(self.knowledge, self.evaluation_generator))
-        del self.controllers[len(worlds) :]
-        for w in worlds.nonzero().reshape(-1).tolist():
-            self.controllers[w].idle()
+        if self.controller is None or self.controller.n_worlds != len(worlds):
+            self.controller = Controller(self.knowledge, self.evaluation_generator, len(worlds))
+        self.controller.idle(worlds.nonzero().reshape(-1).numpy())
 
     def act(self, variables: torch.Tensor, goals: torch.Tensor, explore: bool = False) -> torch.Tensor:
-        if len(self.controllers) != len(variables):
+        if self.controller is None or self.controller.n_worlds != len(variables):
             self.reset(torch.ones(len(variables), dtype=torch.bool))
         codes = self.abstraction.spaces.code(variables)
         events = {g: self.goal_event(g) for g in goals.unique().tolist()}
-        return torch.stack(
-            [
-                controller.act(codes[w], variables[w], events[int(goals[w])], explore)
-                for w, controller in enumerate(self.controllers)
-            ]
-        )
+        return self.controller.act(codes, variables, [events[g] for g in goals.tolist()], explore)
 
     # ------------------------------------------------------------------ knowledge
     def statistics(self) -> dict[str, Any]:
@@ -177,7 +170,7 @@ class AutonomousTraining(TrainingSession):
         world_config = WorldConfig(**{**setup.world_config.__dict__, "block_resets": True})  # paper 5
         self.world = ArmBlockWorld(1, world_config, seed=setup.seed)
         self.generator = torch.Generator().manual_seed(setup.seed + 11)
-        self.controller = Controller(learner.knowledge, self.generator)
+        self.controller = Controller(learner.knowledge, self.generator, 1)
         self.needs_reset = True
         self.block_resets = 0
 
@@ -188,7 +181,7 @@ class AutonomousTraining(TrainingSession):
             self.needs_reset = False
         variables = self.world.variables[0]
         for _ in range(steps):
-            command = self.controller.act(model.spaces.code(variables), variables, None, explore=True)
+            command = self.controller.act(model.spaces.code(variables)[None], variables[None], None, explore=True)[0]
             # the command issued now (its effect shows next step); a full chunk runs a learning
             # pass, after which the knowledge the controller reads is refreshed
             model.observe(variables, command)

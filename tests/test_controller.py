@@ -1,10 +1,13 @@
-"""The controller's transitions (devlearn/control/explore.py), one world, hand-built knowledge.
+"""The controller's transitions (devlearn/control/explore.py), hand-built knowledge: one world
+read through `OneWorld`, and N worlds acted on together as N one-world controllers would.
 
 Modes: IDLE -> BABBLE | FIRE (empty context, or already in Good) | REACH (one-variable
 context) | RL (several context variables); REACH and RL -> FIRE on entering Good; FIRE ->
 IDLE once E1 happened and the follow-through passed, or its time ran out; any mode -> IDLE
 when its rule is dropped. Each test drives `Controller.act` itself, as the agent's loop does.
 """
+
+from types import SimpleNamespace
 
 import pytest
 import torch
@@ -17,6 +20,57 @@ from devlearn.world.physics import Geometry, load_model
 
 UX, UY, CX, CY, HX_DOT = perception.indices(["ux", "uy", "cx", "cy", "hx_dot"])
 GEOMETRY = Geometry.from_model(load_model())
+
+
+class OneWorld:
+    """The batched controller in one world, its state read as scalars."""
+
+    def __init__(self, knowledge, generator):
+        self.batched = Controller(knowledge, generator, 1)
+        self.knowledge = knowledge
+
+    def act(self, codes, values, goal=None, explore=True):
+        return self.batched.act(codes[None], values[None], None if goal is None else [goal], explore)[0]
+
+    def idle(self):
+        self.batched.idle()
+
+    @property
+    def mode(self):
+        return Mode(int(self.batched.mode[0]))
+
+    @property
+    def age(self):
+        return int(self.batched.age[0])
+
+    @property
+    def limit(self):
+        return int(self.batched.limit[0])
+
+    @property
+    def fired_at(self):
+        return None if self.batched.fired_at[0] < 0 else int(self.batched.fired_at[0])
+
+    @property
+    def activations(self):
+        return self.batched.activations
+
+    @property
+    def babbles(self):
+        return self.batched.babbles
+
+    @property
+    def rl(self):
+        c = self.batched
+        if c.rl_problem[0] is None:
+            return None
+        return SimpleNamespace(
+            problem=c.rl_problem[0],
+            state=int(c.rl_state[0]),
+            action=int(c.rl_action[0]),
+            taken=int(c.rl_taken[0]),
+            still=int(c.rl_still[0]),
+        )
 
 
 def knowledge_with(
@@ -68,7 +122,7 @@ def goal(model):
 
 def test_an_empty_context_fires_e1_at_once_then_follows_through_and_idles():
     model, knowledge = knowledge_with([])
-    controller = Controller(knowledge, torch.Generator().manual_seed(0))
+    controller = OneWorld(knowledge, torch.Generator().manual_seed(0))
     command = controller.act(*state(model, -1.0, -1.0), goal(model), explore=False)
     assert controller.mode is Mode.FIRE and 300 < float(command[0]) <= 1000 and float(command[1]) == 0.0
     codes, values = state(model, -1.0, -1.0, ux=float(command[0]))  # E1: ux entered (300, inf)
@@ -83,7 +137,7 @@ def test_an_empty_context_fires_e1_at_once_then_follows_through_and_idles():
 
 def test_fire_gives_up_when_e1_never_happens():
     model, knowledge = knowledge_with([])
-    controller = Controller(knowledge, torch.Generator().manual_seed(0))
+    controller = OneWorld(knowledge, torch.Generator().manual_seed(0))
     codes, values = state(model, -1.0, -1.0)  # ux stays at rest: E1 never happens
     controller.act(codes, values, goal(model), explore=False)
     ages = []
@@ -95,7 +149,7 @@ def test_fire_gives_up_when_e1_never_happens():
 
 def test_one_context_variable_reaches_into_good_then_fires():
     model, knowledge = knowledge_with([CX], movable=True)
-    controller = Controller(knowledge, torch.Generator().manual_seed(0))
+    controller = OneWorld(knowledge, torch.Generator().manual_seed(0))
     command = controller.act(*state(model, -1.0, 1.0), goal(model), explore=False)
     assert controller.mode is Mode.REACH and float(command[0]) > 300  # cx rises by pushing right
     controller.act(*state(model, 1.0, 1.0), goal(model), explore=False)  # cx > 0: Good
@@ -106,7 +160,7 @@ def test_several_context_variables_take_rl_actions_into_good_and_learn_from_reac
     model, knowledge = knowledge_with([CX, CY])
     problem = knowledge.problems.get(int(model.rules.uid[0]))
     assert problem is not None and problem.context == [CX, CY]  # posed: |C| = 2, Good non-empty
-    controller = Controller(knowledge, torch.Generator().manual_seed(0))
+    controller = OneWorld(knowledge, torch.Generator().manual_seed(0))
     start = state(model, -1.0, -1.0)
     controller.act(*start, None, explore=True)  # training: exploration picks the one rule
     assert controller.mode is Mode.RL and controller.rl.taken == 0 and problem.episodes == 1
@@ -123,7 +177,7 @@ def test_a_plan_aimed_at_e2_keeps_control_on_entering_good():
     does not hand over to backchaining (the hand would be steered by the chain's best rule,
     not the plan: rung 0 with the babbled landmarks lost every forward push to it)."""
     model, knowledge = knowledge_with([CX, CY], rl=RLSettings(learner="model", reward="e2"))
-    controller = Controller(knowledge, torch.Generator().manual_seed(0))
+    controller = OneWorld(knowledge, torch.Generator().manual_seed(0))
     controller.act(*state(model, -1.0, -1.0), goal(model), explore=False)
     assert controller.mode is Mode.RL
     controller.act(*state(model, 1.0, 1.0), goal(model), explore=False)  # Good, E1 not yet happened
@@ -139,20 +193,20 @@ def test_where_the_plan_knows_no_way_on_the_controller_backchains_toward_good():
     problem = knowledge.problems.get(int(model.rules.uid[0]))
     start = state(model, -1.0, -1.0)
     for seed in range(5):
-        command = Controller(knowledge, torch.Generator().manual_seed(seed)).act(*start, goal(model), explore=False)
+        command = OneWorld(knowledge, torch.Generator().manual_seed(seed)).act(*start, goal(model), explore=False)
         assert float(command[0]) > 300 and float(command[1]) == 0.0
     spaces = model.spaces
     down = 3 * problem.action_sizes[1] + 0  # ux = 0 (at rest), uy -> (-inf, -300)
     row = problem._row(problem.state(start[0]))
     problem.q[row, down], problem.visits[row, down] = 0.5, 1
-    command = Controller(knowledge, torch.Generator().manual_seed(0)).act(*start, goal(model), explore=False)
+    command = OneWorld(knowledge, torch.Generator().manual_seed(0)).act(*start, goal(model), explore=False)
     assert float(command[0]) == 0.0 and float(command[1]) < -300
     assert spaces.values(UX)[1] == 0.0  # code 3 is the landmark 0 (between -300 and 300)
 
 
 def test_an_rl_episode_ends_after_its_last_action_without_reaching_good():
     model, knowledge = knowledge_with([CX, CY], ExploreSettings(babble_probability=0.0, still_steps=1))
-    controller = Controller(knowledge, torch.Generator().manual_seed(0))
+    controller = OneWorld(knowledge, torch.Generator().manual_seed(0))
     outside = [state(model, -1.0, -1.0), state(model, -1.0, 1.0)]  # two cells, neither in Good
     controller.act(*outside[0], None, explore=True)
     problem = knowledge.problems.get(int(model.rules.uid[0]))
@@ -167,7 +221,7 @@ def test_an_rl_episode_ends_after_its_last_action_without_reaching_good():
 
 def test_a_dropped_rule_sends_the_controller_back_to_idle():
     model, knowledge = knowledge_with([CX], movable=True)
-    controller = Controller(knowledge, torch.Generator().manual_seed(0))
+    controller = OneWorld(knowledge, torch.Generator().manual_seed(0))
     command = controller.act(*state(model, -1.0, 1.0), goal(model), explore=False)
     assert controller.mode is Mode.REACH and float(command[0]) > 300  # cx rises by pushing right
     model.rules.keep(torch.tensor([False, True]))
@@ -178,7 +232,7 @@ def test_a_dropped_rule_sends_the_controller_back_to_idle():
 
 def test_babbling_holds_a_random_command_then_chooses_again():
     model, knowledge = knowledge_with([], ExploreSettings(babble_probability=1.0))
-    controller = Controller(knowledge, torch.Generator().manual_seed(0))
+    controller = OneWorld(knowledge, torch.Generator().manual_seed(0))
     codes, values = state(model, -1.0, -1.0)
     first = controller.act(codes, values, None, explore=True).clone()
     assert controller.mode is Mode.BABBLE
@@ -290,7 +344,7 @@ def test_a_one_variable_context_gets_a_plan_widened_by_its_siblings_contexts():
 
     model, knowledge, problem = posed(2)
     assert problem is not None and problem.context == [CX, CY]
-    controller = Controller(knowledge, torch.Generator().manual_seed(0))
+    controller = OneWorld(knowledge, torch.Generator().manual_seed(0))
     controller.act(*state(model, -1.0, -1.0), goal(model), explore=False)
     assert controller.mode is Mode.RL and controller.rl.problem is problem
     assert posed(0)[2] is None
@@ -302,7 +356,7 @@ def test_a_plan_action_takes_a_random_value_inside_its_cells():
     motor range [-1000, 1000]), and an interval action takes many values."""
     model, knowledge = knowledge_with([CX, CY])
     problem = knowledge.problems.get(int(model.rules.uid[0]))
-    controller = Controller(knowledge, torch.Generator().manual_seed(0))
+    controller = OneWorld(knowledge, torch.Generator().manual_seed(0))
     commands: dict[tuple[int, ...], set[tuple[float, float]]] = {}
     for _ in range(200):
         controller.idle()
@@ -341,7 +395,7 @@ def test_a_training_attempt_counts_as_competent_when_e2_follows_the_e1_it_brough
     for case, moves in (("moves", True), ("still", False), ("evaluation", True)):
         explore = case != "evaluation"
         model, knowledge = knowledge_with([], ExploreSettings(babble_probability=0.0, competence_progress=True))
-        controller = Controller(knowledge, torch.Generator().manual_seed(0))
+        controller = OneWorld(knowledge, torch.Generator().manual_seed(0))
         command = controller.act(*_values(model), goal(model) if not explore else None, explore=explore)
         assert controller.mode is Mode.FIRE
         ux = float(command[0])
@@ -368,3 +422,29 @@ def test_competence_progress_weights_the_rule_whose_success_is_changing():
     plain = exploration_weights(improvement, predicted, 0.001)
     practised = exploration_weights(improvement, predicted, 0.001, torch.tensor([1.0, 0.0], dtype=torch.float64))
     assert plain[0] == plain[1] and torch.allclose(practised, torch.tensor([1.05, 0.05], dtype=torch.float64))
+
+
+def test_n_worlds_acted_together_are_n_one_world_controllers_in_world_order():
+    """The batched controller reads every world at once and makes the decisions in world order
+    from one generator: over 60 steps of four worlds wandering the (cx, cy) plane, every command
+    and mode equals that of four one-world controllers acting one after another on the same
+    generator (the agent's evaluation before it was batched)."""
+    model, knowledge = knowledge_with([CX, CY], movable=True, rl=RLSettings(reach_unplanned=True))
+    batched = Controller(knowledge, torch.Generator().manual_seed(5), 4)
+    shared = torch.Generator().manual_seed(5)
+    singles = [Controller(knowledge, shared, 1) for _ in range(4)]
+    walk = torch.Generator().manual_seed(1)
+    positions = torch.tensor([[-1.0, -1.0], [1.0, 1.0], [-1.0, 1.0], [0.5, -2.0]], dtype=torch.float64)
+    modes = set()
+    for _ in range(60):
+        positions += (torch.rand(4, 2, generator=walk, dtype=torch.float64) - 0.5) * 0.8
+        rows = [state(model, float(x), float(y)) for x, y in positions]
+        codes, values = torch.stack([r[0] for r in rows]), torch.stack([r[1] for r in rows])
+        together = batched.act(codes, values, [goal(model)] * 4, explore=False)
+        apart = torch.stack(
+            [c.act(codes[w : w + 1], values[w : w + 1], [goal(model)], explore=False)[0] for w, c in enumerate(singles)]
+        )
+        assert torch.equal(together, apart)
+        assert batched.mode.tolist() == [int(c.mode[0]) for c in singles]
+        modes |= set(batched.mode.tolist())
+    assert {Mode.RL, Mode.FIRE} <= modes  # the walk took the worlds through plans and firing

@@ -63,12 +63,65 @@ class Backchainer:
         self.rest = rest  # the command of a motor the chain does not set (inside the dead zone)
         self.depth = depth
         self.rates = rates or {}  # magnitude variable -> its direction-of-change variable (empty: rules only)
+        # per rule set (the rules change only in a learning pass): each event's predictors, and
+        # whether any state could bring it about within d links; a chain search skips a link that
+        # none could, so it never searches a dead subtree (its answer, and its draws, are the same)
+        self._rules_seen: tuple | None = None
+        self._predictors: dict[tuple[int, int, int], torch.Tensor] = {}
+        self._possible: dict[tuple[tuple[int, int, int], int], bool] = {}
+
+    def _for(self, rules: RuleSet) -> None:
+        """Forget what was read of another rule set (or of this one before it changed)."""
+        seen = (id(rules), rules.generation)
+        if seen != self._rules_seen:
+            self._rules_seen, self._predictors, self._possible = seen, {}, {}
 
     def predictors(self, rules: RuleSet, event: tuple[int, int, int]) -> torch.Tensor:
         """Rules whose consequent lies inside the event's code range."""
-        variable, low, high = event
-        e2 = rules.e2.numpy()  # numpy: a chain asks this at every link, of a few hundred rules
-        return torch.from_numpy(np.flatnonzero((e2[:, 0] == variable) & (e2[:, 1] >= low) & (e2[:, 2] <= high)))
+        self._for(rules)
+        return self._predictors_of(rules, tuple(int(x) for x in event))
+
+    def _predictors_of(self, rules: RuleSet, event: tuple[int, int, int]) -> torch.Tensor:
+        found = self._predictors.get(event)
+        if found is None:
+            variable, low, high = event
+            e2 = rules.e2.numpy()
+            found = torch.from_numpy(np.flatnonzero((e2[:, 0] == variable) & (e2[:, 1] >= low) & (e2[:, 2] <= high)))
+            self._predictors[event] = found
+        return found
+
+    def possible(self, rules: RuleSet, spaces: QuantitySpaces, event: tuple[int, int, int], depth: int) -> bool:
+        """Whether some state could bring `event` about within `depth` links: a motor event; a
+        predictor whose antecedent could, one link less; or, on a magnitude, its direction of
+        change either way (the state decides which). An upper bound of `command`'s reach."""
+        self._for(rules)
+        return self._possible_of(rules, spaces, event, depth)
+
+    def _possible_of(self, rules: RuleSet, spaces: QuantitySpaces, event: tuple[int, int, int], depth: int) -> bool:
+        key = (event, depth)
+        known = self._possible.get(key)
+        if known is not None:
+            return known
+        variable = event[0]
+        if variable in self.motors:
+            found = True
+        elif depth == 0:
+            found = False
+        else:
+            self._possible[key] = False  # a cycle through this event adds nothing
+            e1 = rules.e1.numpy()
+            found = any(
+                self._possible_of(rules, spaces, tuple(int(x) for x in e1[r]), depth - 1)
+                for r in self._predictors_of(rules, event).tolist()
+            )
+            rate = self.rates.get(variable)
+            if not found and rate is not None:
+                found = any(
+                    self._possible_of(rules, spaces, (rate, *spaces.codes_with_sign(rate, sign)), depth)
+                    for sign in (-1, 1)
+                )
+        self._possible[key] = found
+        return found
 
     def command(
         self,
@@ -78,10 +131,14 @@ class Backchainer:
         spaces: QuantitySpaces,
         codes: torch.Tensor,
         generator: torch.Generator,
+        predicted: torch.Tensor | None = None,
     ) -> torch.Tensor | None:
         """[len(motors)] motor command that brings about `event`, or None if no chain reaches
-        a motor. codes: [V] the current qualitative state (for P_r)."""
-        predicted = tables.predicted(codes) if len(rules) else None
+        a motor. codes: [V] the current qualitative state; predicted: [R] P_r there (computed
+        from codes when not given)."""
+        if predicted is None and len(rules):
+            predicted = tables.predicted(codes)
+        self._for(rules)
         return self._command(
             tuple(int(x) for x in event), rules, predicted, spaces, codes, generator, self.depth, set()
         )
@@ -95,12 +152,15 @@ class Backchainer:
         if depth == 0 or predicted is None or event in visited:
             return None
         visited = visited | {event}
-        candidates = self.predictors(rules, event)
-        order = candidates[predicted[candidates].argsort(descending=True, stable=True)]
+        candidates = self._predictors_of(rules, event).numpy()
+        # most likely to succeed here first (ties in rule order): a stable sort of -P_r
+        order = candidates[np.argsort(-predicted.numpy()[candidates], kind="stable")]
+        e1 = rules.e1.numpy()
         for rule in order.tolist():
-            command = self._command(
-                tuple(rules.e1[rule].tolist()), rules, predicted, spaces, codes, generator, depth - 1, visited
-            )
+            antecedent = tuple(int(x) for x in e1[rule])
+            if not self._possible_of(rules, spaces, antecedent, depth - 1):
+                continue  # no state brings it about: the search below would find nothing
+            command = self._command(antecedent, rules, predicted, spaces, codes, generator, depth - 1, visited)
             if command is not None:
                 return command
         rate = self.rates.get(variable)

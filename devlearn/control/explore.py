@@ -18,13 +18,14 @@ whose consequent is the goal's event, there is no babbling and no learning, and 
 repeats until the evaluator's clock runs out. No task-specific code: the goal arrives as
 an event over one variable.
 
-One `Controller` drives one world; all controllers share one `Knowledge`.
+One `Controller` drives N worlds at once (evaluation's trials, or training's one world); they
+share one `Knowledge`.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from enum import Enum
+from enum import IntEnum
 
 import numpy as np
 import torch
@@ -33,6 +34,7 @@ from devlearn.control import options
 from devlearn.control.backchain import Backchainer, sample_motor
 from devlearn.control.rl_problem import RLProblem, RLProblems, RLSettings
 from devlearn.model.abstraction import Abstraction
+from devlearn.qualitative import cells
 
 
 @dataclass
@@ -141,6 +143,19 @@ class Knowledge:
         uids = self.abstraction.rules.uid.tolist()
         return torch.tensor([self.progress.get(uid, 0.0) for uid in uids], dtype=torch.float64)
 
+    def rule_indices(self, uids: np.ndarray) -> np.ndarray:
+        """[N] rule uids (-1: none) -> their indices as of the last learning pass (-1: none, or gone)."""
+        table = self.index_by_uid
+        if not len(table):
+            return np.full(len(uids), -1, dtype=np.int64)
+        known = (uids >= 0) & (uids < len(table))
+        return np.where(known, table[np.where(known, uids, 0)], -1)
+
+    def plans_to_e2_setting(self) -> bool:
+        """Whether the plans aim at E2 itself (rl.learner = model, rl.reward = e2)."""
+        settings = self.problems.settings
+        return settings.learner == "model" and settings.reward == "e2"
+
     def plans_to_e2(self, problem) -> bool:
         """A problem whose plan aims at E2 itself (rl.learner = model, rl.reward = e2): its policy
         brings E1 about too, so reaching Good does not hand over to backchaining."""
@@ -152,6 +167,10 @@ class Knowledge:
         self.tables = model.context_tables()
         self.problems.sync(model.rules, self.tables, model.spaces)
         self.index_of = {uid: i for i, uid in enumerate(model.rules.uid.tolist())}
+        # rule uid -> its index now (-1: no such rule): a world's rule looked up in one step
+        self.index_by_uid = np.full(int(model.rules.next_uid), -1, dtype=np.int64)
+        self.index_by_uid[model.rules.uid.numpy()] = np.arange(len(model.rules))
+        self.contexts = [model.rules.context_of(r) for r in range(len(model.rules))]  # each rule's C
         self.improvement = model.rules.improvement()
         if self.problems.settings.learner == "model":
             self.exploring_plans = None  # planned afresh: nothing to restore
@@ -198,250 +217,348 @@ class Knowledge:
         self.exploring_plans = None
 
 
-class Mode(Enum):
+class Mode(IntEnum):
     """Where one world's activation stands."""
 
-    IDLE = "idle"  # choose what to do next
-    BABBLE = "babble"  # a random motor command, held
-    REACH = "reach"  # backchaining into a one-variable Good set
-    RL = "rl"  # the rule's RL policy on the way into Good(CPT(r))
-    FIRE = "fire"  # bringing about E1, then holding on so E2 can follow
+    IDLE = 0  # choose what to do next
+    BABBLE = 1  # a random motor command, held
+    REACH = 2  # backchaining into a one-variable Good set
+    RL = 3  # the rule's RL policy on the way into Good(CPT(r))
+    FIRE = 4  # bringing about E1, then holding on so E2 can follow
 
 
-@dataclass
-class RLStep:
-    """The primitive RL action under way (paper 3): held until the context's state changes or
-    its real values stop changing."""
-
-    problem: RLProblem
-    state: int
-    action: int
-    taken: int  # primitive actions completed this episode before this one
-    landmarks_seen: int  # Knowledge.landmarks_seen when it began: a landmark since voids it
-    still: int = 0  # steps the context's real values have not moved
-    previous: np.ndarray | None = None  # the context's real values a step ago
+IDLE, BABBLE, REACH, RL, FIRE = (int(mode) for mode in Mode)  # as plain ints: compared every step
 
 
 class Controller:
-    """One world's activation in progress: its Mode, the rule, and the RL step under way."""
+    """The activations in progress of N worlds, acted on together: each world's Mode, rule, age,
+    time limit, the age E1 happened at, its command, and the primitive RL action under way
+    (paper 3: its problem, state, action, actions taken so far, steps its context stood still),
+    as arrays [N].
 
-    def __init__(self, knowledge: Knowledge, generator: torch.Generator):
+    One `act` reads every world's state at once: which rules were dropped, which REACH worlds
+    are in Good, which RL actions are over (the state changed or the context's real values
+    stood still), which FIRE worlds saw E1. The worlds with a decision to make then make it in
+    world order, each drawing from the one generator in the order one world after another
+    would: the draws, and so every number, are those of a loop of one-world controllers."""
+
+    def __init__(self, knowledge: Knowledge, generator: torch.Generator, n_worlds: int = 1):
+        if n_worlds < 1:
+            raise ValueError(f"a controller acts in >= 1 world, got {n_worlds}")
         self.knowledge = knowledge
         self.generator = generator
-        self.command = torch.zeros(len(knowledge.motors), dtype=torch.float64)
-        self.attempt: int | None = None  # the rule uid of the training attempt under way (competence progress)
-        self.idle()
-        self.activations = 0  # rules this controller set out to activate
+        self.n_worlds = n = n_worlds
+        self.command = np.zeros((n, len(knowledge.motors)))
+        self.mode = np.zeros(n, dtype=np.int64)
+        self.rule_uid = np.full(n, -1, dtype=np.int64)  # the rule being activated (-1: none)
+        self.age = np.zeros(n, dtype=np.int64)
+        self.limit = np.zeros(n, dtype=np.int64)
+        self.fired_at = np.full(n, -1, dtype=np.int64)  # the age at which E1 happened (-1: not yet)
+        # the primitive RL action under way (paper 3): held until the context's state changes or
+        # its real values stop changing
+        self.rl_problem: list[RLProblem | None] = [None] * n
+        self.rl_state = np.zeros(n, dtype=np.int64)
+        self.rl_action = np.zeros(n, dtype=np.int64)
+        self.rl_taken = np.zeros(n, dtype=np.int64)  # primitive actions completed this episode before this one
+        self.rl_landmarks = np.zeros(
+            n, dtype=np.int64
+        )  # Knowledge.landmarks_seen when it began: a landmark since voids it
+        self.rl_still = np.zeros(n, dtype=np.int64)  # steps the context's real values have not moved
+        self.rl_previous: list[np.ndarray | None] = [None] * n  # the context's real values a step ago
+        # training attempts (competence progress): the rule uid under way (-1: none), whether E2
+        # has followed its E1, and whether E2's variable was in E2's range at the last step after E1
+        self.attempt = np.full(n, -1, dtype=np.int64)
+        self.attempt_succeeded = np.zeros(n, dtype=bool)
+        self.e2_was_inside = np.full(n, -1, dtype=np.int64)  # -1: not seen yet, 0: outside, 1: inside
+        self.activations = 0  # rules these worlds set out to activate
         # ... counted by the variable of their E2 (how far from the motors it set out to go:
         # devlearn.timeline reads it per checkpoint)
         self.explored = torch.zeros(len(knowledge.abstraction.names), dtype=torch.long)
         self.babbles = 0
 
-    def idle(self) -> None:
-        if self.attempt is not None:  # a training attempt ends: competence progress counts it
-            self.knowledge.record_attempt(self.attempt, self.attempt_succeeded)
-        self.attempt = None
-        self.attempt_succeeded = False  # ... and whether E2 has followed its E1
-        self.e2_was_inside: bool | None = None  # E2's variable in E2's range at the last step after E1
-        self.mode, self.rule_uid, self.age, self.limit = Mode.IDLE, None, 0, 0
-        self.fired_at: int | None = None  # the age at which E1 happened
-        self.rl: RLStep | None = None
+    def idle(self, worlds=None) -> None:
+        """These worlds (all by default) choose what to do at their next step."""
+        chosen = range(self.n_worlds) if worlds is None else np.asarray(worlds, dtype=np.int64).reshape(-1)
+        for w in chosen:
+            self._idle(int(w))
+
+    def _idle(self, w: int) -> None:
+        if self.attempt[w] >= 0:  # a training attempt ends: competence progress counts it
+            self.knowledge.record_attempt(int(self.attempt[w]), bool(self.attempt_succeeded[w]))
+        self.attempt[w], self.attempt_succeeded[w], self.e2_was_inside[w] = -1, False, -1
+        self.mode[w], self.rule_uid[w], self.age[w], self.limit[w] = IDLE, -1, 0, 0
+        self.fired_at[w] = -1
+        self.rl_problem[w] = None
 
     # ------------------------------------------------------------------ one timestep
-    def act(
-        self, codes: torch.Tensor, values: torch.Tensor, goal: tuple[int, int, int] | None = None, explore: bool = True
-    ) -> torch.Tensor:
-        """[V] codes and real values of this world now -> [motors] command to apply."""
+    def act(self, codes: torch.Tensor, values: torch.Tensor, goals=None, explore: bool = True) -> torch.Tensor:
+        """[N, V] codes and real values of the worlds now, each world's goal event (or None:
+        exploring) -> [N, motors] commands to apply."""
         knowledge = self.knowledge
         knowledge.use_plans(for_goals=not explore)
-        rule = None if self.rule_uid is None else knowledge.index_of.get(self.rule_uid)
-        if self.mode in (Mode.REACH, Mode.RL, Mode.FIRE) and rule is None:
-            self.idle()  # the rule was dropped under us
-        elif self.mode is Mode.BABBLE and self.age >= self.limit:
-            self.idle()
-        elif self.mode is Mode.REACH:
-            if bool(knowledge.tables.in_good(codes)[rule]):
-                self._fire(rule, codes)
-            elif self.age >= self.limit:
-                self.idle()
-        elif self.mode is Mode.RL:
-            self._rl_step(rule, codes, values, explore)
-        elif self.mode is Mode.FIRE:
-            if self.attempt is not None and self.fired_at is not None and not self.attempt_succeeded:
-                variable, low, high = knowledge.abstraction.rules.e2[rule].tolist()
-                inside = low <= int(codes[variable]) <= high
-                self.attempt_succeeded = inside and self.e2_was_inside is False  # the event E2 followed E1
-                self.e2_was_inside = inside
-            self._fire_step(rule, codes)
-        if self.mode is Mode.IDLE:
-            self._choose(codes, goal, explore)
+        step = _Step(knowledge, codes, values)
+        rule = knowledge.rule_indices(self.rule_uid)  # -1 where none, or dropped by a learning pass
+        mode = self.mode
+        for w in np.flatnonzero((mode >= REACH) & (rule < 0)):
+            self._idle(int(w))  # the rule was dropped under us
+        for w in np.flatnonzero((mode == BABBLE) & (self.age >= self.limit)):
+            self._idle(int(w))
+        decide: dict[int, str] = {}  # world -> what it decides this step, after the reads below
+        # each world in one mode's branch this step, as its mode stands now
+        reaching, planning, firing = (np.flatnonzero(mode == m) for m in (REACH, RL, FIRE))
+        if len(reaching):
+            good = step.in_good[reaching, rule[reaching]]
+            for w in reaching[good]:
+                decide[int(w)] = "fire"
+            for w in reaching[~good & (self.age[reaching] >= self.limit[reaching])]:
+                self._idle(int(w))
+        if len(planning):
+            self._rl_reads(planning, rule, step, explore, decide)
+        if len(firing):
+            self._fire_reads(firing, rule, step, explore)
+        idle = np.flatnonzero(mode == IDLE).tolist()
+        for w in sorted({*decide, *idle}):  # decisions draw in world order
+            kind = decide.get(w)
+            if kind == "fire":
+                self._fire(w, int(rule[w]), step)
+            elif kind == "rl":
+                self._rl_next(w, int(rule[w]), step, explore)
+            if self.mode[w] == IDLE:
+                self._choose(w, step, None if goals is None else goals[w], explore)
         self.age += 1
-        return self.command
+        return torch.from_numpy(self.command.copy())
+
+    def _rl_reads(self, planning: np.ndarray, rule: np.ndarray, step: "_Step", explore: bool, decide: dict) -> None:
+        """The RL worlds: a landmark since the action began voids it; a plan aimed at E2 that
+        brought E1 about holds on so E2 can follow; an action continues until the context's
+        state changes, its real values stand still `still_steps` steps, or `max_action_steps`."""
+        knowledge, settings = self.knowledge, self.knowledge.explore
+        stale = self.rl_landmarks[planning] != knowledge.landmarks_seen  # a landmark re-indexed the tables
+        for w in planning[stale]:
+            self._idle(int(w))
+        planning = planning[~stale]
+        if knowledge.plans_to_e2_setting() and len(planning):
+            e1 = knowledge.abstraction.rules.e1.numpy()[rule[planning]]
+            now = step.codes_np[planning, e1[:, 0]]
+            fired = (e1[:, 1] <= now) & (now <= e1[:, 2])  # the plan brought E1 about
+            for w in planning[fired]:
+                if explore:
+                    self.rl_problem[w].update(int(self.rl_state[w]), int(self.rl_action[w]), 1.0, None, None)
+                self.mode[w], self.fired_at[w], self.limit[w] = FIRE, self.age[w], settings.backchain_limit
+            planning = planning[~fired]
+        tolerances = knowledge.abstraction.spaces.tolerances.numpy()
+        for problem, worlds in _by_problem(self.rl_problem, planning):
+            context = problem.context
+            now = step.values_np[np.ix_(worlds, context)]  # [K, C] the context's real values
+            previous = [self.rl_previous[w] for w in worlds]
+            for row, w in enumerate(worlds):
+                if previous[row] is not None:
+                    still = bool((np.abs(now[row] - previous[row]) <= tolerances[context]).all())
+                    self.rl_still[w] = self.rl_still[w] + 1 if still else 0
+                self.rl_previous[w] = now[row]
+            states = step.states(problem, worlds)
+            going = (
+                (states == self.rl_state[worlds])
+                & (self.rl_still[worlds] < settings.still_steps)
+                & (self.age[worlds] < settings.max_action_steps)
+            )
+            for w, state in zip(worlds[~going], states[~going]):
+                step.new_state[int(w)] = int(state)
+                decide[int(w)] = "rl"
+
+    def _fire_reads(self, firing: np.ndarray, rule: np.ndarray, step: "_Step", explore: bool) -> None:
+        """The FIRE worlds: a training attempt succeeds when E2 enters after E1; E1 seen starts the
+        follow-through, after which (or at the time limit without E1) the world is idle."""
+        rules = self.knowledge.abstraction.rules
+        tracked = firing[(self.attempt[firing] >= 0) & (self.fired_at[firing] >= 0) & ~self.attempt_succeeded[firing]]
+        if len(tracked):
+            e2 = rules.e2.numpy()[rule[tracked]]
+            now = step.codes_np[tracked, e2[:, 0]]
+            inside = (e2[:, 1] <= now) & (now <= e2[:, 2])
+            self.attempt_succeeded[tracked] = inside & (self.e2_was_inside[tracked] == 0)  # the event E2 followed E1
+            self.e2_was_inside[tracked] = inside
+        e1 = rules.e1.numpy()[rule[firing]]
+        now = step.codes_np[firing, e1[:, 0]]
+        seen = (self.fired_at[firing] < 0) & (e1[:, 1] <= now) & (now <= e1[:, 2])
+        self.fired_at[firing[seen]] = self.age[firing[seen]]  # E1 happened: hold on so E2 can follow
+        fired_at, age = self.fired_at[firing], self.age[firing]
+        done = np.where(
+            fired_at >= 0, age - fired_at >= self.knowledge.explore.follow_through, age >= self.limit[firing]
+        )
+        for w in firing[done]:
+            self._idle(int(w))
 
     # ------------------------------------------------------------------ choosing what to do
-    def _choose(self, codes: torch.Tensor, goal, explore: bool) -> None:
+    def _choose(self, w: int, step: "_Step", goal, explore: bool) -> None:
         knowledge, settings = self.knowledge, self.knowledge.explore
         rules = knowledge.abstraction.rules
         if goal is not None:
             candidates = knowledge.backchainer.predictors(rules, goal)
             if len(candidates) == 0:
-                return self._babble()
-            predicted = knowledge.tables.predicted(codes)[candidates]
+                return self._babble(w)
+            predicted = step.predicted(w)[candidates]
             score = rules.best_reliability[candidates] + 1e-3 * predicted  # most reliable; P_r breaks ties
-            return self._begin(int(candidates[score.argmax()]), codes, explore)
+            return self._begin(w, int(candidates[score.argmax()]), step, explore)
         if len(rules) == 0 or float(torch.rand((), generator=self.generator)) < settings.babble_probability:
-            return self._babble()
+            return self._babble(w)
         progress = knowledge.competence() if settings.competence_progress else None
-        weights = exploration_weights(
-            knowledge.improvement, knowledge.tables.predicted(codes), settings.min_weight, progress
-        )
-        self._begin(int(torch.multinomial(weights, 1, generator=self.generator)), codes, explore)
+        weights = exploration_weights(knowledge.improvement, step.predicted(w), settings.min_weight, progress)
+        self._begin(w, int(torch.multinomial(weights, 1, generator=self.generator)), step, explore)
 
-    def _babble(self) -> None:
+    def _babble(self, w: int) -> None:
         settings, low, high = self.knowledge.explore, *self.knowledge.bounds
-        self.mode, self.age = Mode.BABBLE, 0
-        self.limit = int(
+        self.mode[w], self.age[w] = BABBLE, 0
+        self.limit[w] = int(
             torch.randint(settings.babble_hold_min, settings.babble_hold_max + 1, (), generator=self.generator)
         )
-        self.command = low + (high - low) * torch.rand(len(self.command), generator=self.generator, dtype=torch.float64)
+        motors = self.command.shape[1]
+        self.command[w] = (
+            low + (high - low) * torch.rand(motors, generator=self.generator, dtype=torch.float64)
+        ).numpy()
         self.babbles += 1
 
-    def _begin(self, rule: int, codes: torch.Tensor, explore: bool) -> None:
+    def _begin(self, w: int, rule: int, step: "_Step", explore: bool) -> None:
         knowledge = self.knowledge
         rules = knowledge.abstraction.rules
         self.activations += 1
         self.explored[int(rules.e2[rule, 0])] += 1
-        self.rule_uid = int(rules.uid[rule])
+        self.rule_uid[w] = uid = int(rules.uid[rule])
         if explore and knowledge.explore.competence_progress:
-            self.attempt, self.attempt_succeeded = self.rule_uid, False
-        context = rules.context_of(rule)
-        problem = knowledge.problems.get(self.rule_uid) if context else None  # |C| = 1: a widened plan's
-        if not context or (not knowledge.plans_to_e2(problem) and bool(knowledge.tables.in_good(codes)[rule])):
-            return self._fire(rule, codes)
+            self.attempt[w], self.attempt_succeeded[w] = uid, False
+        context = knowledge.contexts[rule]
+        problem = knowledge.problems.get(uid) if context else None  # |C| = 1: a widened plan's
+        if not context or (not knowledge.plans_to_e2(problem) and bool(step.in_good[w, rule])):
+            return self._fire(w, rule, step)
         if len(context) == 1 and problem is None:
             good = knowledge.tables.good(rule)
             if not good:
-                return self._fire(rule, codes)  # nowhere better known: activate here
+                return self._fire(w, rule, step)  # nowhere better known: activate here
             target = good[int(torch.randint(len(good), (), generator=self.generator))][0]
-            command = knowledge.backchainer.command(
-                (context[0], target, target),
-                rules,
-                knowledge.tables,
-                knowledge.abstraction.spaces,
-                codes,
-                self.generator,
-            )
+            command = step.backchain((context[0], target, target), w, self.generator)
             if command is None:
-                return self._fire(rule, codes)
-            self.mode, self.age, self.limit, self.command = Mode.REACH, 0, knowledge.explore.reach_limit, command
+                return self._fire(w, rule, step)
+            self.mode[w], self.age[w], self.limit[w] = REACH, 0, knowledge.explore.reach_limit
+            self.command[w] = command.numpy()
             return
         if problem is None:  # Good(CPT(r)) empty: no RL problem posed
-            return self._fire(rule, codes)
+            return self._fire(w, rule, step)
         if explore:
             problem.start_episode()
-        state = problem.state(codes)
+        state = problem.state(step.codes[w])
         action = problem.choose(state, explore, self.generator)
-        self.mode = Mode.RL
-        self._take(problem, state, action, 0, rule, codes)
+        self.mode[w] = RL
+        self._take(w, problem, state, action, 0, rule, step)
 
     # ------------------------------------------------------------------ getting into Good with RL
-    def _take(self, problem, state: int, action: int, taken: int, rule: int, codes: torch.Tensor) -> None:
+    def _take(self, w: int, problem, state: int, action: int, taken: int, rule: int, step: "_Step") -> None:
         knowledge = self.knowledge
         spaces = knowledge.abstraction.spaces
-        toward = self._toward_good(problem, state, rule, codes) if problem.settings.reach_unplanned else None
+        toward = self._toward_good(w, problem, state, rule, step) if problem.settings.reach_unplanned else None
         if toward is not None:
-            self.command = toward
+            self.command[w] = toward.numpy()
         else:
             motor_codes = zip(problem.motors, problem.action_codes(action))
             motor_values = [sample_motor(spaces, m, c, c, knowledge.bounds, self.generator) for m, c in motor_codes]
-            self.command = torch.tensor(motor_values, dtype=torch.float64)
-        self.age = 0
-        self.rl = RLStep(problem, state, action, taken, knowledge.landmarks_seen)
+            self.command[w] = motor_values
+        self.age[w] = 0
+        self.rl_problem[w], self.rl_state[w], self.rl_action[w], self.rl_taken[w] = problem, state, action, taken
+        self.rl_landmarks[w], self.rl_still[w], self.rl_previous[w] = knowledge.landmarks_seen, 0, None
 
-    def _toward_good(self, problem, state: int, rule: int, codes: torch.Tensor) -> torch.Tensor | None:
+    def _toward_good(self, w: int, problem, state: int, rule: int, step: "_Step") -> torch.Tensor | None:
         """rl.reach_unplanned: where the plan knows no way on (no action of this state has value),
         the command that moves the context variable farthest from the nearest Good cell toward
         it, by backchaining (as a one-variable context is reached); None where the plan has a
         way, Good is empty or no chain moves that variable."""
         knowledge = self.knowledge
-        if float(problem.values(state).max()) > 0:
+        if problem.knows_a_way(state):
             return None
-        context = knowledge.abstraction.rules.context_of(rule)  # Good's variables: the plan's first ones
+        context = knowledge.contexts[rule]  # Good's variables: the plan's first ones
         if problem.context[: len(context)] != context:
             return None  # a learning pass changed the rule's context under this episode
-        good = knowledge.tables.good(rule)
-        if not good:
+        cells = knowledge.tables.good_cells(rule)
+        if not len(cells):
             return None
-        now = codes[context]
-        cells = torch.tensor(good, dtype=torch.long)
-        gaps = cells - now
-        nearest = int(gaps.abs().sum(1).argmin())
-        farthest = int(gaps[nearest].abs().argmax())
+        gaps = cells - step.codes_np[w, context]
+        nearest = int(np.abs(gaps).sum(1).argmin())  # the first of the nearest, as torch's argmin
+        farthest = int(np.abs(gaps[nearest]).argmax())
         if int(gaps[nearest, farthest]) == 0:
             return None  # in Good already: the plan's own choice
         target = int(cells[nearest, farthest])
-        model = knowledge.abstraction
-        return knowledge.backchainer.command(
-            (context[farthest], target, target),
-            model.rules,
-            knowledge.tables,
-            model.spaces,
-            codes,
-            self.generator,
-        )
+        return step.backchain((context[farthest], target, target), w, self.generator)
 
-    def _rl_step(self, rule: int, codes: torch.Tensor, values: torch.Tensor, explore: bool) -> None:
-        knowledge, step = self.knowledge, self.rl
-        problem, state, action = step.problem, step.state, step.action
-        if step.landmarks_seen != knowledge.landmarks_seen:  # a landmark re-indexed the tables under this step
-            return self.idle()
-        if knowledge.plans_to_e2(problem):
-            variable, low, high = knowledge.abstraction.rules.e1[rule].tolist()
-            if low <= int(codes[variable]) <= high:  # the plan brought E1 about: hold on so E2 can follow
-                if explore:
-                    problem.update(state, action, 1.0, None, None)
-                self.mode, self.fired_at, self.limit = Mode.FIRE, self.age, knowledge.explore.backchain_limit
-                return
-        context_values = values.numpy()[problem.context]  # numpy: every step, on a few numbers
-        if step.previous is not None:
-            tolerance = knowledge.abstraction.spaces.tolerances.numpy()[problem.context]
-            step.still = step.still + 1 if bool((np.abs(context_values - step.previous) <= tolerance).all()) else 0
-        step.previous = context_values
-        new_state = problem.state(codes)
-        settings = knowledge.explore
-        if new_state == state and step.still < settings.still_steps and self.age < settings.max_action_steps:
-            return  # the action continues
-        taken = step.taken + 1
-        if not knowledge.plans_to_e2(problem) and bool(knowledge.tables.in_good(codes)[rule]):
+    def _rl_next(self, w: int, rule: int, step: "_Step", explore: bool) -> None:
+        """The RL action is over: into Good (then E1), the episode's end, or the next action."""
+        knowledge = self.knowledge
+        problem, state, action = self.rl_problem[w], int(self.rl_state[w]), int(self.rl_action[w])
+        new_state = step.new_state[w]
+        taken = int(self.rl_taken[w]) + 1
+        if not knowledge.plans_to_e2(problem) and bool(step.in_good[w, rule]):
             if explore:
                 problem.update(state, action, 1.0, None, None)
-            return self._fire(rule, codes)
+            return self._fire(w, rule, step)
         next_action = problem.choose(new_state, explore, self.generator)
         if explore:
             problem.update(state, action, 0.0, new_state, next_action)
         if taken >= problem.settings.max_actions:
-            return self.idle()  # the episode ends without reaching Good
-        self._take(problem, new_state, next_action, taken, rule, codes)
+            return self._idle(w)  # the episode ends without reaching Good
+        self._take(w, problem, new_state, next_action, taken, rule, step)
 
     # ------------------------------------------------------------------ bringing about E1
-    def _fire(self, rule: int, codes: torch.Tensor) -> None:
+    def _fire(self, w: int, rule: int, step: "_Step") -> None:
+        knowledge = self.knowledge
+        event = tuple(knowledge.abstraction.rules.e1[rule].tolist())
+        command = step.backchain(event, w, self.generator)
+        if command is None:  # no chain reaches a motor from here: babble rather than stand still
+            return self._babble(w)
+        self.mode[w], self.age[w], self.fired_at[w] = FIRE, 0, -1
+        self.command[w] = command.numpy()
+        self.limit[w] = knowledge.explore.backchain_limit
+
+
+def _by_problem(problems: list, worlds: np.ndarray):
+    """The worlds grouped by the RL problem their action belongs to: (problem, worlds [K])."""
+    groups: dict[int, tuple] = {}
+    for w in worlds:
+        problem = problems[w]
+        groups.setdefault(id(problem), (problem, []))[1].append(int(w))
+    return [(problem, np.asarray(members, dtype=np.int64)) for problem, members in groups.values()]
+
+
+class _Step:
+    """What one `act` reads of the worlds, computed at most once per step for all of them: the
+    codes and values, Good(CPT(r)) of every rule in every world, P_r (when a decision asks), each
+    RL problem's state."""
+
+    def __init__(self, knowledge: Knowledge, codes: torch.Tensor, values: torch.Tensor):
+        self.knowledge = knowledge
+        self.codes, self.values = codes, values
+        self.codes_np, self.values_np = codes.numpy(), values.numpy()
+        self.new_state: dict[int, int] = {}  # world -> its RL context's state when its action ended
+        self._in_good: np.ndarray | None = None
+        self._predicted: torch.Tensor | None = None
+
+    @property
+    def in_good(self) -> np.ndarray:
+        """[N, R] bool: each world's state lies in Good(CPT(r))."""
+        if self._in_good is None:
+            self._in_good = self.knowledge.tables.in_good(self.codes).numpy()
+        return self._in_good
+
+    def predicted(self, w: int) -> torch.Tensor:
+        """[R] P_r in world w (paper eq. 3)."""
+        if self._predicted is None:
+            self._predicted = self.knowledge.tables.predicted(self.codes)
+        return self._predicted[w]
+
+    def states(self, problem: RLProblem, worlds: np.ndarray) -> np.ndarray:
+        """[K] the problem's state in each of these worlds."""
+        strides = cells.strides(torch.tensor(problem.state_sizes)).numpy()
+        return (self.codes_np[np.ix_(worlds, problem.context)] * strides).sum(1)
+
+    def backchain(self, event, w: int, generator: torch.Generator) -> torch.Tensor | None:
         knowledge = self.knowledge
         model = knowledge.abstraction
-        event = tuple(model.rules.e1[rule].tolist())
-        command = knowledge.backchainer.command(
-            event, model.rules, knowledge.tables, model.spaces, codes, self.generator
+        predicted = self.predicted(w) if len(model.rules) else None
+        return knowledge.backchainer.command(
+            event, model.rules, knowledge.tables, model.spaces, self.codes[w], generator, predicted
         )
-        if command is None:  # no chain reaches a motor from here: babble rather than stand still
-            return self._babble()
-        self.mode, self.age, self.command, self.fired_at = Mode.FIRE, 0, command, None
-        self.limit = knowledge.explore.backchain_limit
-
-    def _fire_step(self, rule: int, codes: torch.Tensor) -> None:
-        variable, low, high = self.knowledge.abstraction.rules.e1[rule].tolist()
-        if self.fired_at is None and low <= int(codes[variable]) <= high:
-            self.fired_at = self.age  # E1 happened: hold on so E2 can follow
-        if self.fired_at is not None:
-            if self.age - self.fired_at >= self.knowledge.explore.follow_through:
-                self.idle()
-        elif self.age >= self.limit:
-            self.idle()

@@ -24,6 +24,7 @@ import math
 from collections import Counter
 from dataclasses import dataclass
 
+import numpy as np
 import torch
 
 from devlearn.control.options import TransitionModel
@@ -118,6 +119,11 @@ class RLProblem:
         row = self.row_of.get(state)
         return torch.zeros(self.n_actions, dtype=torch.float64) if row is None else self.q[row]
 
+    def knows_a_way(self, state: int) -> bool:
+        """Whether some action of this state has value (max Q(s, .) > 0)."""
+        row = self.row_of.get(state)
+        return row is not None and bool(self.q.numpy()[row].max() > 0)
+
     def _row(self, state: int) -> int:
         row = self.row_of.get(state)
         if row is None:
@@ -132,9 +138,12 @@ class RLProblem:
         """epsilon-greedy (greedy when not exploring); ties broken at random."""
         if explore and float(torch.rand((), generator=generator)) < self.settings.epsilon:
             return int(torch.randint(self.n_actions, (), generator=generator))
-        values = self.values(state)
-        best = (values == values.max()).nonzero().reshape(-1)
-        return int(best[torch.randint(len(best), (), generator=generator)])
+        row = self.row_of.get(state)
+        if row is None:  # never visited: every action ties at 0
+            return int(torch.randint(self.n_actions, (), generator=generator))
+        values = self.q.numpy()[row]
+        best = np.flatnonzero(values == values.max())  # numpy: read at every RL action, on one row
+        return int(best[int(torch.randint(len(best), (), generator=generator))])
 
     def start_episode(self) -> None:
         self.trace.zero_()

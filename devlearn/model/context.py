@@ -15,6 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+import numpy as np
 import torch
 
 from devlearn.qualitative import cells
@@ -100,6 +101,8 @@ class ContextTables:
         self.overall = reliability_estimate(
             rules.successes[pick].to(torch.float64), rules.activations[pick].to(torch.float64)
         )
+        self._good: dict[int, list[list[int]]] = {}  # rule -> Good(CPT(r)) as codes, read once
+        self._good_cells: dict[int, np.ndarray] = {}  # ... and as an array
         self.owner = torch.repeat_interleave(torch.arange(n_rules), self.cells)  # [cells] the rule of each
         self.best_known = torch.full((n_rules,), -1.0, dtype=torch.float64).scatter_reduce(
             0, self.owner, torch.nan_to_num(self.probability, nan=-1.0), "amax"
@@ -140,9 +143,23 @@ class ContextTables:
         wins = torch.zeros(len(self.cells), dtype=torch.float64).index_add_(0, self.owner, self.wins)
         return torch.where(self.best_known < 0, reliability_estimate(wins, counts), self.best_known)
 
+    def good_cells(self, rule: int) -> np.ndarray:
+        """[G, C] Good(CPT(r)) as an array of context codes, one row per cell."""
+        found = self._good_cells.get(rule)
+        if found is None:
+            good = self.good(rule)
+            width = int(self.present[rule].sum())
+            found = self._good_cells[rule] = np.array(good, dtype=np.int64).reshape(len(good), width)
+        return found
+
     def good(self, rule: int) -> list[list[int]]:
-        """Good(CPT(r)) as lists of context codes."""
-        return [self.cell_codes(rule, c) for c in self.good_mask(rule).nonzero().reshape(-1).tolist()]
+        """Good(CPT(r)) as lists of context codes (read once per rule: the tables are fixed)."""
+        found = self._good.get(rule)
+        if found is None:
+            found = self._good[rule] = [
+                self.cell_codes(rule, c) for c in self.good_mask(rule).nonzero().reshape(-1).tolist()
+            ]
+        return [list(cell) for cell in found]
 
 
 def learn_contexts(

@@ -24,6 +24,7 @@ class RuleSet:
         self.next_uid = 0
         # best reliability at each of the last tau activations (paper eq. 2: I_r = brel_t - brel_{t - tau})
         self.reliability_log = torch.zeros(0, tau, dtype=torch.float64)
+        self.generation = 0  # bumped whenever the rules' events change (add, keep, remap, load): caches key on it
         self.e1 = torch.zeros(0, 3, dtype=torch.long)  # (variable, low code, high code)
         self.e2 = torch.zeros(0, 3, dtype=torch.long)
         self.context = torch.zeros(0, max_context, dtype=torch.long)  # variable ids, -1 = none
@@ -61,6 +62,7 @@ class RuleSet:
     )
 
     def add(self, e1: torch.Tensor, e2: torch.Tensor, timestep: int) -> None:
+        self.generation += 1
         n = len(e1)
         self.uid = torch.cat([self.uid, torch.arange(self.next_uid, self.next_uid + n)])
         self.next_uid += n
@@ -76,6 +78,7 @@ class RuleSet:
         self.born = torch.cat([self.born, torch.full((n,), timestep, dtype=torch.long)])
 
     def keep(self, mask: torch.Tensor) -> None:
+        self.generation += 1
         for name in self._PER_RULE:
             setattr(self, name, getattr(self, name)[mask])
 
@@ -156,6 +159,7 @@ class RuleSet:
         return found
 
     def remap(self, insertion: Insertion) -> None:
+        self.generation += 1
         for events in (self.e1, self.e2):
             on = events[:, 0] == insertion.variable
             for r in on.nonzero().reshape(-1).tolist():
@@ -165,6 +169,7 @@ class RuleSet:
         return {**{name: getattr(self, name).clone() for name in self._PER_RULE}, "next_uid": self.next_uid}
 
     def load_state_dict(self, state: dict) -> None:
+        self.generation += 1
         from devlearn.checkpoints import expect_shape
 
         state = {"reliable_at": torch.zeros(len(state["uid"]), dtype=torch.long), **state}  # older checkpoints

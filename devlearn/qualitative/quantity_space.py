@@ -47,7 +47,8 @@ class QuantitySpaces:
 
     # -- reading
     def values(self, variable: int) -> list[float]:
-        return self.landmarks[variable, : self.counts[variable]].tolist()
+        # numpy views: read at every backchained motor command, on a few numbers
+        return self.landmarks.numpy()[variable, : self.counts.numpy()[variable]].tolist()
 
     def n_values(self, variable: int | None = None):
         """2L + 1 qualitative values (all variables as a [V] tensor when variable is None)."""
