@@ -52,7 +52,7 @@ def main() -> None:
     start = time.perf_counter()
     print(f"{'timestep':>9s} {'events':>7s} {'pairs':>7s} {'rules':>6s} {'landmarks':>10s} {'steps/s':>8s}")
 
-    def report():
+    def report(_changes):
         t = abstraction.timestep
         if t % args.report_every == 0:
             pairs = int((abstraction.table.pair_counts > 0).sum())
@@ -64,8 +64,7 @@ def main() -> None:
                 flush=True,
             )
 
-    abstraction.on_learning_pass.append(report)
-    babble(abstraction, args.steps, seed=args.seed, **babbling)
+    babble(abstraction, args.steps, seed=args.seed, learned=report, **babbling)
     seconds = time.perf_counter() - start
     memory = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"{args.steps / seconds:.0f} timesteps/s with the model learning; peak memory {memory:.0f} MiB")

@@ -74,12 +74,12 @@ def main() -> None:
     session.controller.act = timed(seconds, "activation loop (backchaining, RL problems)", session.controller.act)
     model._update = timed(seconds, "abstraction: events, contingency counts, activations", model._update)
     model.learn = timed(seconds, "abstraction: learning pass (landmarks, contexts, rules)", model.learn)
-    model.on_learning_pass[:] = [
-        timed(seconds, "CPT tables + RL problem sync", refresh) for refresh in model.on_learning_pass
-    ]
     model.spaces.code = timed(seconds, "qualitative coding", model.spaces.code)
-    knowledge = session.controller.knowledge  # rl.learner model: value iteration after each pass
-    knowledge.plan = timed(seconds, "plans: value iteration (inside the sync)", knowledge.plan)
+    knowledge = learner.knowledge  # a pass's changes routed to the plans, the tables re-read
+    knowledge.absorb = timed(
+        seconds, "plans and CPT tables after a pass (model counts, sync, planning)", knowledge.absorb
+    )
+    knowledge.plan = timed(seconds, "plans: value iteration (inside the above)", knowledge.plan)
     print(f"{'timestep':>9s} {'rules':>6s} {'landmarks':>10s} {'RL problems':>12s} {'steps/s':>8s}")
     start, done = time.perf_counter(), 0
     while done < args.steps:
@@ -96,7 +96,7 @@ def main() -> None:
     print(f"\n{args.steps / total:.0f} timesteps/s over {args.steps} steps ({total:.1f} s); where the time goes:")
     for name, value in sorted(seconds.items(), key=lambda item: -item[1]):
         print(f"  {value / total:6.1%}  {value:7.1f} s  {name}")
-    print("  (coding is also counted inside the parts that call it, the plans inside the sync)")
+    print("  (coding is also counted inside the parts that call it, value iteration inside the plans' part)")
 
 
 def time_evaluation(learner, cfg, seconds: dict) -> None:

@@ -110,7 +110,7 @@ def perfect_knowledge(
     for r, (_, _, context) in enumerate(rules):
         model.rules.context[r, : len(context)] = torch.tensor(context, dtype=torch.long)
     if experience == "strokes":
-        scripted_strokes(model, fill_steps, seed)
+        scripted_strokes(model, fill_steps, seed, learner.knowledge.absorb)
     else:
         babble_with(learner, fill_steps, seed)
     learner.knowledge.refresh()
@@ -121,7 +121,14 @@ def babble_with(learner: AutonomousLearner, steps: int, seed: int) -> None:
     """`steps` timesteps of random motor babbling into the learner's abstraction, held as its
     exploration holds a babbled command."""
     explore = learner.knowledge.explore
-    babble(learner.abstraction, steps, seed=seed, hold_min=explore.babble_hold_min, hold_max=explore.babble_hold_max)
+    babble(
+        learner.abstraction,
+        steps,
+        seed=seed,
+        hold_min=explore.babble_hold_min,
+        hold_max=explore.babble_hold_max,
+        learned=learner.knowledge.absorb,
+    )
 
 
 def babbled_relation_landmarks(cfg, steps: int, seed: int) -> dict[int, list[float]]:
@@ -141,7 +148,7 @@ def babbled_knowledge(learner: AutonomousLearner, steps: int, seed: int) -> list
     return [model.describe_rule(r) for r in range(len(model.rules)) if model.names[int(model.rules.e1[r, 0])] == "d"]
 
 
-def scripted_strokes(model, steps: int, seed: int) -> None:
+def scripted_strokes(model, steps: int, seed: int, learned=lambda changes: None) -> None:
     """The world under straight strokes: the hand placed beside one of the block's four faces
     (0.2-6 beyond it, up to 3 off its axis), a few steps at rest, then one motor pushed
     beyond the dead zone, the other at rest, held 10-40 steps: toward the block half the
@@ -166,7 +173,7 @@ def scripted_strokes(model, steps: int, seed: int) -> None:
         if bool(((hand - block).abs() < geometry.contact_distance + 0.2).all()):
             continue  # the reach clipped the hand onto the block
         variables = world.reset(hand_xy=hand[None], block_xy=block[None])[0]
-        model.restart_stream()
+        learned(model.restart_stream())
         command = rest.clone()
         if uniform(0, 1) < 0.5:
             push = axis, -side  # toward the block
@@ -176,10 +183,11 @@ def scripted_strokes(model, steps: int, seed: int) -> None:
         hold = int(torch.randint(10, 41, (), generator=generator))
         for t in range(REST + hold):  # at rest first, so the stroke's motor event happens in the stream
             issued = command if t >= REST else rest
-            model.observe(variables, issued)
+            for changes in model.observe(variables, issued):
+                learned(changes)
             variables = world.step(issued[None])[0]
             done += 1
-    model.restart_stream()
+    learned(model.restart_stream())
     world.close()
 
 

@@ -2,8 +2,11 @@
 
 Training is undirected: one world with the block reset rules on, the activation loop of
 devlearn/control/explore.py choosing what to do, and the learned abstraction
-(devlearn/model) learning from the stream, `chunk` timesteps at a time; after every
-learning pass the rules' CPTs and the RL problems are brought up to date.
+(devlearn/model) learning from the stream, `chunk` timesteps at a time. One timestep, as
+`AutonomousTraining.step` reads: the controller acts, the abstraction observes what it did,
+the world moves; when a learning pass ran, what it changed (the stream it resolved, the
+landmarks it inserted, the rules it dropped and made) goes to the plans (`Knowledge.absorb`)
+and to the controller (`Controller.after_learning`), in that order.
 
 At evaluation each world's goal (e.g. "bx' < 0") becomes the qualitative event on its
 variable (bx' -> (-inf, 0)) and goes to the same machinery, greedily and without learning:
@@ -20,7 +23,7 @@ import torch
 from devlearn.control.explore import Controller, ExploreSettings, Knowledge
 from devlearn.control.rl_problem import RLSettings
 from devlearn.learner import Learner, LearnerContext, TrainingSession, TrainingSetup
-from devlearn.model.abstraction import Abstraction, AbstractionConfig, default_ranges
+from devlearn.model.abstraction import Abstraction, AbstractionConfig, LearningPass, default_ranges
 from devlearn.world import perception
 from devlearn.world.world import ArmBlockWorld, WorldConfig
 
@@ -123,6 +126,7 @@ class AutonomousLearner(Learner):
 
     def state_dict(self) -> dict[str, Any]:
         self.knowledge.use_plans(for_goals=False)  # a checkpoint after an evaluation holds the exploring plans
+        self.knowledge.absorb(self.abstraction.flush())  # rows still buffered are learned from first
         return {
             "abstraction": self.abstraction.state_dict(),
             "problems": self.knowledge.problems.state_dict(),
@@ -181,15 +185,7 @@ class AutonomousTraining(TrainingSession):
             self.needs_reset = False
         variables = self.world.variables[0]
         for _ in range(steps):
-            command = self.controller.act(model.spaces.code(variables)[None], variables[None], None, explore=True)[0]
-            # the command issued now (its effect shows next step); a full chunk runs a learning
-            # pass, after which the knowledge the controller reads is refreshed
-            model.observe(variables, command)
-            variables = self.world.step(command[None])[0]
-            if bool(self.world.resets[0]):
-                self.block_resets += 1
-                if model.config.stream.break_at_resets:  # the jump is nobody's doing: no event spans it
-                    model.restart_stream()
+            variables = self.step(variables)
         names = model.names
         return {
             "activations": self.controller.activations,
@@ -199,10 +195,28 @@ class AutonomousTraining(TrainingSession):
             **self.learner.statistics(),
         }
 
+    def step(self, variables: torch.Tensor) -> torch.Tensor:
+        """One timestep: act, observe, move; route what a learning pass changed."""
+        model = self.learner.abstraction
+        command = self.controller.act(model.spaces.code(variables)[None], variables[None], None, explore=True)[0]
+        for learned in model.observe(variables, command):  # the command issued now; its effect shows next step
+            self.learned(learned)
+        variables = self.world.step(command[None])[0]
+        if bool(self.world.resets[0]):
+            self.block_resets += 1
+            if model.config.stream.break_at_resets:  # the jump is nobody's doing: no event spans it
+                self.learned(model.restart_stream())
+        return variables
+
+    def learned(self, changes: LearningPass) -> None:
+        """A learning pass's changes: to the plans first, then to the controller that reads them."""
+        self.learner.knowledge.absorb(changes)
+        self.controller.after_learning(changes)
+
     def end_episodes(self) -> None:
         """At a checkpoint: the model learns from the stream so far and the world starts afresh,
         so a run resumed from this checkpoint goes on exactly as an uninterrupted one."""
-        self.learner.abstraction.restart_stream()
+        self.learned(self.learner.abstraction.restart_stream())
         self.needs_reset = True  # at the next advance: the generators' state is saved before it
         self.controller.idle()
 

@@ -17,6 +17,7 @@ import platform
 import subprocess
 import sys
 import time
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import hydra
@@ -109,7 +110,21 @@ def finished_run(run_dir: Path, cfg: DictConfig) -> dict | None:
     return done
 
 
+@dataclass
+class Progress:
+    """Where a run stands: the timestep reached, the curve so far, the last training statistics,
+    the seconds spent training (evaluations apart), one knowledge record per checkpoint."""
+
+    step: int = 0
+    curve: list = field(default_factory=list)
+    stats: dict = field(default_factory=dict)
+    train_seconds: float = 0.0
+    knowledge: list = field(default_factory=list)
+
+
 def run(cfg: DictConfig) -> dict:
+    """Train the configured learner to train.steps, a checkpoint and an evaluation under each
+    regime every train.checkpoint_every timesteps; resume from the last checkpoint if there is one."""
     check(cfg)
     project_config.apply_threads(cfg)
     torch.manual_seed(int(cfg.seed))
@@ -117,36 +132,78 @@ def run(cfg: DictConfig) -> dict:
     finished = finished_run(run_dir, cfg)
     if finished is not None:
         return finished
-    checkpoints = run_dir / "checkpoints"
-    world_config, task = project_config.world_config(cfg), project_config.task(cfg)
     learner = make_learner(cfg.agent, project_config.learner_context(cfg))
+    world_config, task = project_config.world_config(cfg), project_config.task(cfg)
     session = learner.training_session(TrainingSetup(world_config, task, int(cfg.seed)))
     trial_sets = {regime: project_config.trials(cfg, regime) for regime in cfg.train.regimes}
-    total, every = int(cfg.train.steps), int(cfg.train.checkpoint_every)
-
-    step, curve, stats, train_seconds, knowledge = 0, [], {}, 0.0, []
-    latest = checkpoints / "latest.json"
-    if cfg.train.resume and latest.exists():
-        extra = load_learner_state(learner, checkpoints / json.loads(latest.read_text())["file"])
-        session.load_state_dict(extra["session"])
-        step, curve, stats, train_seconds = extra["step"], extra["curve"], extra["stats"], extra["train_seconds"]
-        knowledge = extra.get("knowledge", [])
-    else:
-        run_dir.mkdir(parents=True, exist_ok=True)
-        atomic_write_text(run_dir / "config.yaml", OmegaConf.to_yaml(cfg, resolve=True))
-        atomic_write_text(run_dir / "provenance.json", json.dumps(provenance(), indent=2))
-
+    progress = resume(cfg, run_dir, learner, session)
     logger = start_wandb(cfg, run_dir, learner.name)
-    media = logger is not None and bool(cfg.wandb.media)
-    replayed = {}  # the first regime's evaluation at the last checkpoint, with its paths (media)
+    checkpoint = Checkpointing(cfg, run_dir, learner, session, trial_sets, logger)
+    if progress.step == 0 and not progress.curve and cfg.train.evaluate_at_start:
+        checkpoint(progress)
+    total, every = int(cfg.train.steps), int(cfg.train.checkpoint_every)
+    bar = tqdm(
+        total=total,
+        initial=progress.step,
+        disable=not cfg.train.progress,
+        unit="step",
+        dynamic_ncols=True,
+        desc=f"{learner.name} seed {cfg.seed}",
+    )
+    while progress.step < total:
+        chunk = min(every - progress.step % every, total - progress.step)
+        start = time.perf_counter()
+        progress.stats = session.advance(chunk)
+        session.end_episodes()
+        progress.train_seconds += time.perf_counter() - start
+        progress.step += chunk
+        checkpoint(progress)
+        bar.update(chunk)
+        bar.set_postfix_str(f"episodes={progress.stats.get('episodes', '-')} {latest_rates(progress.curve)}")
+    bar.close()
+    session.close()
+    if logger is not None:
+        final = {row["regime"]: row["success_rate"] for row in progress.curve if row["timestep"] == progress.step}
+        logger.summary.update({f"final/{regime}": rate for regime, rate in final.items()})
+        logger.finish()
+    return write_summary(run_dir, learner, cfg, progress)
 
-    def checkpoint_and_evaluate(at: int) -> None:
-        for regime, trials in trial_sets.items():
-            record = media and regime == cfg.train.regimes[0]
-            result = evaluate(learner, trials, world_config, task, record=record)
+
+def resume(cfg: DictConfig, run_dir: Path, learner, session) -> Progress:
+    """The progress of the run directory's last checkpoint, loaded into the learner and its
+    session (train.resume); or a fresh start, its config and provenance written."""
+    latest = run_dir / "checkpoints" / "latest.json"
+    if cfg.train.resume and latest.exists():
+        extra = load_learner_state(learner, run_dir / "checkpoints" / json.loads(latest.read_text())["file"])
+        session.load_state_dict(extra["session"])
+        return Progress(
+            extra["step"], extra["curve"], extra["stats"], extra["train_seconds"], extra.get("knowledge", [])
+        )
+    run_dir.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(run_dir / "config.yaml", OmegaConf.to_yaml(cfg, resolve=True))
+    atomic_write_text(run_dir / "provenance.json", json.dumps(provenance(), indent=2))
+    return Progress()
+
+
+class Checkpointing:
+    """At a checkpoint: evaluate under each regime, record what the learner knows, save the
+    learner and the progress atomically, rewrite the curve, log to wandb."""
+
+    def __init__(self, cfg: DictConfig, run_dir: Path, learner, session, trial_sets: dict, logger):
+        self.cfg, self.run_dir, self.learner, self.session, self.logger = cfg, run_dir, learner, session, logger
+        self.world_config, self.task = project_config.world_config(cfg), project_config.task(cfg)
+        self.trial_sets = trial_sets
+        self.media = logger is not None and bool(cfg.wandb.media)
+
+    def __call__(self, progress: Progress) -> None:
+        at, cfg = progress.step, self.cfg
+        replayed = {}  # the first regime's evaluation, with its paths (media)
+        for regime, trials in self.trial_sets.items():
+            record = self.media and regime == cfg.train.regimes[0]
+            result = evaluate(self.learner, trials, self.world_config, self.task, record=record)
             if record:
                 replayed[regime] = result
-            curve.append(
+            progress.curve.append(
                 {
                     "timestep": at,
                     "regime": regime,
@@ -158,89 +215,72 @@ def run(cfg: DictConfig) -> dict:
         # what the learner knows at this checkpoint (rules, landmarks, RL problems, activations
         # per rule for the autonomous agent) and its training's running counts (the rules the
         # agent set out to activate, by E2 variable: devlearn.timeline), one JSON line each
-        training = {k: v for k, v in stats.items() if isinstance(v, (bool, int, float, str, dict))}
-        knowledge.append({"timestep": at, **learner.knowledge_summary(), "training": training})
-        atomic_write_text(run_dir / "knowledge.jsonl", "".join(json.dumps(row) + "\n" for row in knowledge))
+        training = {k: v for k, v in progress.stats.items() if isinstance(v, (bool, int, float, str, dict))}
+        progress.knowledge.append({"timestep": at, **self.learner.knowledge_summary(), "training": training})
+        knowledge_lines = "".join(json.dumps(row) + "\n" for row in progress.knowledge)
+        atomic_write_text(self.run_dir / "knowledge.jsonl", knowledge_lines)
         extra = {
             "step": at,
-            "curve": curve,
-            "stats": stats,
-            "train_seconds": train_seconds,
-            "session": session.state_dict(),
-            "knowledge": knowledge,
+            "curve": progress.curve,
+            "stats": progress.stats,
+            "train_seconds": progress.train_seconds,
+            "session": self.session.state_dict(),
+            "knowledge": progress.knowledge,
         }
         name = f"step_{at:07d}.pt"
-        save_checkpoint(checkpoints / name, learner, extra)
-        atomic_write_text(latest, json.dumps({"file": name, "step": at}))
-        write_curve(run_dir / "curve.csv", curve)
+        checkpoints = self.run_dir / "checkpoints"
+        save_checkpoint(checkpoints / name, self.learner, extra)
+        atomic_write_text(checkpoints / "latest.json", json.dumps({"file": name, "step": at}))
+        write_curve(self.run_dir / "curve.csv", progress.curve)
+        if self.logger is not None:
+            self.log(progress, replayed)
 
-    def log(at: int) -> None:
-        if logger is None:
-            return
+    def log(self, progress: Progress, replayed: dict) -> None:
+        at, curve = progress.step, progress.curve
         record = {f"{row['regime']}/success_rate": row["success_rate"] for row in curve if row["timestep"] == at}
         record.update({f"{row['regime']}/successes": row["successes"] for row in curve if row["timestep"] == at})
-        record.update({f"train/{k}": v for k, v in stats.items() if isinstance(v, (int, float))})
+        record.update({f"train/{k}": v for k, v in progress.stats.items() if isinstance(v, (int, float))})
         record.update(
-            {f"knowledge/{k}": v for k, v in knowledge[-1].items() if isinstance(v, (int, float)) and k != "timestep"}
+            {
+                f"knowledge/{k}": v
+                for k, v in progress.knowledge[-1].items()
+                if isinstance(v, (int, float)) and k != "timestep"
+            }
         )
-        if media:
-            record.update(media_record(at))
-        logger.log(record, step=at)
+        if self.media:
+            record.update(self.media_record(at, replayed))
+        self.logger.log(record, step=at)
 
-    def media_record(at: int) -> dict:
+    def media_record(self, at: int, replayed: dict) -> dict:
         """Pictures of the learner's knowledge and one replayed trial (of the first regime),
         kept under the run directory's media/ and logged to wandb."""
         import wandb
 
         from devlearn.replays import one_trial_gif
 
-        folder = run_dir / "media" / f"step_{at:07d}"
-        pictures = learner.pictures(folder, limit=int(cfg.wandb.media_rules))
+        folder = self.run_dir / "media" / f"step_{at:07d}"
+        pictures = self.learner.pictures(folder, limit=int(self.cfg.wandb.media_rules))
         record = {"knowledge/pictures": [wandb.Image(str(p), caption=p.stem) for p in pictures]} if pictures else {}
         for regime, result in replayed.items():
-            gif = one_trial_gif(result, learner.context.geometry, folder / f"replay_{regime}.gif")
+            gif = one_trial_gif(result, self.learner.context.geometry, folder / f"replay_{regime}.gif")
             record[f"{regime}/replay"] = wandb.Video(str(gif), caption=f"{regime}, timestep {at}")
         return record
 
-    if step == 0 and not curve and cfg.train.evaluate_at_start:
-        checkpoint_and_evaluate(0)
-        log(0)
 
-    def latest_rates() -> str:
-        last = [row for row in curve if row["timestep"] == curve[-1]["timestep"]] if curve else []
-        return " ".join(f"{row['regime']}={row['success_rate']:.2f}" for row in last)
+def latest_rates(curve: list) -> str:
+    last = [row for row in curve if row["timestep"] == curve[-1]["timestep"]] if curve else []
+    return " ".join(f"{row['regime']}={row['success_rate']:.2f}" for row in last)
 
-    bar = tqdm(
-        total=total,
-        initial=step,
-        disable=not cfg.train.progress,
-        unit="step",
-        dynamic_ncols=True,
-        desc=f"{learner.name} seed {cfg.seed}",
-    )
-    while step < total:
-        chunk = min(every - step % every, total - step)
-        start = time.perf_counter()
-        stats = session.advance(chunk)
-        session.end_episodes()
-        train_seconds += time.perf_counter() - start
-        step += chunk
-        checkpoint_and_evaluate(step)
-        log(step)
-        bar.update(chunk)
-        bar.set_postfix_str(f"episodes={stats.get('episodes', '-')} {latest_rates()}")
-    bar.close()
-    session.close()
-    if logger is not None:
-        logger.summary.update(
-            {f"final/{row['regime']}": row["success_rate"] for row in curve if row["timestep"] == step}
-        )
-        logger.finish()
 
+def write_summary(run_dir: Path, learner, cfg: DictConfig, progress: Progress) -> dict:
+    """summary.json (and curve.png): the final success rates, the training speed and statistics."""
+    step, curve, knowledge = progress.step, progress.curve, progress.knowledge
     final = {row["regime"]: row["success_rate"] for row in curve if row["timestep"] == step}
     # the knowledge counts as the last checkpoint holds them (knowledge.jsonl's last line), not
     # as the last chunk left them: the checkpoint's learning pass may pose more RL problems
+    stats = progress.stats
     stats = {**stats, **{key: value for key, value in knowledge[-1].items() if key in stats}} if knowledge else stats
+    train_seconds = progress.train_seconds
     summary = {
         "agent": learner.name,
         "seed": int(cfg.seed),
@@ -251,7 +291,7 @@ def run(cfg: DictConfig) -> dict:
         "stats": stats,
         "run_dir": str(run_dir),
         "curve": str(run_dir / "curve.csv"),
-        "checkpoints": str(checkpoints),
+        "checkpoints": str(run_dir / "checkpoints"),
     }
     try:
         from devlearn.plot import plot_run

@@ -14,7 +14,7 @@ import torch
 
 from devlearn.control.explore import Controller, ExploreSettings, Knowledge, Mode
 from devlearn.control.rl_problem import RLSettings
-from devlearn.model.abstraction import Abstraction, AbstractionConfig, default_ranges
+from devlearn.model.abstraction import Abstraction, AbstractionConfig, LearningPass, default_ranges
 from devlearn.world import perception
 from devlearn.world.physics import Geometry, load_model
 
@@ -225,7 +225,10 @@ def test_a_dropped_rule_sends_the_controller_back_to_idle():
     command = controller.act(*state(model, -1.0, 1.0), goal(model), explore=False)
     assert controller.mode is Mode.REACH and float(command[0]) > 300  # cx rises by pushing right
     model.rules.keep(torch.tensor([False, True]))
-    knowledge.refresh()
+    changes = LearningPass(learned=True)  # as a learning pass that dropped the rule reports it
+    knowledge.absorb(changes)
+    controller.batched.after_learning(changes)
+    assert controller.mode is Mode.IDLE
     controller.act(*state(model, -1.0, 1.0), goal(model), explore=False)
     assert controller.mode is Mode.BABBLE  # idle, and with no rule for the goal it babbles
 

@@ -7,7 +7,7 @@ import torch
 from devlearn.control import options
 from devlearn.control.explore import Knowledge
 from devlearn.control.rl_problem import RLProblem, RLSettings
-from devlearn.model.abstraction import Abstraction, AbstractionConfig, default_ranges
+from devlearn.model.abstraction import Abstraction, AbstractionConfig, LearningPass, default_ranges
 from devlearn.model.babble import babble
 from devlearn.qualitative import cells
 from devlearn.world import perception
@@ -225,11 +225,20 @@ def test_a_transition_model_learned_from_babbling_predicts_the_hand_cells():
     sizes = model.spaces.n_values()
     problem = hand_problem()
     no_rules = torch.zeros(0, dtype=torch.bool)
-    model.on_stream.append(lambda codes, a, s: options.observe([problem], {0: 0}, no_rules, codes, a, s, False))
-    babble(model, 40_000, seed=0)
+
+    def count(changes):
+        if changes.stream is not None:
+            stream = changes.stream
+            options.observe([problem], {0: 0}, no_rules, stream.codes, stream.activated, stream.succeeded, False)
+
+    babble(model, 40_000, seed=0, learned=count)
     chunks = []
-    model.on_stream[:] = [lambda codes, a, s: chunks.append(codes)]
-    babble(model, 10_000, seed=1)
+    babble(
+        model,
+        10_000,
+        seed=1,
+        learned=lambda changes: changes.stream is not None and chunks.append(changes.stream.codes),
+    )
     known_states, known_actions, known_next = problem.model.decode(problem.n_states, problem.n_actions)
     dead_zone = 2  # the code of (-300, 300) on each motor
     likely = changes = single = single_right = 0
@@ -286,7 +295,7 @@ def test_rl_problems_are_posed_reposed_on_a_new_context_and_gone_with_their_rule
     knowledge.refresh()
     second = knowledge.problems.get(uid)
     assert second is not first and second.context == [cx, d] and knowledge.problems.generated == 2
-    model.insert_landmark(cx, 2.0)  # a landmark splits the problem's axis at once
+    knowledge.absorb(LearningPass(insertions=[model.insert_landmark(cx, 2.0)]))  # the problem's axis splits at once
     assert second.state_sizes == [5, 3]
     model.rules.keep(torch.zeros(1, dtype=torch.bool))
     knowledge.refresh()
@@ -394,7 +403,7 @@ def test_a_plan_given_up_for_another_context_is_taken_back_when_the_context_retu
         model.rules.context[0, :2] = torch.tensor([cx, d])
         knowledge.refresh()
         assert knowledge.problems.get(uid) is not first and knowledge.problems.get(uid).context == [cx, d]
-        model.insert_landmark(cx, 5.0)  # splits cx's (0, inf): cx now 5 values
+        knowledge.absorb(LearningPass(insertions=[model.insert_landmark(cx, 5.0)]))  # cx's (0, inf) split: 5 values
         model.rules.context[0, :2] = torch.tensor([cy, cx])
         knowledge.refresh()
         back = knowledge.problems.get(uid)

@@ -33,7 +33,7 @@ import torch
 from devlearn.control import options
 from devlearn.control.backchain import Backchainer, sample_motor
 from devlearn.control.rl_problem import RLProblem, RLProblems, RLSettings
-from devlearn.model.abstraction import Abstraction
+from devlearn.model.abstraction import Abstraction, LearningPass
 from devlearn.qualitative import cells
 
 
@@ -80,9 +80,8 @@ def competence_progress(outcomes: list[bool], window: int) -> float:
 
 
 class Knowledge:
-    """What every controller reads: the abstraction, its rules' CPTs, the RL problems.
-    Refreshed after each learning pass (the abstraction announces it); a landmark remaps the
-    RL problems at once."""
+    """What every controller reads: the abstraction, its rules' CPTs, the RL problems. A
+    learning pass's changes reach it through `absorb` (devlearn/agent.py routes them)."""
 
     def __init__(
         self,
@@ -98,37 +97,36 @@ class Knowledge:
         self.explore = explore
         self.problems = RLProblems(motors, rl)
         self.backchainer = Backchainer(motors, bounds, depth=explore.backchain_depth, rates=abstraction.rates)
-        self.landmarks_seen = 0  # bumped on every new landmark: in-flight RL steps are void
         # explore.competence_progress: each rule's last attempts in training (did E2 follow the
         # E1 the controller set out to bring about?), by rule uid, and CP_r from them
         self.attempts: dict[int, list[bool]] = {}
         self.progress: dict[int, float] = {}
         self.planned_for_goals = False  # rl.learner = model: the plans hold goal_prior_failures (acting greedily)
         self.exploring_plans: dict[int, tuple[torch.Tensor, torch.Tensor]] | None = None  # Q, n kept meanwhile
-        abstraction.on_landmark.append(self._on_landmark)
-        abstraction.on_learning_pass.append(self.refresh)
-        abstraction.on_stream.append(self._on_stream)
         self.refresh()
 
-    def _on_landmark(self, insertion) -> None:
-        self.problems.remap(insertion)
-        self.landmarks_seen += 1
-
-    def _on_stream(self, codes: torch.Tensor, activated: torch.Tensor, succeeded: torch.Tensor) -> None:
-        """rl.learner = model: every timestep lived feeds every problem's transition model."""
+    def absorb(self, learned: LearningPass) -> None:
+        """A learning pass's changes, in the order they happened: the stream it resolved feeds
+        every problem's transition model (rl.learner = model: every timestep lived), each new
+        landmark splits the problems' axes over its variable, and after the pass every table
+        is read again."""
         settings = self.problems.settings
-        if settings.learner == "model":
-            motor_e1 = self.abstraction.motor[self.abstraction.rules.e1[:, 0]]
+        stream = learned.stream
+        if stream is not None and settings.learner == "model":
             options.observe(
                 self.problems.problems.values(),
-                self.index_of,
-                motor_e1,
-                codes,
-                activated,
-                succeeded,
+                self.index_of,  # the rules the stream's columns are: those of the last pass
+                stream.motor_e1,
+                stream.codes,
+                stream.activated,
+                stream.succeeded,
                 with_outcomes=settings.reward == "e2",
                 settle_steps=settings.settle_steps,
             )
+        for insertion in learned.insertions:
+            self.problems.remap(insertion)
+        if learned.learned:
+            self.refresh()
 
     def record_attempt(self, rule_uid: int, succeeded: bool) -> None:
         """One training attempt at a rule (explore.competence_progress)."""
@@ -171,6 +169,7 @@ class Knowledge:
         self.index_by_uid = np.full(int(model.rules.next_uid), -1, dtype=np.int64)
         self.index_by_uid[model.rules.uid.numpy()] = np.arange(len(model.rules))
         self.contexts = [model.rules.context_of(r) for r in range(len(model.rules))]  # each rule's C
+        self.e1, self.e2 = model.rules.e1.numpy(), model.rules.e2.numpy()  # each rule's events, read every step
         self.improvement = model.rules.improvement()
         if self.problems.settings.learner == "model":
             self.exploring_plans = None  # planned afresh: nothing to restore
@@ -250,7 +249,8 @@ class Controller:
         self.n_worlds = n = n_worlds
         self.command = np.zeros((n, len(knowledge.motors)))
         self.mode = np.zeros(n, dtype=np.int64)
-        self.rule_uid = np.full(n, -1, dtype=np.int64)  # the rule being activated (-1: none)
+        self.rule_uid = np.full(n, -1, dtype=np.int64)  # the rule being activated (-1: none) ...
+        self.rule = np.full(n, -1, dtype=np.int64)  # ... and its index among the rules as they stand
         self.age = np.zeros(n, dtype=np.int64)
         self.limit = np.zeros(n, dtype=np.int64)
         self.fired_at = np.full(n, -1, dtype=np.int64)  # the age at which E1 happened (-1: not yet)
@@ -260,9 +260,6 @@ class Controller:
         self.rl_state = np.zeros(n, dtype=np.int64)
         self.rl_action = np.zeros(n, dtype=np.int64)
         self.rl_taken = np.zeros(n, dtype=np.int64)  # primitive actions completed this episode before this one
-        self.rl_landmarks = np.zeros(
-            n, dtype=np.int64
-        )  # Knowledge.landmarks_seen when it began: a landmark since voids it
         self.rl_still = np.zeros(n, dtype=np.int64)  # steps the context's real values have not moved
         self.rl_previous: list[np.ndarray | None] = [None] * n  # the context's real values a step ago
         # training attempts (competence progress): the rule uid under way (-1: none), whether E2
@@ -286,9 +283,22 @@ class Controller:
         if self.attempt[w] >= 0:  # a training attempt ends: competence progress counts it
             self.knowledge.record_attempt(int(self.attempt[w]), bool(self.attempt_succeeded[w]))
         self.attempt[w], self.attempt_succeeded[w], self.e2_was_inside[w] = -1, False, -1
-        self.mode[w], self.rule_uid[w], self.age[w], self.limit[w] = IDLE, -1, 0, 0
+        self.mode[w], self.rule_uid[w], self.rule[w], self.age[w], self.limit[w] = IDLE, -1, -1, 0, 0
         self.fired_at[w] = -1
         self.rl_problem[w] = None
+
+    def after_learning(self, learned: LearningPass) -> None:
+        """A learning pass changed the knowledge: each world's rule is found again among the
+        rules (a world whose rule was dropped is idle), and a new landmark voids every RL
+        action under way (its state and action indices no longer mean what they did)."""
+        if not (learned.learned or learned.insertions):
+            return
+        self.rule = self.knowledge.rule_indices(self.rule_uid)
+        for w in np.nonzero((self.mode >= REACH) & (self.rule < 0))[0]:
+            self._idle(int(w))  # the rule was dropped under us
+        if learned.insertions:
+            for w in np.nonzero(self.mode == RL)[0]:
+                self._idle(int(w))
 
     # ------------------------------------------------------------------ one timestep
     def act(self, codes: torch.Tensor, values: torch.Tensor, goals=None, explore: bool = True) -> torch.Tensor:
@@ -297,15 +307,12 @@ class Controller:
         knowledge = self.knowledge
         knowledge.use_plans(for_goals=not explore)
         step = _Step(knowledge, codes, values)
-        rule = knowledge.rule_indices(self.rule_uid)  # -1 where none, or dropped by a learning pass
-        mode = self.mode
-        for w in np.flatnonzero((mode >= REACH) & (rule < 0)):
-            self._idle(int(w))  # the rule was dropped under us
-        for w in np.flatnonzero((mode == BABBLE) & (self.age >= self.limit)):
+        rule, mode = self.rule, self.mode
+        for w in np.nonzero((mode == BABBLE) & (self.age >= self.limit))[0]:
             self._idle(int(w))
         decide: dict[int, str] = {}  # world -> what it decides this step, after the reads below
         # each world in one mode's branch this step, as its mode stands now
-        reaching, planning, firing = (np.flatnonzero(mode == m) for m in (REACH, RL, FIRE))
+        reaching, planning, firing = (np.nonzero(mode == m)[0] for m in (REACH, RL, FIRE))
         if len(reaching):
             good = step.in_good[reaching, rule[reaching]]
             for w in reaching[good]:
@@ -316,7 +323,7 @@ class Controller:
             self._rl_reads(planning, rule, step, explore, decide)
         if len(firing):
             self._fire_reads(firing, rule, step, explore)
-        idle = np.flatnonzero(mode == IDLE).tolist()
+        idle = np.nonzero(mode == IDLE)[0].tolist()
         for w in sorted({*decide, *idle}):  # decisions draw in world order
             kind = decide.get(w)
             if kind == "fire":
@@ -329,16 +336,12 @@ class Controller:
         return torch.from_numpy(self.command.copy())
 
     def _rl_reads(self, planning: np.ndarray, rule: np.ndarray, step: "_Step", explore: bool, decide: dict) -> None:
-        """The RL worlds: a landmark since the action began voids it; a plan aimed at E2 that
-        brought E1 about holds on so E2 can follow; an action continues until the context's
-        state changes, its real values stand still `still_steps` steps, or `max_action_steps`."""
+        """The RL worlds: a plan aimed at E2 that brought E1 about holds on so E2 can follow; an
+        action continues until the context's state changes, its real values stand still
+        `still_steps` steps, or `max_action_steps`."""
         knowledge, settings = self.knowledge, self.knowledge.explore
-        stale = self.rl_landmarks[planning] != knowledge.landmarks_seen  # a landmark re-indexed the tables
-        for w in planning[stale]:
-            self._idle(int(w))
-        planning = planning[~stale]
-        if knowledge.plans_to_e2_setting() and len(planning):
-            e1 = knowledge.abstraction.rules.e1.numpy()[rule[planning]]
+        if knowledge.plans_to_e2_setting():
+            e1 = knowledge.e1[rule[planning]]
             now = step.codes_np[planning, e1[:, 0]]
             fired = (e1[:, 1] <= now) & (now <= e1[:, 2])  # the plan brought E1 about
             for w in planning[fired]:
@@ -369,22 +372,20 @@ class Controller:
     def _fire_reads(self, firing: np.ndarray, rule: np.ndarray, step: "_Step", explore: bool) -> None:
         """The FIRE worlds: a training attempt succeeds when E2 enters after E1; E1 seen starts the
         follow-through, after which (or at the time limit without E1) the world is idle."""
-        rules = self.knowledge.abstraction.rules
+        knowledge = self.knowledge
         tracked = firing[(self.attempt[firing] >= 0) & (self.fired_at[firing] >= 0) & ~self.attempt_succeeded[firing]]
         if len(tracked):
-            e2 = rules.e2.numpy()[rule[tracked]]
+            e2 = knowledge.e2[rule[tracked]]
             now = step.codes_np[tracked, e2[:, 0]]
             inside = (e2[:, 1] <= now) & (now <= e2[:, 2])
             self.attempt_succeeded[tracked] = inside & (self.e2_was_inside[tracked] == 0)  # the event E2 followed E1
             self.e2_was_inside[tracked] = inside
-        e1 = rules.e1.numpy()[rule[firing]]
+        e1 = knowledge.e1[rule[firing]]
         now = step.codes_np[firing, e1[:, 0]]
         seen = (self.fired_at[firing] < 0) & (e1[:, 1] <= now) & (now <= e1[:, 2])
         self.fired_at[firing[seen]] = self.age[firing[seen]]  # E1 happened: hold on so E2 can follow
         fired_at, age = self.fired_at[firing], self.age[firing]
-        done = np.where(
-            fired_at >= 0, age - fired_at >= self.knowledge.explore.follow_through, age >= self.limit[firing]
-        )
+        done = np.where(fired_at >= 0, age - fired_at >= knowledge.explore.follow_through, age >= self.limit[firing])
         for w in firing[done]:
             self._idle(int(w))
 
@@ -423,6 +424,7 @@ class Controller:
         self.activations += 1
         self.explored[int(rules.e2[rule, 0])] += 1
         self.rule_uid[w] = uid = int(rules.uid[rule])
+        self.rule[w] = rule
         if explore and knowledge.explore.competence_progress:
             self.attempt[w], self.attempt_succeeded[w] = uid, False
         context = knowledge.contexts[rule]
@@ -462,7 +464,7 @@ class Controller:
             self.command[w] = motor_values
         self.age[w] = 0
         self.rl_problem[w], self.rl_state[w], self.rl_action[w], self.rl_taken[w] = problem, state, action, taken
-        self.rl_landmarks[w], self.rl_still[w], self.rl_previous[w] = knowledge.landmarks_seen, 0, None
+        self.rl_still[w], self.rl_previous[w] = 0, None
 
     def _toward_good(self, w: int, problem, state: int, rule: int, step: "_Step") -> torch.Tensor | None:
         """rl.reach_unplanned: where the plan knows no way on (no action of this state has value),

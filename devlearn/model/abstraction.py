@@ -2,8 +2,8 @@
 
   observe(v, u)      the stream: every variable and the motor command issued then, whoever
                      chose it; buffered and processed a chunk at a time (a few tensor ops
-                     per chunk), each chunk ending in a learning pass that is announced
-                     to `on_learning_pass` (the agent re-reads its knowledge then).
+                     per chunk), each chunk ending in a learning pass whose changes it
+                     returns (`LearningPass`: the agent routes them to its plans).
   _update()          codes -> atomic events -> contingency counts; rule activations and
                      whether each succeeded -> the rules' activation memories.
   learn()            for each rule with enough new activations: a Fayyad-Irani landmark
@@ -32,8 +32,32 @@ from devlearn.model.contingency import ContingencyTable, EventIndex
 from devlearn.model.rules import RuleSet
 from devlearn.qualitative import cells
 from devlearn.qualitative.cutpoint import best_cutpoints
-from devlearn.qualitative.quantity_space import QuantitySpaces
+from devlearn.qualitative.quantity_space import Insertion, QuantitySpaces
 from devlearn.world import perception
+
+
+@dataclass
+class StreamStretch:
+    """A resolved stretch of the stream: codes [T + 1, V] of rows 0..T (row t -> t + 1 under
+    row t's command), and for the rules as they stood, activated and succeeded [T, R] (E1 seen
+    at row t + 1, and E2 within the window after) and which rules' E1 is a motor event [R]."""
+
+    codes: torch.Tensor
+    activated: torch.Tensor
+    succeeded: torch.Tensor
+    motor_e1: torch.Tensor
+
+
+@dataclass
+class LearningPass:
+    """What the abstraction changed since the last one was returned: the stretch of stream it
+    resolved (before learning from it), the landmarks it inserted, in order (every table over
+    their variables renumbers), and whether a learning pass ran (rules, contexts and CPTs may
+    all have changed: whatever reads them reads them again)."""
+
+    stream: StreamStretch | None = None
+    insertions: list[Insertion] = field(default_factory=list)
+    learned: bool = False
 
 
 @dataclass
@@ -197,48 +221,53 @@ class Abstraction:
         self.timestep = 0
         self.rejected: dict[tuple, int] = {}  # contingencies dropped as rules: (e1, e2) -> the timestep
         self.history: list[dict] = []  # landmarks and rules as they appear, with their timestep
-        self.on_landmark: list = []  # callbacks(insertion): tables outside the model (RL problems) remap too
-        self.on_learning_pass: list = []  # callbacks(): a learning pass ran (the agent re-reads its knowledge)
-        # callbacks(codes [T + 1, V], activated [T, R], succeeded [T, R]): a resolved stretch of the
-        # stream, row t -> t + 1 under row t's command, and each rule's E1 seen at row t + 1
-        self.on_stream: list = []
+        self.changes = LearningPass()  # what the learning pass under way changed, returned by `flush`
+        self.in_pass = False  # a learning pass is under way (its landmarks go into `changes`)
         # False: the knowledge is frozen (no new landmark, context or rule); activations are
         # still recorded, so the CPTs keep counting (the ladder's rungs 0 and 1)
         self.learning = True
 
     # ------------------------------------------------------------------ the stream
-    def observe(self, variables, command) -> None:
+    def observe(self, variables, command) -> list[LearningPass]:
         """The stream, one timestep or a block of them, whoever chose the motors: [V] (or [T, V])
         real values of every variable and [M] (or [T, M]) the motor command issued then (it
         replaces the motor columns; its effect shows from the next timestep). Every `chunk`
-        timesteps the statistics are updated and a learning pass runs."""
+        timesteps the statistics are updated and a learning pass runs; returns the passes run."""
         variables = np.asarray(variables, dtype=np.float64).reshape(-1, len(self.variables))
         command = np.asarray(command, dtype=np.float64).reshape(len(variables), len(self.motor_columns))
-        chunk = len(self.buffer)
+        chunk, passes = len(self.buffer), []
         for row, motors in zip(variables, command):
             self.buffer[self.buffered] = row
             self.buffer[self.buffered, self.motor_columns] = motors
             self.buffered += 1
             if self.buffered == chunk:
-                self.flush()
+                passes.append(self.flush())
+        return passes
 
-    def flush(self) -> None:
-        """Process the rows buffered so far now, then learn (and announce the learning pass)."""
+    def flush(self) -> LearningPass:
+        """Process the rows buffered so far now, then learn; returns what changed since the last
+        call (the stream resolved, the landmarks inserted, whether a pass ran)."""
         if self.buffered:
             self._update(torch.from_numpy(self.buffer[: self.buffered].copy()))
             self.buffered = 0
             if self.learning:
-                self.learn()
+                self.in_pass = True
+                try:
+                    self.learn()
+                finally:
+                    self.in_pass = False
             else:  # the contexts stay; their CPTs' best cells move with the activations
                 self.rules.best_reliability = self.context_tables().best()
-            for callback in self.on_learning_pass:
-                callback()
+            self.changes.learned = True
+        changes, self.changes = self.changes, LearningPass()
+        return changes
 
-    def restart_stream(self) -> None:
+    def restart_stream(self) -> LearningPass:
         """The world was placed afresh: learn from what is buffered, and let no event or
         window span the jump (the last `window` rows' activations are not resolved)."""
-        self.flush()
+        changes = self.flush()
         self.carry = self.carry[:0]
+        return changes
 
     def _outcomes(self, codes: torch.Tensor, resolvable: int, rules: torch.Tensor | None = None):
         """[resolvable, R] activated (E1 entered at row t + 1) and succeeded (E2 entered within
@@ -273,11 +302,11 @@ class Abstraction:
                 self.rules.record(activated, succeeded, values[1:][:resolvable], values[:-1][:resolvable], from_before)
             else:
                 self.rules.record(activated, succeeded, values[1:][:resolvable])
-        if resolvable and self.on_stream:
+        if resolvable:
             if not len(self.rules):
                 activated = succeeded = torch.zeros(resolvable, 0, dtype=torch.bool)
-            for callback in self.on_stream:
-                callback(codes[: resolvable + 1], activated, succeeded)
+            motor_e1 = self.motor[self.rules.e1[:, 0]]
+            self.changes.stream = StreamStretch(codes[: resolvable + 1], activated, succeeded, motor_e1)
         self.carry = values[resolvable:]
 
     # ------------------------------------------------------------------ learning
@@ -417,13 +446,16 @@ class Abstraction:
 
     def insert_landmark(
         self, variable: int, value: float, rule: int | None = None, strength: float = float("inf")
-    ) -> None:
+    ) -> Insertion:
+        """A new landmark; every table over its variable here is remapped. One inserted by a
+        learning pass is among the pass's changes; one inserted by hand (a fixture, a benchmark's
+        given landmarks) is returned, for whoever holds tables outside to remap them."""
         insertion = self.spaces.insert(variable, value, strength)
         index, matrix = self.table.index.split_matrix(insertion)
         self.table.remap(index, matrix)
         self.rules.remap(insertion)
-        for remap in self.on_landmark:
-            remap(insertion)
+        if self.in_pass:
+            self.changes.insertions.append(insertion)
         self.rejected = {
             (tuple(self._remap_event(e1, insertion)), tuple(self._remap_event(e2, insertion))): when
             for (e1, e2), when in self.rejected.items()
@@ -437,6 +469,7 @@ class Abstraction:
                 "from_rule": None if rule is None else self.describe_rule(rule),
             }
         )
+        return insertion
 
     def move_landmark(self, variable: int, index: int, value: float, rule: int, strength: float) -> None:
         """landmarks.move_nearby: one landmark moves within its interval; codes keep their places,

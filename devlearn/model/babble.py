@@ -6,10 +6,12 @@ redrawn inside the window would blur every cut on the motors)."""
 
 from __future__ import annotations
 
+from typing import Callable
+
 import numpy as np
 import torch
 
-from devlearn.model.abstraction import Abstraction
+from devlearn.model.abstraction import Abstraction, LearningPass
 from devlearn.world.world import ArmBlockWorld, WorldConfig
 
 
@@ -20,9 +22,11 @@ def babble(
     hold_min: int = 6,
     hold_max: int = 12,
     world_config: WorldConfig | None = None,
+    learned: Callable[[LearningPass], None] | None = None,
 ) -> ArmBlockWorld:
-    """Feed `steps` timesteps of babbling in one world (block resets on) to the abstraction
-    (whose `on_learning_pass` callbacks hear of each chunk learned)."""
+    """Feed `steps` timesteps of babbling in one world (block resets on) to the abstraction;
+    `learned` (an agent's `Knowledge.absorb`, a benchmark's report) is given each learning
+    pass's changes as it happens."""
     config = world_config or WorldConfig(block_resets=True)
     world = ArmBlockWorld(1, config, seed=seed)
     generator = torch.Generator().manual_seed(seed + 1)
@@ -40,7 +44,12 @@ def babble(
         redraw = left <= 0
         motors = np.where(redraw, low + (high - low) * drawn, motors)
         left = np.where(redraw, holds, left) - 1
-        abstraction.observe(variables[0], motors[0])  # the command issued now; its effect shows next step
+        passes = abstraction.observe(variables[0], motors[0])  # the command issued now; its effect shows next step
+        if learned is not None:
+            for changes in passes:
+                learned(changes)
         variables = world.step(motors)
-    abstraction.flush()
+    changes = abstraction.flush()
+    if learned is not None:
+        learned(changes)
     return world
