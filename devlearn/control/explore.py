@@ -34,7 +34,6 @@ from devlearn.control import options
 from devlearn.control.backchain import Backchainer, sample_motor
 from devlearn.control.rl_problem import RLProblem, RLProblems, RLSettings
 from devlearn.model.abstraction import Abstraction, LearningPass
-from devlearn.qualitative import cells
 
 
 @dataclass
@@ -227,6 +226,7 @@ class Mode(IntEnum):
 
 
 IDLE, BABBLE, REACH, RL, FIRE = (int(mode) for mode in Mode)  # as plain ints: compared every step
+NONE = np.zeros(0, dtype=np.int64)  # no world
 
 
 class Controller:
@@ -272,6 +272,7 @@ class Controller:
         # devlearn.timeline reads it per checkpoint)
         self.explored = torch.zeros(len(knowledge.abstraction.names), dtype=torch.long)
         self.babbles = 0
+        self.idles = 0  # worlds made idle so far (an act sees whether any were)
 
     def idle(self, worlds=None) -> None:
         """These worlds (all by default) choose what to do at their next step."""
@@ -280,6 +281,7 @@ class Controller:
             self._idle(int(w))
 
     def _idle(self, w: int) -> None:
+        self.idles += 1
         if self.attempt[w] >= 0:  # a training attempt ends: competence progress counts it
             self.knowledge.record_attempt(int(self.attempt[w]), bool(self.attempt_succeeded[w]))
         self.attempt[w], self.attempt_succeeded[w], self.e2_was_inside[w] = -1, False, -1
@@ -308,11 +310,14 @@ class Controller:
         knowledge.use_plans(for_goals=not explore)
         step = _Step(knowledge, codes, values)
         rule, mode = self.rule, self.mode
-        for w in np.nonzero((mode == BABBLE) & (self.age >= self.limit))[0]:
-            self._idle(int(w))
+        present = set(mode.tolist())  # the modes some world is in (often one: skip the others)
+        idles = self.idles
+        if BABBLE in present:
+            for w in np.nonzero((mode == BABBLE) & (self.age >= self.limit))[0]:
+                self._idle(int(w))
         decide: dict[int, str] = {}  # world -> what it decides this step, after the reads below
         # each world in one mode's branch this step, as its mode stands now
-        reaching, planning, firing = (np.nonzero(mode == m)[0] for m in (REACH, RL, FIRE))
+        reaching, planning, firing = (np.nonzero(mode == m)[0] if m in present else NONE for m in (REACH, RL, FIRE))
         if len(reaching):
             good = step.in_good[reaching, rule[reaching]]
             for w in reaching[good]:
@@ -323,7 +328,7 @@ class Controller:
             self._rl_reads(planning, rule, step, explore, decide)
         if len(firing):
             self._fire_reads(firing, rule, step, explore)
-        idle = np.nonzero(mode == IDLE)[0].tolist()
+        idle = np.nonzero(mode == IDLE)[0].tolist() if IDLE in present or self.idles != idles else []
         for w in sorted({*decide, *idle}):  # decisions draw in world order
             kind = decide.get(w)
             if kind == "fire":
@@ -352,7 +357,7 @@ class Controller:
         tolerances = knowledge.abstraction.spaces.tolerances.numpy()
         for problem, worlds in _by_problem(self.rl_problem, planning):
             context = problem.context
-            now = step.values_np[np.ix_(worlds, context)]  # [K, C] the context's real values
+            now = step.values_np[worlds][:, context]  # [K, C] the context's real values
             previous = [self.rl_previous[w] for w in worlds]
             for row, w in enumerate(worlds):
                 if previous[row] is not None:
@@ -373,7 +378,11 @@ class Controller:
         """The FIRE worlds: a training attempt succeeds when E2 enters after E1; E1 seen starts the
         follow-through, after which (or at the time limit without E1) the world is idle."""
         knowledge = self.knowledge
-        tracked = firing[(self.attempt[firing] >= 0) & (self.fired_at[firing] >= 0) & ~self.attempt_succeeded[firing]]
+        tracked = NONE
+        if explore and knowledge.explore.competence_progress:  # attempts are tracked only then
+            tracked = firing[
+                (self.attempt[firing] >= 0) & (self.fired_at[firing] >= 0) & ~self.attempt_succeeded[firing]
+            ]
         if len(tracked):
             e2 = knowledge.e2[rule[tracked]]
             now = step.codes_np[tracked, e2[:, 0]]
@@ -554,8 +563,7 @@ class _Step:
 
     def states(self, problem: RLProblem, worlds: np.ndarray) -> np.ndarray:
         """[K] the problem's state in each of these worlds."""
-        strides = cells.strides(torch.tensor(problem.state_sizes)).numpy()
-        return (self.codes_np[np.ix_(worlds, problem.context)] * strides).sum(1)
+        return self.codes_np[worlds][:, problem.context] @ problem.state_strides()
 
     def backchain(self, event, w: int, generator: torch.Generator) -> torch.Tensor | None:
         knowledge = self.knowledge

@@ -110,6 +110,13 @@ class RLProblem:
         """[V] codes of the current qualitative state -> state index."""
         return cells.cell_index(codes.numpy()[self.context].tolist(), self.state_sizes)
 
+    def state_strides(self) -> np.ndarray:
+        """[C] the weight of each context variable's code in the state index (cells.strides)."""
+        sizes = tuple(self.state_sizes)
+        if getattr(self, "_strides_of", None) != sizes:
+            self._strides_of, self._strides = sizes, cells.strides(torch.tensor(sizes)).numpy()
+        return self._strides
+
     def action_codes(self, action: int) -> list[int]:
         """Action index -> one qualitative value per motor."""
         return cells.cell_codes(action, self.action_sizes)
