@@ -125,7 +125,6 @@ class AutonomousLearner(Learner):
         )
 
     def state_dict(self) -> dict[str, Any]:
-        self.knowledge.use_plans(for_goals=False)  # a checkpoint after an evaluation holds the exploring plans
         self.knowledge.absorb(self.abstraction.flush())  # rows still buffered are learned from first
         return {
             "abstraction": self.abstraction.state_dict(),

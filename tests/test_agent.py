@@ -289,16 +289,15 @@ def test_the_goals_prior_leaves_training_as_it_was(tmp_path):
         planned = [(p["q"], q["q"]) for p, q in zip(a["problems"]["problems"], b["problems"]["problems"])]
         assert len(planned) == len(b["problems"]["problems"]) > 0 and any(x.abs().sum() > 0 for x, _ in planned)
         assert all(torch.equal(x, y) for x, y in planned)
-    # ... and acting for a goal, the plans do take the prior, and are given back after
+    # ... and acting for a goal, the goal plans do take the prior; the exploring plans stay
     cfg = _config(shrunk, *model, "agent.rl.goal_prior_failures=2")
     learner = make_learner(cfg.agent, project_config.learner_context(cfg))
     load_learner_state(learner, shrunk / "checkpoints" / "step_0004000.pt")
     problems = list(learner.knowledge.problems.problems.values())
     exploring = [p.q.clone() for p in problems]
-    learner.knowledge.use_plans(for_goals=True)
-    assert any(not torch.equal(p.q, q) for p, q in zip(problems, exploring))
-    assert all(bool((p.q[: len(q)] <= q + 1e-12).all()) for p, q in zip(problems, exploring))  # shrunk toward 0
-    learner.knowledge.use_plans(for_goals=False)
+    for_goals = [learner.knowledge.policy(p, for_goals=True) for p in problems]
+    assert any(not torch.equal(g.q[: len(q)], q) for g, q in zip(for_goals, exploring))
+    assert all(bool((g.q[: len(q)] <= q + 1e-12).all()) for g, q in zip(for_goals, exploring))  # shrunk toward 0
     assert all(torch.equal(p.q, q) for p, q in zip(problems, exploring))
     with pytest.raises(SystemExit, match="leave training alone"):
         ladder.main(["--rung", "2", "--rescore", str(plain), "agent.rl.epsilon=0.1"])

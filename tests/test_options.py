@@ -304,8 +304,8 @@ def test_rl_problems_are_posed_reposed_on_a_new_context_and_gone_with_their_rule
 
 @pytest.mark.parametrize("goal_prior_failures", [0.0, 1.0, 3.0])
 def test_the_plans_for_a_goal_hold_the_goal_prior_and_the_exploring_plans_none(goal_prior_failures):
-    """One (s, a) seen twice, E1 then E2 both times: exploring, Q = 1; acting for a goal,
-    Q = 2 / (2 + rl.goal_prior_failures); back to exploring, Q = 1 exactly as before."""
+    """One (s, a) seen twice, E1 then E2 both times: exploring, Q = 1; acting for a goal, its
+    goal plan's Q = 2 / (2 + rl.goal_prior_failures), the exploring plan still Q = 1."""
     geometry = Geometry.from_model(load_model())
     model = Abstraction(AbstractionConfig(variable_ranges=default_ranges(geometry)))
     cx, cy, ux, uy = perception.indices(["cx", "cy", "ux", "uy"])
@@ -324,10 +324,11 @@ def test_the_plans_for_a_goal_hold_the_goal_prior_and_the_exploring_plans_none(g
     )
     knowledge.refresh()
     assert float(problem.values(0)[3]) == 1.0
-    knowledge.use_plans(for_goals=True)
-    assert float(problem.values(0)[3]) == pytest.approx(2 / (2 + goal_prior_failures))
-    knowledge.use_plans(for_goals=False)
-    assert float(problem.values(0)[3]) == 1.0
+    assert knowledge.policy(problem, for_goals=False) is problem
+    for_goal = knowledge.policy(problem, for_goals=True)
+    assert float(for_goal.values(0)[3]) == pytest.approx(2 / (2 + goal_prior_failures))
+    assert (for_goal is problem) == (goal_prior_failures == 0.0)
+    assert float(problem.values(0)[3]) == 1.0  # the exploring plan, untouched
 
 
 def test_cells_reorder_moves_each_digit_and_leaves_its_input_alone():

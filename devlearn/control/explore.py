@@ -32,7 +32,7 @@ import torch
 
 from devlearn.control import options
 from devlearn.control.backchain import Backchainer, sample_motor
-from devlearn.control.rl_problem import RLProblem, RLProblems, RLSettings
+from devlearn.control.rl_problem import GoalPlan, Policy, RLProblem, RLProblems, RLSettings
 from devlearn.model.abstraction import Abstraction, LearningPass
 
 
@@ -100,8 +100,9 @@ class Knowledge:
         # E1 the controller set out to bring about?), by rule uid, and CP_r from them
         self.attempts: dict[int, list[bool]] = {}
         self.progress: dict[int, float] = {}
-        self.planned_for_goals = False  # rl.learner = model: the plans hold goal_prior_failures (acting greedily)
-        self.exploring_plans: dict[int, tuple[torch.Tensor, torch.Tensor]] | None = None  # Q, n kept meanwhile
+        # rl.goal_prior_failures: each problem's plan for acting on a goal, planned when first
+        # asked for after a learning pass (the problems' own Q are the exploring plans)
+        self.goal_plans: dict[int, GoalPlan] | None = None
         self.refresh()
 
     def absorb(self, learned: LearningPass) -> None:
@@ -170,49 +171,39 @@ class Knowledge:
         self.contexts = [model.rules.context_of(r) for r in range(len(model.rules))]  # each rule's C
         self.e1, self.e2 = model.rules.e1.numpy(), model.rules.e2.numpy()  # each rule's events, read every step
         self.improvement = model.rules.improvement()
+        self.goal_plans = None
         if self.problems.settings.learner == "model":
-            self.exploring_plans = None  # planned afresh: nothing to restore
             self.plan()
 
-    def plan(self) -> None:
-        """rl.learner = model: every problem's plan from its model at once, with the prior of
-        the use at hand: none exploring, rl.goal_prior_failures acting greedily for a goal."""
+    def plan(self, prior_failures: float = 0.0) -> list[tuple]:
+        """rl.learner = model: every problem's plan from its model at once (value iteration);
+        with no prior (exploring) written into the problems, with one returned."""
         settings = self.problems.settings
-        options.plan(
+        solve = options.plan if prior_failures == 0.0 else options.solve
+        return solve(
             self.problems.problems.values(),
             self.tables,
             self.index_of,
             settings.step_gamma,
             settings.iterations,
             settings.reward,
-            settings.goal_prior_failures if self.planned_for_goals else 0.0,
+            prior_failures,
         )
 
-    def use_plans(self, for_goals: bool) -> None:
-        """Plan with the goal's priors while acting greedily for a goal, and give the exploring
-        plans back afterwards exactly as they were, so an evaluation leaves training as it
-        would have gone without it. Exploration should try the way a lucky transition suggests
-        (it is how the model learns it is not one); a goal should take the way tried often."""
+    def policy(self, problem: RLProblem, for_goals: bool) -> Policy:
+        """The plan to act on: the problem's own, or acting greedily for a goal with
+        rl.goal_prior_failures, its goal plan. Exploration should try the way a lucky
+        transition suggests (it is how the model learns it was luck); a goal should take the
+        way tried often."""
         settings = self.problems.settings
-        if settings.learner != "model" or for_goals == self.planned_for_goals:
-            return
-        self.planned_for_goals = for_goals
-        if settings.goal_prior_failures == 0.0:
-            return
-        if for_goals:
-            problems = self.problems.problems
-            self.exploring_plans = {uid: (p.q.clone(), p.visits.clone()) for uid, p in problems.items()}
-            return self.plan()
-        if self.exploring_plans is None:  # a learning pass planned meanwhile
-            return self.plan()
-        for uid, (q, visits) in self.exploring_plans.items():
-            problem = self.problems.get(uid)
-            if problem is not None:  # rows the goal's plan added hold nothing
-                problem.q.zero_()
-                problem.q[: len(q)] = q
-                problem.visits.zero_()
-                problem.visits[: len(visits)] = visits
-        self.exploring_plans = None
+        if not for_goals or settings.learner != "model" or settings.goal_prior_failures == 0.0:
+            return problem
+        if self.goal_plans is None:
+            self.goal_plans = {
+                id(planned): GoalPlan(planned, states, actions, values)
+                for planned, states, actions, values, _ in self.plan(settings.goal_prior_failures)
+            }
+        return self.goal_plans.get(id(problem), problem)  # a problem without data: its own
 
 
 class Mode(IntEnum):
@@ -307,7 +298,6 @@ class Controller:
         """[N, V] codes and real values of the worlds now, each world's goal event (or None:
         exploring) -> [N, motors] commands to apply."""
         knowledge = self.knowledge
-        knowledge.use_plans(for_goals=not explore)
         step = _Step(knowledge, codes, values)
         rule, mode = self.rule, self.mode
         present = set(mode.tolist())  # the modes some world is in (often one: skip the others)
@@ -456,15 +446,18 @@ class Controller:
         if explore:
             problem.start_episode()
         state = problem.state(step.codes[w])
-        action = problem.choose(state, explore, self.generator)
+        action = knowledge.policy(problem, not explore).choose(state, explore, self.generator)
         self.mode[w] = RL
-        self._take(w, problem, state, action, 0, rule, step)
+        self._take(w, problem, state, action, 0, rule, step, explore)
 
     # ------------------------------------------------------------------ getting into Good with RL
-    def _take(self, w: int, problem, state: int, action: int, taken: int, rule: int, step: "_Step") -> None:
+    def _take(
+        self, w: int, problem, state: int, action: int, taken: int, rule: int, step: "_Step", explore: bool
+    ) -> None:
         knowledge = self.knowledge
         spaces = knowledge.abstraction.spaces
-        toward = self._toward_good(w, problem, state, rule, step) if problem.settings.reach_unplanned else None
+        reach = problem.settings.reach_unplanned
+        toward = self._toward_good(w, problem, state, rule, step, explore) if reach else None
         if toward is not None:
             self.command[w] = toward.numpy()
         else:
@@ -475,13 +468,13 @@ class Controller:
         self.rl_problem[w], self.rl_state[w], self.rl_action[w], self.rl_taken[w] = problem, state, action, taken
         self.rl_still[w], self.rl_previous[w] = 0, None
 
-    def _toward_good(self, w: int, problem, state: int, rule: int, step: "_Step") -> torch.Tensor | None:
+    def _toward_good(self, w: int, problem, state: int, rule: int, step: "_Step", explore: bool) -> torch.Tensor | None:
         """rl.reach_unplanned: where the plan knows no way on (no action of this state has value),
         the command that moves the context variable farthest from the nearest Good cell toward
         it, by backchaining (as a one-variable context is reached); None where the plan has a
         way, Good is empty or no chain moves that variable."""
         knowledge = self.knowledge
-        if problem.knows_a_way(state):
+        if knowledge.policy(problem, not explore).knows_a_way(state):
             return None
         context = knowledge.contexts[rule]  # Good's variables: the plan's first ones
         if problem.context[: len(context)] != context:
@@ -507,12 +500,12 @@ class Controller:
             if explore:
                 problem.update(state, action, 1.0, None, None)
             return self._fire(w, rule, step)
-        next_action = problem.choose(new_state, explore, self.generator)
+        next_action = knowledge.policy(problem, not explore).choose(new_state, explore, self.generator)
         if explore:
             problem.update(state, action, 0.0, new_state, next_action)
         if taken >= problem.settings.max_actions:
             return self._idle(w)  # the episode ends without reaching Good
-        self._take(w, problem, new_state, next_action, taken, rule, step)
+        self._take(w, problem, new_state, next_action, taken, rule, step, explore)
 
     # ------------------------------------------------------------------ bringing about E1
     def _fire(self, w: int, rule: int, step: "_Step") -> None:

@@ -225,7 +225,24 @@ def plan(
     reward: str,
     prior_failures: float = 0.0,
 ) -> None:
-    """Value iteration over every problem's model at once; writes Q into the problems.
+    """`solve`, and Q written into the problems (their policies)."""
+    for problem, states, actions, values, counts in solve(
+        problems, tables, rule_of, gamma, iterations, reward, prior_failures
+    ):
+        problem.set_plan(states, actions, values, counts)
+
+
+def solve(
+    problems,
+    tables,
+    rule_of: dict[int, int],
+    gamma: float,
+    iterations: int,
+    reward: str,
+    prior_failures: float = 0.0,
+) -> list[tuple]:
+    """Value iteration over every problem's model at once; returns, per problem with data,
+    (problem, states, actions, Q, n) of the (state, action) pairs its model has seen.
 
     gamma: the discount per timestep. prior_failures: phantom transitions of every (s, a),
     before any data, that ended the plan with nothing (value 0), so an action seen a few times
@@ -233,7 +250,7 @@ def plan(
     over 81-195 actions otherwise takes the one lucky transition seen once."""
     problems = [p for p in problems if len(p.model) and p.rule_uid in rule_of]
     if not problems:
-        return
+        return []
     pair_index, pair_state, following, final, final_value, counts, stays, spans = [], [], [], [], [], [], [], []
     n_states = n_pairs = 0
     for problem in problems:
@@ -279,6 +296,8 @@ def plan(
         q = np.bincount(sweep_pair, contribution, minlength=n_pairs).astype(np.float64, copy=False)  # int if empty
         value[planned_states] = np.maximum.reduceat(q, starts)
     q = torch.from_numpy(q)
+    plans = []
     for problem, (pairs, start) in zip(problems, spans):
         mine = slice(start, start + len(pairs))
-        problem.set_plan(pairs // problem.n_actions, pairs % problem.n_actions, q[mine], totals[mine])
+        plans.append((problem, pairs // problem.n_actions, pairs % problem.n_actions, q[mine], totals[mine]))
+    return plans

@@ -68,7 +68,54 @@ def split_index(size: int, insertion: Insertion) -> torch.Tensor:
     return torch.where(new < split, new, torch.where(new <= split + 2, torch.full_like(new, split), new - 2))
 
 
-class RLProblem:
+class Policy:
+    """Q(s, a) as a [rows, A] tensor with a row per state in `row_of`, read to act:
+    epsilon-greedy choice, Q(s, .), whether a state knows a way on."""
+
+    row_of: dict[int, int]
+    q: torch.Tensor
+    n_actions: int
+    epsilon: float
+
+    def values(self, state: int) -> torch.Tensor:
+        """[A] Q(s, .) (zeros for a state never visited)."""
+        row = self.row_of.get(state)
+        return torch.zeros(self.n_actions, dtype=torch.float64) if row is None else self.q[row]
+
+    def knows_a_way(self, state: int) -> bool:
+        """Whether some action of this state has value (max Q(s, .) > 0)."""
+        row = self.row_of.get(state)
+        return row is not None and bool(self.q.numpy()[row].max() > 0)
+
+    def choose(self, state: int, explore: bool, generator: torch.Generator) -> int:
+        """epsilon-greedy (greedy when not exploring); ties broken at random."""
+        if explore and float(torch.rand((), generator=generator)) < self.epsilon:
+            return int(torch.randint(self.n_actions, (), generator=generator))
+        row = self.row_of.get(state)
+        if row is None:  # never visited: every action ties at 0
+            return int(torch.randint(self.n_actions, (), generator=generator))
+        values = self.q.numpy()[row]
+        best = np.flatnonzero(values == values.max())  # numpy: read at every RL action, on one row
+        return int(best[int(torch.randint(len(best), (), generator=generator))])
+
+
+class GoalPlan(Policy):
+    """A problem's plan for acting greedily on a goal (rl.goal_prior_failures): the problem's
+    states and model, its own Q, planned with the goal's prior. The problem's own Q (the
+    exploring plan) is never touched, so an evaluation leaves training as it was."""
+
+    def __init__(self, problem: "RLProblem", states: torch.Tensor, actions: torch.Tensor, values: torch.Tensor):
+        self.problem = problem
+        self.n_actions, self.epsilon = problem.n_actions, problem.settings.epsilon
+        self.row_of = dict(problem.row_of)
+        for state in torch.unique(states).tolist():  # rows in order of arrival, as set_plan numbers them
+            self.row_of.setdefault(state, len(self.row_of))
+        self.q = torch.zeros(len(self.row_of), self.n_actions, dtype=torch.float64)
+        rows = torch.tensor([self.row_of[s] for s in states.tolist()], dtype=torch.long)
+        self.q[rows, actions] = values
+
+
+class RLProblem(Policy):
     """Q(s, a), n(s, a) and e(s, a) as [rows, A] tensors with a row for each state visited so
     far (a state never visited has Q = 0 and no count): a context of three variables with
     many landmarks has tens of thousands of states, of which a run visits a few hundred."""
@@ -121,15 +168,9 @@ class RLProblem:
         """Action index -> one qualitative value per motor."""
         return cells.cell_codes(action, self.action_sizes)
 
-    def values(self, state: int) -> torch.Tensor:
-        """[A] Q(s, .) (zeros for a state never visited)."""
-        row = self.row_of.get(state)
-        return torch.zeros(self.n_actions, dtype=torch.float64) if row is None else self.q[row]
-
-    def knows_a_way(self, state: int) -> bool:
-        """Whether some action of this state has value (max Q(s, .) > 0)."""
-        row = self.row_of.get(state)
-        return row is not None and bool(self.q.numpy()[row].max() > 0)
+    @property
+    def epsilon(self) -> float:
+        return self.settings.epsilon
 
     def _row(self, state: int) -> int:
         row = self.row_of.get(state)
@@ -141,17 +182,6 @@ class RLProblem:
         return row
 
     # ------------------------------------------------------------------ Sarsa(lambda)
-    def choose(self, state: int, explore: bool, generator: torch.Generator) -> int:
-        """epsilon-greedy (greedy when not exploring); ties broken at random."""
-        if explore and float(torch.rand((), generator=generator)) < self.settings.epsilon:
-            return int(torch.randint(self.n_actions, (), generator=generator))
-        row = self.row_of.get(state)
-        if row is None:  # never visited: every action ties at 0
-            return int(torch.randint(self.n_actions, (), generator=generator))
-        values = self.q.numpy()[row]
-        best = np.flatnonzero(values == values.max())  # numpy: read at every RL action, on one row
-        return int(best[int(torch.randint(len(best), (), generator=generator))])
-
     def start_episode(self) -> None:
         self.trace.zero_()
         self.traced = []
