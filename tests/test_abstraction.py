@@ -228,6 +228,7 @@ def test_a_position_is_reachable_once_its_direction_is_predicted_both_ways():
     assert not model.reachable()[on_c].any()
 
 
+@pytest.mark.slow
 def test_babbling_in_the_real_world_finds_contact_rules_with_the_hand_block_context():
     """Within 100,000 babbling timesteps the abstraction learns that touching
     the block moves it (rules d -> 0 => bx' / by' -> ...), with the hand's position relative to

@@ -200,6 +200,7 @@ def _dqn_config(run_dir, steps, *extra):
         return compose(config_name="config", overrides=overrides)
 
 
+@pytest.mark.slow
 def test_dqn_trains_through_the_shared_loop_and_resumes_bit_for_bit(tmp_path):
     from devlearn.checkpoints import read_checkpoint
     from devlearn.results import read_curve
@@ -254,6 +255,7 @@ def test_hit_block_v0_is_normalised_so_stable_baselines3_leaves_the_dead_zone():
     assert sum(moved) / len(moved) > 0.5
 
 
+@pytest.mark.slow
 def test_dqn_learns_the_task_beyond_random(tmp_path):
     """A short seeded training (conf/agent/dqn.yaml's defaults, 160,000 timesteps, tuning seed
     100) lifts the DQN clearly above random motors on the same 100 hard trials, from all 15

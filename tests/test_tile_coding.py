@@ -3,6 +3,7 @@ the arm/block learner's features."""
 
 import gymnasium as gym
 import numpy as np
+import pytest
 import torch
 
 from baselines.tile_coding import SarsaLambda, TileCoder, TileSarsa
@@ -114,6 +115,7 @@ def test_sarsa_lambda_learns_mountain_car():
     assert late < 250, f"mean steps over episodes 150-200: {late}"
 
 
+@pytest.mark.slow
 def test_tile_sarsa_learns_the_task_beyond_random(tmp_path):
     """100,000 timesteps of training lift the default learner clearly above random motors
     on the same 100 uniform trials (the full curve is in results/)."""

@@ -67,6 +67,7 @@ def cli(module, *arguments):
     return subprocess.run([sys.executable, "-m", module, *arguments], capture_output=True, text=True)
 
 
+@pytest.mark.slow
 def test_bad_input_gives_one_clear_line(tmp_path, context):
     from baselines.scripted import ScriptedController
 
@@ -230,6 +231,7 @@ def test_wandb_logs_pictures_of_the_knowledge_and_a_replayed_trial_at_each_check
     assert "knowledge/pictures/_type" not in history[0]  # no rule yet at timestep 0: nothing drawn
 
 
+@pytest.mark.slow
 def test_the_smoke_run_goes_end_to_end_and_learns_what_results_seed_0_learned(tmp_path):
     """The README's smoke run, from the command line; its knowledge at 0, 20,000 and 40,000
     timesteps is the first three lines of results/autonomous/seed_0/knowledge.jsonl (training
@@ -246,6 +248,7 @@ def test_the_smoke_run_goes_end_to_end_and_learns_what_results_seed_0_learned(tm
     assert learned == [json.loads(line) for line in committed.read_text().splitlines()[:3]]
 
 
+@pytest.mark.slow
 def test_joblib_multirun_of_two_learners_and_two_seeds_gives_the_figures(tmp_path):
     sweep = tmp_path / "sweep"
     done = cli(
@@ -283,6 +286,7 @@ def test_joblib_multirun_of_two_learners_and_two_seeds_gives_the_figures(tmp_pat
     assert "| scripted controller (ceiling), untrained, the same trials | hard | 2 |" in table
 
 
+@pytest.mark.slow
 def test_a_killed_run_resumes_from_its_last_checkpoint_and_ends_the_same(tmp_path):
     """SIGKILL mid-run (not a clean stop): the restart picks up the last complete checkpoint
     and ends bit-identical to an uninterrupted run."""
@@ -357,6 +361,7 @@ def test_submitit_local_multirun_of_two_seeds_gives_the_figure(tmp_path):
     ).read_text()
 
 
+@pytest.mark.slow
 def test_a_killed_sweep_restarts_without_redoing_finished_runs(tmp_path):
     """Kill a sweep (SIGKILL, process group) once seed 0 has finished and seed 1 is part-way;
     the same command again skips seed 0 untouched and resumes seed 1 from its checkpoint,

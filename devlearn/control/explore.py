@@ -112,7 +112,7 @@ class Knowledge:
         is read again."""
         settings = self.problems.settings
         stream = learned.stream
-        if stream is not None and settings.learner == "model":
+        if stream is not None and settings.planned:
             options.observe(
                 self.problems.problems.values(),
                 self.index_of,  # the rules the stream's columns are: those of the last pass
@@ -120,7 +120,7 @@ class Knowledge:
                 stream.codes,
                 stream.activated,
                 stream.succeeded,
-                with_outcomes=settings.reward == "e2",
+                with_outcomes=settings.aims_at_e2,
                 settle_steps=settings.settle_steps,
             )
         for insertion in learned.insertions:
@@ -149,16 +149,11 @@ class Knowledge:
         known = (uids >= 0) & (uids < len(table))
         return np.where(known, table[np.where(known, uids, 0)], -1)
 
-    def plans_to_e2_setting(self) -> bool:
-        """Whether the plans aim at E2 itself (rl.learner = model, rl.reward = e2)."""
-        settings = self.problems.settings
-        return settings.learner == "model" and settings.reward == "e2"
-
     def plans_to_e2(self, problem) -> bool:
         """A problem whose plan aims at E2 itself (rl.learner = model, rl.reward = e2): its policy
         brings E1 about too, so reaching Good does not hand over to backchaining."""
         settings = self.problems.settings
-        return problem is not None and settings.learner == "model" and settings.reward == "e2"
+        return problem is not None and settings.aims_at_e2
 
     def refresh(self) -> None:
         model = self.abstraction
@@ -172,7 +167,7 @@ class Knowledge:
         self.e1, self.e2 = model.rules.e1.numpy(), model.rules.e2.numpy()  # each rule's events, read every step
         self.improvement = model.rules.improvement()
         self.goal_plans = None
-        if self.problems.settings.learner == "model":
+        if self.problems.settings.planned:
             self.plan()
 
     def plan(self, prior_failures: float = 0.0) -> list[tuple]:
@@ -196,7 +191,7 @@ class Knowledge:
         transition suggests (it is how the model learns it was luck); a goal should take the
         way tried often."""
         settings = self.problems.settings
-        if not for_goals or settings.learner != "model" or settings.goal_prior_failures == 0.0:
+        if not for_goals or not settings.planned or settings.goal_prior_failures == 0.0:
             return problem
         if self.goal_plans is None:
             self.goal_plans = {
@@ -335,7 +330,7 @@ class Controller:
         action continues until the context's state changes, its real values stand still
         `still_steps` steps, or `max_action_steps`."""
         knowledge, settings = self.knowledge, self.knowledge.explore
-        if knowledge.plans_to_e2_setting():
+        if knowledge.problems.settings.aims_at_e2:
             e1 = knowledge.e1[rule[planning]]
             now = step.codes_np[planning, e1[:, 0]]
             fired = (e1[:, 1] <= now) & (now <= e1[:, 2])  # the plan brought E1 about

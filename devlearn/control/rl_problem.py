@@ -52,6 +52,17 @@ class RLSettings:
     inherit_splits: bool = False  # model: a landmark's new cells take the transitions of the cell it split
     shelve_plans: bool = False  # a rule's plan given up for a new context is kept, and taken back if it returns
 
+    @property
+    def planned(self) -> bool:
+        """The policy is planned from a transition model of all experience by value iteration
+        (rl.learner model), not learned on line by Sarsa(lambda) (paper 3)."""
+        return self.learner == "model"
+
+    @property
+    def aims_at_e2(self) -> bool:
+        """A planned policy whose reward is the rule's outcome, E2 (rl.reward e2), not entering Good."""
+        return self.planned and self.reward == "e2"
+
     def __post_init__(self) -> None:
         if self.learner not in ("sarsa", "model"):
             raise ValueError(f"rl.learner must be sarsa or model, got {self.learner!r}")
@@ -194,7 +205,7 @@ class RLProblem(Policy):
         cell moves by alpha(s, a) delta e(s, a) with alpha = 1 / n(s, a); traces decay by
         gamma lambda. With rl.learner = model the plan holds Q: only the episode is counted."""
         settings = self.settings
-        if settings.learner == "model":
+        if settings.planned:
             self.reached += next_state is None
             return
         row = self._row(state)
@@ -357,7 +368,7 @@ class RLProblems:
         the antecedent d -> 0 say together what decides where a touch lands ({cx, cy})."""
         contexts = [rules.context_of(r) for r in range(len(rules))]
         want = self.settings.plan_variables
-        if not want or self.settings.learner != "model" or self.settings.reward != "e2":
+        if not want or not self.settings.aims_at_e2:
             return contexts
         by_antecedent: dict[tuple, list[int]] = {}
         for r, e1 in enumerate(rules.e1.tolist()):
