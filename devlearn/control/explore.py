@@ -143,11 +143,7 @@ class Knowledge:
 
     def rule_indices(self, uids: np.ndarray) -> np.ndarray:
         """[N] rule uids (-1: none) -> their indices as of the last learning pass (-1: none, or gone)."""
-        table = self.index_by_uid
-        if not len(table):
-            return np.full(len(uids), -1, dtype=np.int64)
-        known = (uids >= 0) & (uids < len(table))
-        return np.where(known, table[np.where(known, uids, 0)], -1)
+        return np.array([self.index_of.get(uid, -1) for uid in uids.tolist()], dtype=np.int64)
 
     def plans_to_e2(self, problem) -> bool:
         """A problem whose plan aims at E2 itself (rl.learner = model, rl.reward = e2): its policy
@@ -160,9 +156,6 @@ class Knowledge:
         self.tables = model.context_tables()
         self.problems.sync(model.rules, self.tables, model.spaces)
         self.index_of = {uid: i for i, uid in enumerate(model.rules.uid.tolist())}
-        # rule uid -> its index now (-1: no such rule): a world's rule looked up in one step
-        self.index_by_uid = np.full(int(model.rules.next_uid), -1, dtype=np.int64)
-        self.index_by_uid[model.rules.uid.numpy()] = np.arange(len(model.rules))
         self.contexts = [model.rules.context_of(r) for r in range(len(model.rules))]  # each rule's C
         self.e1, self.e2 = model.rules.e1.numpy(), model.rules.e2.numpy()  # each rule's events, read every step
         self.improvement = model.rules.improvement()
@@ -170,12 +163,15 @@ class Knowledge:
         if self.problems.settings.planned:
             self.plan()
 
-    def plan(self, prior_failures: float = 0.0) -> list[tuple]:
-        """rl.learner = model: every problem's plan from its model at once (value iteration);
-        with no prior (exploring) written into the problems, with one returned."""
+    def plan(self) -> None:
+        """rl.learner = model: every problem's exploring plan from its model at once (value
+        iteration, no prior), written into the problems."""
+        for problem, states, actions, values, counts in self._solve(0.0):
+            problem.set_plan(states, actions, values, counts)
+
+    def _solve(self, prior_failures: float) -> list[tuple]:
         settings = self.problems.settings
-        solve = options.plan if prior_failures == 0.0 else options.solve
-        return solve(
+        return options.solve(
             self.problems.problems.values(),
             self.tables,
             self.index_of,
@@ -196,7 +192,7 @@ class Knowledge:
         if self.goal_plans is None:
             self.goal_plans = {
                 id(planned): GoalPlan(planned, states, actions, values)
-                for planned, states, actions, values, _ in self.plan(settings.goal_prior_failures)
+                for planned, states, actions, values, _ in self._solve(settings.goal_prior_failures)
             }
         return self.goal_plans.get(id(problem), problem)  # a problem without data: its own
 
@@ -221,11 +217,12 @@ class Controller:
     (paper 3: its problem, state, action, actions taken so far, steps its context stood still),
     as arrays [N].
 
-    One `act` reads every world's state at once: which rules were dropped, which REACH worlds
-    are in Good, which RL actions are over (the state changed or the context's real values
+    One `act` reads every world's state at once: which BABBLE worlds are done, which REACH
+    worlds are in Good, which RL actions are over (the state changed or the context's real values
     stood still), which FIRE worlds saw E1. The worlds with a decision to make then make it in
     world order, each drawing from the one generator in the order one world after another
-    would: the draws, and so every number, are those of a loop of one-world controllers."""
+    would: the draws, and so every number, are those of a loop of one-world controllers. A
+    learning pass reaches it through `after_learning` (a dropped rule's world is idle)."""
 
     def __init__(self, knowledge: Knowledge, generator: torch.Generator, n_worlds: int = 1):
         if n_worlds < 1:
@@ -258,7 +255,6 @@ class Controller:
         # devlearn.timeline reads it per checkpoint)
         self.explored = torch.zeros(len(knowledge.abstraction.names), dtype=torch.long)
         self.babbles = 0
-        self.idles = 0  # worlds made idle so far (an act sees whether any were)
 
     def idle(self, worlds=None) -> None:
         """These worlds (all by default) choose what to do at their next step."""
@@ -267,7 +263,6 @@ class Controller:
             self._idle(int(w))
 
     def _idle(self, w: int) -> None:
-        self.idles += 1
         if self.attempt[w] >= 0:  # a training attempt ends: competence progress counts it
             self.knowledge.record_attempt(int(self.attempt[w]), bool(self.attempt_succeeded[w]))
         self.attempt[w], self.attempt_succeeded[w], self.e2_was_inside[w] = -1, False, -1
@@ -296,7 +291,6 @@ class Controller:
         step = _Step(knowledge, codes, values)
         rule, mode = self.rule, self.mode
         present = set(mode.tolist())  # the modes some world is in (often one: skip the others)
-        idles = self.idles
         if BABBLE in present:
             for w in np.nonzero((mode == BABBLE) & (self.age >= self.limit))[0]:
                 self._idle(int(w))
@@ -313,7 +307,7 @@ class Controller:
             self._rl_reads(planning, rule, step, explore, decide)
         if len(firing):
             self._fire_reads(firing, rule, step, explore)
-        idle = np.nonzero(mode == IDLE)[0].tolist() if IDLE in present or self.idles != idles else []
+        idle = np.nonzero(mode == IDLE)[0].tolist()
         for w in sorted({*decide, *idle}):  # decisions draw in world order
             kind = decide.get(w)
             if kind == "fire":

@@ -216,19 +216,9 @@ def observe(
         problem.model.add(now, actions, following, problem.n_states, problem.n_actions)
 
 
-def plan(
-    problems,
-    tables,
-    rule_of: dict[int, int],
-    gamma: float,
-    iterations: int,
-    reward: str,
-    prior_failures: float = 0.0,
-) -> None:
-    """`solve`, and Q written into the problems (their policies)."""
-    for problem, states, actions, values, counts in solve(
-        problems, tables, rule_of, gamma, iterations, reward, prior_failures
-    ):
+def plan(*arguments, **settings) -> None:
+    """`solve` (the same arguments), and Q and n written into the problems (their policies)."""
+    for problem, states, actions, values, counts in solve(*arguments, **settings):
         problem.set_plan(states, actions, values, counts)
 
 

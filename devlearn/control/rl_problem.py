@@ -79,6 +79,16 @@ def split_index(size: int, insertion: Insertion) -> torch.Tensor:
     return torch.where(new < split, new, torch.where(new <= split + 2, torch.full_like(new, split), new - 2))
 
 
+def plan_rows(row_of: dict[int, int], states: torch.Tensor) -> torch.Tensor:
+    """The row of each planned state; a state new to `row_of` gets the next row, in order of
+    arrival (sorted by state within one plan)."""
+    planned, inverse = torch.unique(states, return_inverse=True)
+    planned = planned.tolist()
+    for state in planned:
+        row_of.setdefault(state, len(row_of))
+    return torch.tensor([row_of[s] for s in planned], dtype=torch.long)[inverse]
+
+
 class Policy:
     """Q(s, a) as a [rows, A] tensor with a row per state in `row_of`, read to act:
     epsilon-greedy choice, Q(s, .), whether a state knows a way on."""
@@ -119,10 +129,8 @@ class GoalPlan(Policy):
         self.problem = problem
         self.n_actions, self.epsilon = problem.n_actions, problem.settings.epsilon
         self.row_of = dict(problem.row_of)
-        for state in torch.unique(states).tolist():  # rows in order of arrival, as set_plan numbers them
-            self.row_of.setdefault(state, len(self.row_of))
+        rows = plan_rows(self.row_of, states)
         self.q = torch.zeros(len(self.row_of), self.n_actions, dtype=torch.float64)
-        rows = torch.tensor([self.row_of[s] for s in states.tolist()], dtype=torch.long)
         self.q[rows, actions] = values
 
 
@@ -227,17 +235,12 @@ class RLProblem(Policy):
     def set_plan(self, states: torch.Tensor, actions: torch.Tensor, values: torch.Tensor, counts: torch.Tensor) -> None:
         """rl.learner = model: Q(s, a) and n(s, a) from the plan, for the pairs the model has seen
         (every other pair: 0)."""
-        planned, inverse = torch.unique(states, return_inverse=True)
-        planned = planned.tolist()
-        new = [s for s in planned if s not in self.row_of]
-        if new:
-            for state in new:
-                self.row_of[state] = len(self.row_of)  # rows are numbered in order of arrival
-            grow = len(self.row_of) - len(self.q)
+        rows = plan_rows(self.row_of, states)
+        grow = len(self.row_of) - len(self.q)
+        if grow:
             for name in ("q", "visits", "trace"):
                 table = getattr(self, name)
                 setattr(self, name, torch.cat([table, torch.zeros(grow, self.n_actions, dtype=table.dtype)]))
-        rows = torch.tensor([self.row_of[s] for s in planned], dtype=torch.long)[inverse]
         self.q.zero_()
         self.visits.zero_()
         self.q[rows, actions] = values
