@@ -119,4 +119,5 @@ def time_evaluation(learner, cfg, seconds: dict) -> None:
 
 if __name__ == "__main__":
     torch.set_num_threads(1)
-    main()
+    with project_config.one_line_errors():  # a run directory of another version: its unknown setting, in one line
+        main()
