@@ -51,6 +51,11 @@ def rules_with(abstraction: Abstraction, e2_variables: set[int]) -> list[int]:
     return [r for r in range(len(rules)) if int(rules.e2[r, 0]) in e2_variables]
 
 
+def tray_edges(geometry) -> dict[str, float]:
+    """Where bx, by (the block's centre) leave the tray's support: its half-width plus the block's."""
+    return {"bx": geometry.tray_half[0] + geometry.block_half, "by": geometry.tray_half[1] + geometry.block_half}
+
+
 def measure_seed(abstraction: Abstraction, geometry) -> dict:
     spaces, rules = abstraction.spaces, abstraction.rules
     found = {}
@@ -59,13 +64,22 @@ def measure_seed(abstraction: Abstraction, geometry) -> dict:
         name: [nearest(spaces.values(v), -geometry.dead_zone), nearest(spaces.values(v), geometry.dead_zone)]
         for name, v in (("ux", UX), ("uy", UY))
     }
-    # the tray's edges: landmarks on bx, by there, and rules whose E2 is the block leaving view
-    edges = {"bx": geometry.tray_half[0], "by": geometry.tray_half[1]}
+    # the tray's edges: landmarks on bx, by where the block's centre leaves the tray's support,
+    # and rules whose E2 is the block leaving view (with bx or by in the context: "when b_x
+    # reaches the edge")
+    edges = tray_edges(geometry)
     found["tray_edge_landmarks"] = {
         name: [m for m in spaces.values(v) if abs(abs(m) - edges[name]) <= NEAR] for name, v in (("bx", BX), ("by", BY))
     }
     gone = [r for r in rules_with(abstraction, {BA}) if int(rules.e2[r, 2]) < spaces.n_values(BA) - 1]
-    found["rules_block_leaves_view"] = [abstraction.describe_rule(r) for r in gone]
+    found["rules_block_leaves_view"] = [
+        {
+            "rule": abstraction.describe_rule(r),
+            "context_holds_bx_or_by": bool({BX, BY} & set(rules.context_of(r))),
+            "best_reliability": round(float(rules.best_reliability[r]), 4),
+        }
+        for r in gone
+    ]
     # the reach limits: landmarks on hx, hy there, and hand-motion rules with hx or hy in the context
     limits = {
         "hx": (geometry.reach_low[0], geometry.reach_high[0]),
@@ -187,6 +201,11 @@ def main(argv=None) -> None:
     motor = [abs(x) for s in per_seed.values() for pair in s["motor_landmarks"].values() for x in pair if x is not None]
     tray = sum(1 for s in per_seed.values() if any(s["tray_edge_landmarks"].values()))
     gone = sum(1 for s in per_seed.values() if s["rules_block_leaves_view"])
+    gone_at_edge = [
+        max((r["best_reliability"] for r in s["rules_block_leaves_view"] if r["context_holds_bx_or_by"]), default=None)
+        for s in per_seed.values()
+    ]
+    at_edge = [b for b in gone_at_edge if b is not None]
     reach = sum(1 for s in per_seed.values() if any(s["reach_limit_landmarks"].values()))
     reach_rules = [s["hand_motion_rules_with_hand_position"] for s in per_seed.values()]
     away = sum(1 for s in per_seed.values() if s["reliable_rules_moving_away"])
@@ -236,9 +255,11 @@ def main(argv=None) -> None:
     )
     row(
         "learns when the block will disappear off the tray (6)",
-        "yes" if tray == n and gone == n else ("partly" if tray or gone else "no"),
-        f"landmarks on bx or by within {NEAR} of the tray's edge (±{geometry.tray_half[0]:g}): {tray}/{n} seeds; "
-        f"a rule whose E2 is the block leaving view: {gone}/{n} seeds",
+        "yes" if tray == n and len(at_edge) == n else ("partly" if tray or gone else "no"),
+        f"landmarks on bx or by within {NEAR} of the tray's edge for the block's centre "
+        f"(±{tray_edges(geometry)['bx']:g}): {tray}/{n} seeds; a rule whose E2 is the block leaving view: "
+        f"{gone}/{n} seeds, with bx or by in its context: {len(at_edge)}/{n}"
+        + (f" (each seed's best reliability: {min(at_edge):.2f}–{max(at_edge):.2f})" if at_edge else ""),
     )
     row(
         "learns the limits of its movement (6)",

@@ -25,7 +25,7 @@ from devlearn.control.rl_problem import RLSettings
 from devlearn.learner import Learner, LearnerContext, TrainingSession, TrainingSetup
 from devlearn.model.abstraction import Abstraction, AbstractionConfig, LearningPass, default_ranges
 from devlearn.world import perception
-from devlearn.world.world import ArmBlockWorld, WorldConfig
+from devlearn.world.world import RESET_CAUSES, ArmBlockWorld, WorldConfig
 
 
 def _settings(cls, values: dict | None, section: str):
@@ -176,6 +176,7 @@ class AutonomousTraining(TrainingSession):
         self.controller = Controller(learner.knowledge, self.generator, 1)
         self.needs_reset = True
         self.block_resets = 0
+        self.block_resets_by_cause = dict.fromkeys(RESET_CAUSES, 0)
 
     def advance(self, steps: int) -> dict[str, Any]:
         model = self.learner.abstraction
@@ -190,6 +191,7 @@ class AutonomousTraining(TrainingSession):
             "activations": self.controller.activations,
             "babbles": self.controller.babbles,
             "block_resets": self.block_resets,
+            "block_resets_by_cause": dict(self.block_resets_by_cause),
             "explored": {names[v]: int(n) for v, n in enumerate(self.controller.explored) if n},
             **self.learner.statistics(),
         }
@@ -203,6 +205,7 @@ class AutonomousTraining(TrainingSession):
         variables = self.world.step(command[None])[0]
         if bool(self.world.resets[0]):
             self.block_resets += 1
+            self.block_resets_by_cause[RESET_CAUSES[int(self.world.reset_causes[0]) - 1]] += 1
             if model.config.stream.break_at_resets:  # the jump is nobody's doing: no event spans it
                 self.learned(model.restart_stream())
         return variables
@@ -226,6 +229,7 @@ class AutonomousTraining(TrainingSession):
             "activations": self.controller.activations,
             "babbles": self.controller.babbles,
             "block_resets": self.block_resets,
+            "block_resets_by_cause": dict(self.block_resets_by_cause),
             "explored": self.controller.explored.clone(),
         }
 
@@ -234,6 +238,7 @@ class AutonomousTraining(TrainingSession):
         self.generator.set_state(state["generator"])
         self.controller.activations, self.controller.babbles = state["activations"], state["babbles"]
         self.block_resets = state["block_resets"]
+        self.block_resets_by_cause = dict(state["block_resets_by_cause"])
         if "explored" in state:  # checkpoints before the developmental timeline have none
             self.controller.explored = state["explored"].clone()
         self.needs_reset = True

@@ -19,7 +19,7 @@ from devlearn.qualitative.quantity_space import QuantitySpaces
 from devlearn.results import read_curve
 from devlearn.train import run
 from devlearn.world import perception
-from devlearn.world.world import ArmBlockWorld
+from devlearn.world.world import RESET_CAUSES, ArmBlockWorld
 
 UX, UY, HX_DOT, CX_DOT = perception.indices(["ux", "uy", "hx_dot", "cx_dot"])
 
@@ -461,6 +461,8 @@ def test_a_block_reset_breaks_the_stream_when_asked():
         )
         stats = session.advance(3000)
         session.close()
+        by_cause = stats["block_resets_by_cause"]  # each reset counted once, by its cause
+        assert set(by_cause) == set(RESET_CAUSES) and sum(by_cause.values()) == stats["block_resets"]
         return jumped[0], stats["block_resets"]
 
     broken, resets = jumps(True)

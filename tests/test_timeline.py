@@ -97,14 +97,15 @@ def test_the_paper_claims_are_read_where_planted(geometry):
 
     abstraction = Abstraction(AbstractionConfig.from_dict({"variable_ranges": default_ranges(geometry)}))
     index = perception.index
-    for name, value in (("ux", 305.0), ("ux", -298.0), ("uy", 310.0), ("bx", 11.8), ("hy", -9.9), ("hx", 4.0)):
+    planted = (("ux", 305.0), ("ux", -298.0), ("uy", 310.0), ("bx", 12.8), ("bx", 10.5), ("hy", -9.9), ("hx", 4.0))
+    for name, value in planted:
         abstraction.insert_landmark(index(name), value)
     spaces = abstraction.spaces
 
     def event(name, code):
         return [index(name), code, code]
 
-    bx_edge = spaces.values(index("bx")).index(11.8) * 2 + 1
+    bx_edge = spaces.values(index("bx")).index(12.8) * 2 + 1
     away = int(spaces.n_values(index("d_dot"))) - 1  # d' -> (0, inf)
     abstraction.rules.add(
         torch.tensor([event("bx", bx_edge), event("ux", 0), event("ux", 0)]),
@@ -112,10 +113,14 @@ def test_the_paper_claims_are_read_where_planted(geometry):
         timestep=0,
     )
     abstraction.rules.context[2, 0] = index("hy")  # a hand-motion rule with the hand's position in its context
+    abstraction.rules.context[0, 0] = index("bx")  # the block leaves view: when bx reaches the edge
     found = measure_seed(abstraction, geometry)
     assert found["motor_landmarks"]["ux"] == [-298.0, 305.0] and found["motor_landmarks"]["uy"][1] == 310.0
-    assert found["tray_edge_landmarks"] == {"bx": [11.8], "by": []}
-    assert found["rules_block_leaves_view"] == [abstraction.describe_rule(0)]
+    # bx is the block's centre: it leaves the tray's support at 12 + 1; 10.5 is no edge
+    assert found["tray_edge_landmarks"] == {"bx": [12.8], "by": []}
+    [gone] = found["rules_block_leaves_view"]
+    assert gone["rule"] == abstraction.describe_rule(0) and gone["context_holds_bx_or_by"]
+    assert gone["best_reliability"] == round(float(abstraction.rules.best_reliability[0]), 4)
     assert found["reach_limit_landmarks"] == {"hx": [], "hy": [-9.9]}  # hx = 4.0 is no limit
     assert found["hand_motion_rules"] == 1 and found["hand_motion_rules_with_hand_position"] == 1
     assert found["rules_moving_away"] == 1 and found["rules"] == 3

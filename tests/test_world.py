@@ -6,7 +6,7 @@ import pytest
 import torch
 
 from devlearn.world import perception
-from devlearn.world.world import ArmBlockWorld, WorldConfig
+from devlearn.world.world import RESET_CAUSES, ArmBlockWorld, WorldConfig
 from tests.conftest import xy
 
 HX, HY, BX, BY, BA, CX, CY, D = perception.indices(["hx", "hy", "bx", "by", "ba", "cx", "cy", "d"])
@@ -137,19 +137,49 @@ def test_same_seed_same_numbers():
     assert not torch.equal(run(5), run(6))
 
 
-def test_training_resets_fallen_and_idle_blocks(geometry):
-    world = ArmBlockWorld(2, WorldConfig(block_resets=True, idle_steps=50))
-    world.reset(hand_xy=xy((6, 0), (-8, -8)), block_xy=xy((9, 0), (5, 5)))
-    fell_reset, idle_reset = None, None
-    for t in range(80):
-        v = world.step(xy((1000, 0), (0, 0)))
-        if world.resets[0] and fell_reset is None:
-            fell_reset = t
-        if world.resets[1] and idle_reset is None:
-            idle_reset = t
-    assert fell_reset is not None and idle_reset == 49
+def run_until_reset(world, motors, steps):
+    """Steps under fixed motors; each world's trace of (bx, by, ba) and its first reset (step, cause)."""
+    traces, first = [[] for _ in range(world.n_worlds)], [None] * world.n_worlds
+    for t in range(steps):
+        v = world.step(motors)
+        for w in range(world.n_worlds):
+            if first[w] is None:
+                if world.resets[w]:
+                    first[w] = (t, RESET_CAUSES[int(world.reset_causes[w]) - 1])
+                else:
+                    traces[w].append((float(v[w, BX]), float(v[w, BY]), float(v[w, BA])))
+    return traces, first, v
+
+
+def test_a_hard_push_toward_an_edge_carries_the_block_off_and_it_is_reset_as_fallen(geometry):
+    # world 0 pushed hard right, world 1 hard toward -y; world 2 pushed gently right (too slow to
+    # slide off: it comes to rest where the hand cannot touch it); world 3 never touched (idle)
+    world = ArmBlockWorld(4, WorldConfig(block_resets=True, idle_steps=150))
+    world.reset(hand_xy=xy((4, 0), (0, -4), (4, 0), (-8, -8)), block_xy=xy((7, 0), (0, -7), (7, 0), (5, 5)))
+    traces, first, v = run_until_reset(world, xy((1000, 0), (0, -1000), (400, 0), (0, 0)), 200)
+    edge = geometry.tray_half[0] + geometry.block_half  # the block's centre past this is unsupported
+    for w, axis in ((0, 0), (1, 1)):
+        assert first[w][1] == "fell"
+        last = traces[w][-1]  # the learner sees the block gone for one step before it is put back
+        assert last[2] == 0.0 and abs(last[axis]) > edge
+        assert all(ba == 1.0 for *_, ba in traces[w][:-1])
+    # the gentle push: out of reach once it lies still, never gone from view
+    assert first[2][1] == "out_of_reach" and all(ba == 1.0 for *_, ba in traces[2])
+    rest = traces[2][-1][0]
+    assert geometry.reach_high[0] + geometry.contact_distance < rest < edge
+    assert first[3] == (149, "idle")
+    # every block back on the tray within the placement box
     low, high = geometry.reach_low[0] + 1.0, geometry.reach_high[0] - 1.0
     assert (v[:, BA] == 1).all() and ((v[:, [BX, BY]] >= low) & (v[:, [BX, BY]] <= high)).all()
+
+
+def test_the_old_reach_rule_resets_a_block_before_it_can_fall():
+    # margin 1.0 without the at-rest condition: the block is teleported a unit past reach,
+    # before its centre can reach the tray's edge, so it never falls
+    world = ArmBlockWorld(1, WorldConfig(block_resets=True, out_of_reach_margin=1.0, out_of_reach_at_rest=False))
+    world.reset(hand_xy=xy((4, 0)), block_xy=xy((7, 0)))
+    traces, first, _ = run_until_reset(world, xy((1000, 0)), 200)
+    assert first[0][1] == "out_of_reach" and all(ba == 1.0 for *_, ba in traces[0])
 
 
 def test_dm_control_environment_matches_batched_world():

@@ -5,6 +5,10 @@ block and hand are placed, motor commands checked and clipped, and (during auton
 training) the block reset when it falls off, leaves reach, or lies idle too long
 (paper section 5). Every environment wrapper, the evaluator and the training loop step
 through this one class.
+
+A fallen block is put back one step after it is seen gone (`ba` false), so the learner
+sees the block disappear; "out of reach" waits until the block lies at rest on the tray
+where the hand cannot touch it, so a push can carry a block over the tray's edge.
 """
 
 from __future__ import annotations
@@ -21,6 +25,9 @@ from devlearn.world.placement import Placement
 _BA = perception.index("ba")
 _BLOCK_CHANGE = perception.indices(["bx_dot", "by_dot"])
 _BLOCK_POSITION = perception.indices(["bx", "by"])
+# why a block was reset: `ArmBlockWorld.reset_causes` holds a world's cause at the last step
+NO_RESET = 0
+RESET_CAUSES = ("fell", "out_of_reach", "idle")  # codes 1, 2, 3, in order of precedence
 
 
 def refuse_non_finite(values) -> None:
@@ -48,7 +55,8 @@ class WorldConfig:
     placement_margin: float = 1.0
     start_gap: float = 1.0
     block_resets: bool = False
-    out_of_reach_margin: float = 1.0
+    out_of_reach_margin: float = 2.0
+    out_of_reach_at_rest: bool = True
     idle_steps: int = 1200
     idle_motion: float = 1e-3
 
@@ -66,9 +74,13 @@ class ArmBlockWorld:
         margin = self.config.out_of_reach_margin
         self._reach_low = np.asarray(self.geometry.reach_low, dtype=np.float64) - margin
         self._reach_high = np.asarray(self.geometry.reach_high, dtype=np.float64) + margin
+        # a block whose centre lies within this of the tray's centre line rests on the tray
+        self._tray_support = np.asarray(self.geometry.tray_half, dtype=np.float64) + self.geometry.block_half
         self.variables = torch.zeros(n_worlds, perception.N_VARIABLES, dtype=torch.float64)
         self.idle = torch.zeros(n_worlds, dtype=torch.long)
         self.resets = torch.zeros(n_worlds, dtype=torch.bool)  # block reset at the last step
+        self.reset_causes = torch.zeros(n_worlds, dtype=torch.long)  # its cause: 1 + RESET_CAUSES index
+        self._seen_gone = np.zeros(n_worlds, dtype=np.bool_)  # the block was gone at the last step
 
     def reset(
         self,
@@ -93,6 +105,7 @@ class ArmBlockWorld:
         self.physics.place(worlds.numpy(), hand_xy.numpy(), block_xy.numpy())
         self._perceive_reset(worlds, torch.zeros(len(worlds), 2, dtype=torch.float64))
         self.idle[worlds] = 0
+        self._seen_gone[worlds.numpy()] = False
         return self.variables
 
     def _perceive_reset(self, worlds: torch.Tensor, motors: torch.Tensor) -> None:
@@ -113,20 +126,27 @@ class ArmBlockWorld:
         idle += 1
         idle[moved] = 0
         self.resets = torch.from_numpy(np.zeros(self.n_worlds, dtype=np.bool_))
+        self.reset_causes = torch.from_numpy(np.zeros(self.n_worlds, dtype=np.int64))
         if self.config.block_resets:
-            self._reset_blocks(motors)
+            self._reset_blocks(motors, self._block_reset_causes(moved))
+        self._seen_gone = self.variables.numpy()[:, _BA] < 0.5  # what the learner sees at this step
         return self.variables
 
-    def needs_block_reset(self) -> torch.Tensor:
-        """Worlds whose block fell off, left reach, or has not moved for `idle_steps`."""
+    def _block_reset_causes(self, moved: np.ndarray) -> np.ndarray:
+        """Each world's reason to reset its block now, as a code (0: none; else 1 + the index
+        in RESET_CAUSES, the first that holds): the block fell (it was seen gone at the last
+        step), left reach, or has not moved for `idle_steps`."""
         values = self.variables.numpy()
         block = values[:, _BLOCK_POSITION]
         out_of_reach = ((block < self._reach_low) | (block > self._reach_high)).any(axis=1)
-        fell = values[:, _BA] < 0.5
-        return torch.from_numpy(fell | out_of_reach | (self.idle.numpy() >= self.config.idle_steps))
+        if self.config.out_of_reach_at_rest:  # a block still sliding or falling is not out of reach yet
+            on_tray = (np.abs(block) < self._tray_support).all(axis=1) & (values[:, _BA] > 0.5)
+            out_of_reach &= ~moved & on_tray
+        idle = self.idle.numpy() >= self.config.idle_steps
+        return np.select([self._seen_gone, out_of_reach, idle], [1, 2, 3], default=NO_RESET)
 
-    def _reset_blocks(self, motors: torch.Tensor) -> None:
-        rows = np.flatnonzero(self.needs_block_reset().numpy())  # numpy: almost always empty
+    def _reset_blocks(self, motors: torch.Tensor, causes: np.ndarray) -> None:
+        rows = np.flatnonzero(causes)  # numpy: almost always empty
         if len(rows) == 0:
             return
         worlds = torch.from_numpy(rows)
@@ -137,6 +157,7 @@ class ArmBlockWorld:
         self._perceive_reset(worlds, motors[worlds])
         self.idle[worlds] = 0
         self.resets[worlds] = True
+        self.reset_causes[worlds] = torch.from_numpy(causes[rows])
 
     def close(self) -> None:
         self.physics.close()
