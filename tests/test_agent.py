@@ -471,6 +471,38 @@ def test_a_block_reset_breaks_the_stream_when_asked():
     assert resets >= 20 and read_as_motion >= resets // 2
 
 
+def test_a_fall_reaches_the_default_agents_contingency_counts_before_the_reset_breaks_the_stream():
+    """The block pushed off the tray in training: the stream holds the block leaving view and
+    enough steps after it for the fall to count as an event (the default agent breaks the
+    stream at the reset). Put back at once, the fall's rows end in the unresolved window."""
+    from devlearn import config as project_config
+    from devlearn.agent import AutonomousTraining
+    from devlearn.learner import TrainingSetup
+    from devlearn.registry import make_learner
+
+    ba = perception.index("ba")
+
+    def falls_counted(fallen_steps: int) -> int:
+        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+            cfg = compose(config_name="config", overrides=[f"env.fallen_steps={fallen_steps}"])
+        assert cfg.agent.abstraction.stream.break_at_resets
+        learner = make_learner(cfg.agent, project_config.learner_context(cfg))
+        session = AutonomousTraining(
+            learner, TrainingSetup(project_config.world_config(cfg), project_config.task(cfg), seed=0)
+        )
+        session.world.reset(hand_xy=torch.tensor([[4.0, 0.0]]), block_xy=torch.tensor([[7.0, 0.0]]))
+        session.needs_reset = False
+        session.controller.act = lambda *args, **kwargs: torch.tensor([[1000.0, 0.0]])  # full force right
+        stats = session.advance(60)
+        session.close()
+        assert stats["block_resets_by_cause"]["fell"] == 1
+        table = learner.abstraction.table
+        return int(table.event_counts[int(table.index.offsets[ba])])  # ba -> code 0: out of view
+
+    assert falls_counted(10) == 1
+    assert falls_counted(1) == 0
+
+
 def test_knowledge_learned_under_other_abstraction_settings_is_refused(tmp_path):
     """The babbling benchmark's knowledge (the paper's abstraction settings) loads into
     agent=autonomous_2008 and is refused by the default agent, whose contexts hold positions

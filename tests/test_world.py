@@ -160,9 +160,10 @@ def test_a_hard_push_toward_an_edge_carries_the_block_off_and_it_is_reset_as_fal
     edge = geometry.tray_half[0] + geometry.block_half  # the block's centre past this is unsupported
     for w, axis in ((0, 0), (1, 1)):
         assert first[w][1] == "fell"
-        last = traces[w][-1]  # the learner sees the block gone for one step before it is put back
-        assert last[2] == 0.0 and abs(last[axis]) > edge
-        assert all(ba == 1.0 for *_, ba in traces[w][:-1])
+        # the learner sees the block gone for fallen_steps steps, past the edge, before it is put back
+        gone = [row for row in traces[w] if row[2] == 0.0]
+        assert len(gone) == world.config.fallen_steps and abs(gone[0][axis]) > edge
+        assert traces[w][-len(gone) :] == gone
     # the gentle push: out of reach once it lies still, never gone from view
     assert first[2][1] == "out_of_reach" and all(ba == 1.0 for *_, ba in traces[2])
     rest = traces[2][-1][0]
@@ -251,3 +252,8 @@ def test_importing_the_package_has_no_side_effects():
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
+
+
+def test_a_fallen_block_must_be_seen_gone_for_at_least_one_step():
+    with pytest.raises(ValueError, match="fallen_steps"):
+        WorldConfig(fallen_steps=0)

@@ -6,5 +6,6 @@ start_gap: 1.0             # our choice: hand and block start at least this far 
 block_resets: false        # paper §5: reset the block when it falls, leaves reach or idles (training only)
 out_of_reach_margin: 2.0   # our choice: block centre this far past the hand's reach box = the hand cannot touch it
 out_of_reach_at_rest: true # our choice: ... and at rest on the tray, so a push can carry a block off it (paper §5)
+fallen_steps: 10           # our choice: a fallen block is put back after 10 steps out of view, more than the abstraction's 5-step window
 idle_steps: 1200           # our choice: "not moved for an extended time" = 60 s of experience
 idle_motion: 0.001         # our choice: block displacement per step that counts as moving

@@ -6,9 +6,10 @@ training) the block reset when it falls off, leaves reach, or lies idle too long
 (paper section 5). Every environment wrapper, the evaluator and the training loop step
 through this one class.
 
-A fallen block is put back one step after it is seen gone (`ba` false), so the learner
-sees the block disappear; "out of reach" waits until the block lies at rest on the tray
-where the hand cannot touch it, so a push can carry a block over the tray's edge.
+A fallen block is put back after it has been seen gone (`ba` false) for `fallen_steps`
+steps, so the learner sees the block disappear and what follows; "out of reach" waits until
+the block lies at rest on the tray where the hand cannot touch it, so a push can carry a
+block over the tray's edge.
 """
 
 from __future__ import annotations
@@ -57,8 +58,15 @@ class WorldConfig:
     block_resets: bool = False
     out_of_reach_margin: float = 2.0
     out_of_reach_at_rest: bool = True
+    fallen_steps: int = 10
     idle_steps: int = 1200
     idle_motion: float = 1e-3
+
+    def __post_init__(self) -> None:
+        if self.fallen_steps < 1:
+            raise ValueError(
+                f"env.fallen_steps must be at least 1 (the learner sees the block gone), got {self.fallen_steps}"
+            )
 
 
 class ArmBlockWorld:
@@ -80,7 +88,7 @@ class ArmBlockWorld:
         self.idle = torch.zeros(n_worlds, dtype=torch.long)
         self.resets = torch.zeros(n_worlds, dtype=torch.bool)  # block reset at the last step
         self.reset_causes = torch.zeros(n_worlds, dtype=torch.long)  # its cause: 1 + RESET_CAUSES index
-        self._seen_gone = np.zeros(n_worlds, dtype=np.bool_)  # the block was gone at the last step
+        self.gone_steps = np.zeros(n_worlds, dtype=np.int64)  # steps the block has been seen out of view
 
     def reset(
         self,
@@ -105,7 +113,7 @@ class ArmBlockWorld:
         self.physics.place(worlds.numpy(), hand_xy.numpy(), block_xy.numpy())
         self._perceive_reset(worlds, torch.zeros(len(worlds), 2, dtype=torch.float64))
         self.idle[worlds] = 0
-        self._seen_gone[worlds.numpy()] = False
+        self.gone_steps[worlds.numpy()] = 0
         return self.variables
 
     def _perceive_reset(self, worlds: torch.Tensor, motors: torch.Tensor) -> None:
@@ -129,13 +137,14 @@ class ArmBlockWorld:
         self.reset_causes = torch.from_numpy(np.zeros(self.n_worlds, dtype=np.int64))
         if self.config.block_resets:
             self._reset_blocks(motors, self._block_reset_causes(moved))
-        self._seen_gone = self.variables.numpy()[:, _BA] < 0.5  # what the learner sees at this step
+        gone = self.variables.numpy()[:, _BA] < 0.5  # what the learner sees at this step
+        self.gone_steps = np.where(gone, self.gone_steps + 1, 0)
         return self.variables
 
     def _block_reset_causes(self, moved: np.ndarray) -> np.ndarray:
         """Each world's reason to reset its block now, as a code (0: none; else 1 + the index
-        in RESET_CAUSES, the first that holds): the block fell (it was seen gone at the last
-        step), left reach, or has not moved for `idle_steps`."""
+        in RESET_CAUSES, the first that holds): the block fell (it has been seen gone for
+        `fallen_steps` steps), left reach, or has not moved for `idle_steps`."""
         values = self.variables.numpy()
         block = values[:, _BLOCK_POSITION]
         out_of_reach = ((block < self._reach_low) | (block > self._reach_high)).any(axis=1)
@@ -143,7 +152,8 @@ class ArmBlockWorld:
             on_tray = (np.abs(block) < self._tray_support).all(axis=1) & (values[:, _BA] > 0.5)
             out_of_reach &= ~moved & on_tray
         idle = self.idle.numpy() >= self.config.idle_steps
-        return np.select([self._seen_gone, out_of_reach, idle], [1, 2, 3], default=NO_RESET)
+        fell = self.gone_steps >= self.config.fallen_steps
+        return np.select([fell, out_of_reach, idle], [1, 2, 3], default=NO_RESET)
 
     def _reset_blocks(self, motors: torch.Tensor, causes: np.ndarray) -> None:
         rows = np.flatnonzero(causes)  # numpy: almost always empty
