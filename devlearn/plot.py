@@ -60,6 +60,20 @@ def final_rates(curves: dict[int, list[dict]], regime: str) -> list[float]:
     return values
 
 
+def worst_falls(curves: dict[int, list[dict]], regime: str) -> list[float]:
+    """Each seed's worst fall from its best so far under `regime`: the largest drop, at any
+    checkpoint, below the best rate the run had reached by then (0 for a curve that never falls)."""
+    falls = []
+    for rows in curves.values():
+        best, worst = float("-inf"), 0.0
+        for row in sorted((r for r in rows if r["regime"] == regime), key=lambda r: r["timestep"]):
+            best = max(best, row["success_rate"])
+            worst = max(worst, best - row["success_rate"])
+        if best > float("-inf"):
+            falls.append(worst)
+    return falls
+
+
 def aggregate(curves: dict[int, list[dict]], regime: str):
     """timesteps, mean success rate, standard error over seeds (n - 1 in the deviation)."""
     import numpy as np
@@ -163,7 +177,10 @@ def plot_sweep(sweep_dir: str | Path, out_dir: str | Path | None = None, referen
             figure.savefig(path, dpi=110)
             written.append(path)
         plt.close(figure)
-    lines = ["| learner | regime | seeds | final success rate (mean ± s.e.) |", "|---|---|---|---|"]
+    lines = [
+        "| learner | regime | seeds | final success rate (mean ± s.e.) | worst fall from the run's best so far (mean; worst seed) |",
+        "|---|---|---|---|---|",
+    ]
     finals: dict[tuple[str, str], list[float]] = {}
     for agent, curves in sorted(runs.items()):
         for regime in FIGURES:
@@ -171,14 +188,18 @@ def plot_sweep(sweep_dir: str | Path, out_dir: str | Path | None = None, referen
             if values:
                 finals[(agent, regime)] = values
                 error = np.std(values, ddof=1) / np.sqrt(len(values)) if len(values) > 1 else 0.0
-                lines.append(f"| {agent} | {regime} | {len(values)} | {np.mean(values):.3f} ± {error:.3f} |")
+                falls = worst_falls(curves, regime)
+                lines.append(
+                    f"| {agent} | {regime} | {len(values)} | {np.mean(values):.3f} ± {error:.3f} | "
+                    f"{np.mean(falls):.2f}; {max(falls):.2f} |"
+                )
     for name, label in REFERENCES.items():
         for regime in FIGURES:
             values = levels.get(name, {}).get(regime)
             if values:
                 error = np.std(values, ddof=1) / np.sqrt(len(values)) if len(values) > 1 else 0.0
                 row = f"| {label}, untrained, the same trials | {regime} | {len(values)} |"
-                lines.append(f"{row} {np.mean(values):.3f} ± {error:.3f} |")
+                lines.append(f"{row} {np.mean(values):.3f} ± {error:.3f} | — |")
     agents = sorted(runs)
     tests = []
     for regime in FIGURES:
@@ -233,7 +254,7 @@ def readme_table(sweep_dir: str | Path) -> str:
         levels: dict[str, dict[str, str]] = {}
         for row in table.read_text().splitlines():
             parts = [part.strip() for part in row.strip("|").split("|")]
-            if len(parts) == 4 and parts[0].endswith("untrained, the same trials"):
+            if len(parts) >= 4 and parts[0].endswith("untrained, the same trials"):
                 levels.setdefault(parts[0].removesuffix(", untrained, the same trials"), {})[parts[1]] = parts
         for label, by_regime in levels.items():
             seeds = next(iter(by_regime.values()))[2]

@@ -427,3 +427,16 @@ def test_the_autonomous_agent_learns_the_same_whatever_goals_it_is_evaluated_on(
     assert len(learned["left"]["abstraction"]["rules"]["uid"]) > 0  # it learned something
     assert differences(learned["left"], learned["others"]) == []
     assert (tmp_path / "left" / "knowledge.jsonl").read_text() == (tmp_path / "others" / "knowledge.jsonl").read_text()
+
+
+def test_the_worst_fall_is_read_from_the_runs_best_so_far():
+    from devlearn.plot import worst_falls
+
+    def curve(*rates):
+        return [{"timestep": 20000 * i, "regime": "hard", "success_rate": r} for i, r in enumerate(rates)]
+
+    # seed 0 climbs to 0.9, falls to 0.5, recovers to 0.8, dips to 0.6: the worst fall is 0.4 (0.9 -> 0.5);
+    # seed 1 only climbs; the last row lists out of order, as a sweep's csv need not be sorted
+    curves = {0: curve(0.1, 0.9, 0.5, 0.8, 0.6), 1: list(reversed(curve(0.0, 0.3, 0.7)))}
+    assert [round(x, 6) for x in worst_falls(curves, "hard")] == [0.4, 0.0]
+    assert worst_falls(curves, "uniform") == []
