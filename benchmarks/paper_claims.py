@@ -145,11 +145,18 @@ def evaluate_on_toward(run_dir: Path, trials: int, agent: str = "autonomous") ->
 
 
 def trained_on_toward(directory: Path) -> dict:
-    """Learners trained on the toward goal: each agent's final rates per regime and its steps."""
-    from devlearn.plot import collect, final_rates
+    """Learners trained on the toward goal (`<agent>/seed_K/curve.csv` under `directory`; such a
+    directory keeps no summary.json): each agent's final rates per regime and its steps."""
+    from devlearn.plot import final_rates, read_curve
 
+    runs: dict[str, dict[int, list[dict]]] = {}
+    for curve_path in sorted(Path(directory).rglob("seed_*/curve.csv")):
+        seed_dir = curve_path.parent
+        runs.setdefault(seed_dir.parent.name, {})[int(seed_dir.name.removeprefix("seed_"))] = read_curve(curve_path)
+    if not runs:
+        raise SystemExit(f"--toward {directory}: no <agent>/seed_K/curve.csv under it")
     finals = {}
-    for agent, curves in collect(directory).items():
+    for agent, curves in runs.items():
         finals[agent] = {regime: final_rates(curves, regime) for regime in ("hard", "uniform")}
         finals[agent]["steps"] = max(r["timestep"] for rows in curves.values() for r in rows)
     return finals

@@ -178,7 +178,8 @@ def plot_sweep(sweep_dir: str | Path, out_dir: str | Path | None = None, referen
             written.append(path)
         plt.close(figure)
     lines = [
-        "| learner | regime | seeds | final success rate (mean ± s.e.) | worst fall from the run's best so far (mean; worst seed) |",
+        "| learner | regime | seeds | final success rate (mean ± s.e.) "
+        "| worst fall from the run's best so far (mean; worst seed) |",
         "|---|---|---|---|---|",
     ]
     finals: dict[tuple[str, str], list[float]] = {}

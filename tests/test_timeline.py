@@ -136,3 +136,22 @@ def test_the_timeline_of_babbled_knowledge_has_its_appearances_and_no_exploratio
     summary = json.loads(done.stdout)
     assert summary["intervals"] == 0 and summary["groups"]["hand motion"]["first_rule"] is not None
     assert (tmp_path / "timeline.png").exists()
+
+
+def test_the_learners_trained_on_the_toward_goal_are_read_from_their_curves_alone(tmp_path):
+    """A toward sweep keeps curve.csv and no summary.json: each seed's final rate is read from
+    its curve, and a directory with no run is refused in one line."""
+    import pytest
+
+    from benchmarks.paper_claims import trained_on_toward
+
+    for seed, (hard, uniform) in enumerate(((0.9, 0.8), (0.7, 0.6))):
+        run = tmp_path / "tile_sarsa" / f"seed_{seed}"
+        run.mkdir(parents=True)
+        rows = ["timestep,regime,successes,trials,success_rate", "0,hard,5,100,0.05", "0,uniform,9,100,0.09"]
+        rows += [f"40000,hard,{round(hard * 100)},100,{hard}", f"40000,uniform,{round(uniform * 100)},100,{uniform}"]
+        (run / "curve.csv").write_text("\n".join(rows) + "\n")
+    found = trained_on_toward(tmp_path)
+    assert found == {"tile_sarsa": {"hard": [0.9, 0.7], "uniform": [0.8, 0.6], "steps": 40000}}
+    with pytest.raises(SystemExit, match="no <agent>/seed_K/curve.csv"):
+        trained_on_toward(tmp_path / "tile_sarsa" / "seed_0" / "nothing")

@@ -148,12 +148,17 @@ class ArmBlockWorld:
         values = self.variables.numpy()
         block = values[:, _BLOCK_POSITION]
         out_of_reach = ((block < self._reach_low) | (block > self._reach_high)).any(axis=1)
-        if self.config.out_of_reach_at_rest:  # a block still sliding or falling is not out of reach yet
+        # a block still sliding or falling is not out of reach yet
+        if self.config.out_of_reach_at_rest and out_of_reach.any():
             on_tray = (np.abs(block) < self._tray_support).all(axis=1) & (values[:, _BA] > 0.5)
             out_of_reach &= ~moved & on_tray
         idle = self.idle.numpy() >= self.config.idle_steps
         fell = self.gone_steps >= self.config.fallen_steps
-        return np.select([fell, out_of_reach, idle], [1, 2, 3], default=NO_RESET)
+        causes = np.full(self.n_worlds, NO_RESET, dtype=np.int64)
+        causes[idle] = 3  # the later assignment wins: fell before out of reach before idle
+        causes[out_of_reach] = 2
+        causes[fell] = 1
+        return causes
 
     def _reset_blocks(self, motors: torch.Tensor, causes: np.ndarray) -> None:
         rows = np.flatnonzero(causes)  # numpy: almost always empty

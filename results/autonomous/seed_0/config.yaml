@@ -3,7 +3,9 @@ env:
   placement_margin: 1.0
   start_gap: 1.0
   block_resets: false
-  out_of_reach_margin: 1.0
+  out_of_reach_margin: 2.0
+  out_of_reach_at_rest: true
+  fallen_steps: 10
   idle_steps: 1200
   idle_motion: 0.001
 eval:
@@ -88,7 +90,6 @@ agent:
       tolerance_fraction: 0.001
       direction_dead_band: 0.01
       break_at_resets: true
-      replay: 0
     contingencies:
       min_occurrences: 25
       min_cooccurrences: 5
@@ -100,11 +101,7 @@ agent:
       min_gain: 0.05
       separation_fraction: 0.02
       max_per_variable: 16
-      direction_landmarks: false
-      relation_zero: false
-      gain_in_context: false
       move_nearby: true
-      move_margin: 0.0
       move_cost: rules
     contexts:
       theta_sr: 0.6
@@ -112,25 +109,17 @@ agent:
       min_gain: 0.05
       min_count: 20
       max_variables: 3
-      score: best_cell
-      min_information: 0.05
       positions_only: true
     rules:
       memory: 200
       search_every: 20
       tau: 20
-      antecedent_gate: true
-      chain_gate: false
       predicted_reliability: 0.6
-      move_by_direction: true
-      interval_consequents: true
       state_before_e1: true
-      state_from_command: false
       drop_reliability: 0.3
       drop_after: 200
       max_rules: 300
       max_new_rules: 10
-      replace_redundant: true
       replace_outpredicted: true
       reject_for: 50000
       judge_since_reliable: true
@@ -143,19 +132,13 @@ agent:
     reward: e2
     iterations: 30
     step_gamma: 0.98
-    prior_stays: 0.0
-    prior_failures: 0.0
     goal_prior_failures: 1.0
     keep_reordered: true
-    pose_without_good: false
     reach_unplanned: true
     plan_variables: 2
     settle_steps: 1
-    restore_splits: false
     inherit_splits: true
     shelve_plans: true
-    command: uniform
-    actions: all
   explore:
     babble_probability: 0.2
     min_weight: 0.001
@@ -169,7 +152,6 @@ agent:
     max_action_steps: 50
     competence_progress: true
     competence_window: 10
-    goal_best_cell: false
 seed: 0
 checkpoint: null
 experiment_name: paper

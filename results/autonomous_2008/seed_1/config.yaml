@@ -3,7 +3,9 @@ env:
   placement_margin: 1.0
   start_gap: 1.0
   block_resets: false
-  out_of_reach_margin: 1.0
+  out_of_reach_margin: 2.0
+  out_of_reach_at_rest: true
+  fallen_steps: 10
   idle_steps: 1200
   idle_motion: 0.001
 eval:
@@ -88,7 +90,6 @@ agent:
       tolerance_fraction: 0.001
       direction_dead_band: 0.01
       break_at_resets: false
-      replay: 0
     contingencies:
       min_occurrences: 25
       min_cooccurrences: 5
@@ -100,35 +101,28 @@ agent:
       min_gain: 0.05
       separation_fraction: 0.02
       max_per_variable: 16
-      direction_landmarks: false
-      relation_zero: false
+      move_nearby: false
+      move_cost: strength
     contexts:
       theta_sr: 0.6
       min_activations: 30
       min_gain: 0.05
       min_count: 20
       max_variables: 3
-      score: best_cell
-      min_information: 0.05
       positions_only: false
     rules:
       memory: 200
       search_every: 20
       tau: 20
-      antecedent_gate: true
-      chain_gate: false
       predicted_reliability: 0.6
-      move_by_direction: true
-      interval_consequents: true
       state_before_e1: false
-      state_from_command: false
       drop_reliability: 0.3
       drop_after: 200
       max_rules: 300
       max_new_rules: 10
-      replace_redundant: true
       replace_outpredicted: false
       reject_for: 0
+      judge_since_reliable: false
   rl:
     lam: 0.9
     gamma: 0.9
@@ -138,13 +132,13 @@ agent:
     reward: good
     iterations: 30
     step_gamma: 0.98
-    prior_stays: 0.0
+    goal_prior_failures: 0.0
+    keep_reordered: false
     reach_unplanned: false
     plan_variables: 0
     settle_steps: 0
-    restore_splits: false
-    command: uniform
-    actions: all
+    inherit_splits: false
+    shelve_plans: false
   explore:
     babble_probability: 0.2
     min_weight: 0.001
@@ -156,6 +150,8 @@ agent:
     reach_limit: 40
     still_steps: 2
     max_action_steps: 50
+    competence_progress: false
+    competence_window: 10
 seed: 1
 checkpoint: null
 experiment_name: paper
