@@ -1,4 +1,4 @@
-"""`python -m benchmarks.falls RUN_DIR [RUN_DIR ...] [--drop 0.1] [--regimes hard uniform]`
+"""`python -m benchmarks.falls RUN_DIR [RUN_DIR ...] [--drop 0.1] [--regimes hard uniform] | --reread JSONL...`
 
 What breaks when an autonomous run's success falls. For every drop of at least `--drop`
 between two consecutive checkpoints of a run's curve (curve.csv), both checkpoints are
@@ -6,7 +6,9 @@ loaded and compared along each goal's chain, as the evaluator's controller walks
 
 * the goal's rule (the most reliable predictor of the goal's event): made, dropped, replaced
   by another (the old one gone, or still there and outranked), or the same;
-* its context (the variables of CPT(r)) and the landmarks on them, inserted or moved;
+* its context (the variables of CPT(r)); the variables of its plan (a one-variable context
+  is planned over two), or the plan made or gone; the landmarks on the context, inserted or
+  moved;
 * Good(CPT(r)) (the cells the plan aims at) and the plan (its states, episodes, and the
   states where the goal plan knows a way on);
 * the rule that would bring its E1 about (the backchainer's most reliable predictor), for a
@@ -16,7 +18,8 @@ and the drop's trials are run again on both checkpoints (the same trials the cur
 made on) to say which trials went from success to failure, and how (a wrong-way hit or a
 time-out). `--pair A B` compares two checkpoint files of one run instead. Prints one JSON line
 per drop, then a table of the causes found, with their counts: the first change along the
-chain, in the order above, of each goal that lost trials. Evaluation is read-only: the tool
+chain, in the order above, of each goal that lost trials. `--reread JSONL...` reads the causes
+of stored reports (those JSON lines) again, without the checkpoints. Evaluation is read-only: the tool
 learns nothing and writes nothing.
 """
 
@@ -44,6 +47,7 @@ CAUSES = (
     "rule replaced, the old one gone",
     "rule outranked, the old one still there",
     "context changed",
+    "plan's variables changed, or its plan made or gone",
     "landmarks on the context inserted or moved",
     "Good cells changed",
     "plan changed",
@@ -130,24 +134,44 @@ def goal_chain(learner, goal: int) -> dict | None:
 def cause(before: dict | None, after: dict | None) -> str:
     """The first change along one goal's chain from one checkpoint to the next (CAUSES)."""
     if after is None:
-        return CAUSES[0]
+        return "no rule for the goal"
     if before is None:
-        return CAUSES[1]
+        return "rule made"
     if before["uid"] != after["uid"]:
         if before["uid"] in after["uids"]:
-            return CAUSES[4]
-        return CAUSES[3] if after["uid"] not in before["uids"] else CAUSES[2]
+            return "rule outranked, the old one still there"
+        return (
+            "rule replaced, the old one gone"
+            if after["uid"] not in before["uids"]
+            else "rule dropped, an older one took over"
+        )
     if before["context"] != after["context"]:
-        return CAUSES[5]
+        return "context changed"
+    if _plan_variables(before["plan"]) != _plan_variables(after["plan"]):
+        return "plan's variables changed, or its plan made or gone"
     if before["landmarks"] != after["landmarks"]:
-        return CAUSES[6]
+        return "landmarks on the context inserted or moved"
     if before["good"] != after["good"]:
-        return CAUSES[7]
+        return "Good cells changed"
     if _plan_shape(before["plan"]) != _plan_shape(after["plan"]):
-        return CAUSES[8]
+        return "plan changed"
     if before["e1_rule"] != after["e1_rule"]:
-        return CAUSES[9]
-    return CAUSES[10]
+        return "E1's rule changed"
+    return "nothing along the chain changed"
+
+
+def reread(report: dict) -> dict:
+    """A stored report (one JSON line) with each goal's cause read again by `cause`; a goal whose
+    rule changed keeps the cause it was stored with (telling those apart needs the checkpoints)."""
+    for found in report["goals"].values():
+        before, after = found["before"], found["after"]
+        if before is None or after is None or before["uid"] == after["uid"]:
+            found["cause"] = cause(before, after)
+    return report
+
+
+def _plan_variables(plan: dict | None):
+    return None if plan is None else plan["variables"]
 
 
 def _plan_shape(plan: dict | None):
@@ -218,13 +242,31 @@ def table(reports: list[dict]) -> str:
 
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("runs", type=Path, nargs="+", help="run directories with their checkpoints")
+    parser.add_argument("runs", type=Path, nargs="*", help="run directories with their checkpoints")
     parser.add_argument("--drop", type=float, default=0.1, help="a fall of at least this between checkpoints")
     parser.add_argument("--regimes", nargs="+", default=["hard", "uniform"])
     parser.add_argument("--pair", type=Path, nargs=2, metavar=("A", "B"), help="two checkpoints of the one run")
+    parser.add_argument(
+        "--reread",
+        type=Path,
+        nargs="+",
+        metavar="JSONL",
+        help="stored reports: their causes read again, no checkpoints",
+    )
     args = parser.parse_args(argv)
     torch.set_num_threads(1)
     reports = []
+    if args.reread:
+        for path in args.reread:
+            for line in path.read_text().splitlines():
+                if line.strip():
+                    reports.append(reread(json.loads(line)))
+                    print(json.dumps(reports[-1]))
+        print(f"\n{len(reports)} comparisons\n")
+        print(table(reports))
+        return
+    if not args.runs:
+        raise SystemExit("error: give the run directories (RUN_DIR ...) or --reread JSONL")
     if args.pair:
         if len(args.runs) != 1:
             raise SystemExit("error: --pair compares two checkpoints of one run: give one RUN_DIR")

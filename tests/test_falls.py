@@ -3,7 +3,7 @@ first change found is the one planted."""
 
 import torch
 
-from benchmarks.falls import cause, drops, goal_chain
+from benchmarks.falls import CAUSES, cause, drops, goal_chain, reread
 from devlearn.agent import AutonomousLearner
 from devlearn.world import perception
 
@@ -65,3 +65,54 @@ def test_only_falls_of_at_least_the_threshold_are_read(tmp_path):
         {"regime": "hard", "from": 20000, "to": 40000, "rates": [0.9, 0.75]}
     ]
     assert len(drops(curve, 0.05, ["hard", "uniform"])) == 2
+
+
+def chain(plan_variables, landmarks=(2.0,), uid=7):
+    """A goal's chain as the tool stores it: the rule {cx}, its plan over plan_variables (None: no plan)."""
+    plan = (
+        None
+        if plan_variables is None
+        else {"variables": list(plan_variables), "states": 81, "states_knowing_a_way": 60}
+    )
+    return {
+        "uid": uid,
+        "context": ["cx"],
+        "landmarks": {"cx": list(landmarks)},
+        "good": ["cx (2.0, inf)"],
+        "plan": plan,
+        "e1_rule": None,
+        "uids": {uid},
+    }
+
+
+def test_a_plan_widened_over_another_variable_or_gone_is_found_before_a_landmark_moved():
+    """A one-variable context is planned over two; the second changing (cy to the block's bx) or
+    the plan going is a change of the plan's space, read before the landmarks on the context."""
+    before = chain(("cx", "cy"))
+    assert cause(before, chain(("cx", "bx"), landmarks=(2.2,))) == "plan's variables changed, or its plan made or gone"
+    assert cause(before, chain(None)) == "plan's variables changed, or its plan made or gone"
+    assert cause(before, chain(("cx", "cy"), landmarks=(2.2,))) == "landmarks on the context inserted or moved"
+    assert cause(before, chain(("cx", "cy"))) == "nothing along the chain changed"
+    assert {
+        cause(before, chain(v, landmarks=lm)) for v in (None, ("cx", "bx"), ("cx", "cy")) for lm in ((2.0,), (3.0,))
+    } <= set(CAUSES)
+
+
+def test_a_stored_report_is_read_again_and_a_changed_rule_keeps_its_stored_cause():
+    public = {k: v for k, v in chain(("cx", "cy")).items() if k != "uids"}
+    moved = {**public, "plan": None}
+    other = {**public, "uid": 8}
+    report = {
+        "goals": {
+            "left": {
+                "cause": "landmarks on the context inserted or moved",
+                "lost": 3,
+                "before": public,
+                "after": moved,
+            },
+            "right": {"cause": "rule replaced, the old one gone", "lost": 2, "before": public, "after": other},
+        }
+    }
+    found = reread(report)["goals"]
+    assert found["left"]["cause"] == "plan's variables changed, or its plan made or gone"
+    assert found["right"]["cause"] == "rule replaced, the old one gone"
