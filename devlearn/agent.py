@@ -238,6 +238,11 @@ class AutonomousTraining(TrainingSession):
         self.generator.set_state(state["generator"])
         self.controller.activations, self.controller.babbles = state["activations"], state["babbles"]
         self.block_resets = state["block_resets"]
+        if "block_resets_by_cause" not in state:
+            raise ValueError(
+                "this training checkpoint was made before block resets were counted by cause, in the world "
+                "where a block could not fall off the tray: resume it with the version that made it, or start a new run"
+            )
         self.block_resets_by_cause = dict(state["block_resets_by_cause"])
         if "explored" in state:  # checkpoints before the developmental timeline have none
             self.controller.explored = state["explored"].clone()

@@ -253,6 +253,18 @@ def test_autonomous_training_resumes_to_the_same_knowledge(tmp_path):
     assert problems_a["generated"] == problems_b["generated"]
 
 
+def test_a_training_checkpoint_without_resets_by_cause_is_refused_in_one_line(tmp_path):
+    """A checkpoint from the world where a block could not fall holds no reset counts by cause:
+    resuming it says so, rather than mixing two worlds in one run."""
+    run(_config(tmp_path, "train.steps=1000"))
+    path = tmp_path / "checkpoints" / "step_0001000.pt"
+    payload = read_checkpoint(path)
+    del payload["extra"]["session"]["block_resets_by_cause"]
+    torch.save(payload, path)
+    with pytest.raises(ValueError, match="before block resets were counted by cause"):
+        run(_config(tmp_path, "train.steps=2000"))
+
+
 def test_a_resumed_run_keeps_its_training_attempts_for_competence_progress(tmp_path):
     """explore.competence_progress: the attempts' outcomes travel in the checkpoint, so a run
     stopped at 1,000 steps and resumed ends with the same attempts and knowledge as one run
