@@ -236,7 +236,7 @@ def table(reports: list[dict]) -> str:
                 goals[found["cause"]] += 1
                 trials[found["cause"]] += found["lost"]
     lines = ["| first change along the goal's chain | goals that lost trials | trials lost |", "|---|---|---|"]
-    lines += [f"| {c} | {goals[c]} | {trials[c]} |" for c in CAUSES if goals[c]]
+    lines += [f"| {c} | {goals[c]} | {trials[c]} |" for c in sorted(goals, key=CAUSES.index)]  # unknown: ValueError
     return "\n".join(lines)
 
 
@@ -256,17 +256,13 @@ def main(argv=None) -> None:
     args = parser.parse_args(argv)
     torch.set_num_threads(1)
     reports = []
-    if args.reread:
-        for path in args.reread:
-            for line in path.read_text().splitlines():
-                if line.strip():
-                    reports.append(reread(json.loads(line)))
-                    print(json.dumps(reports[-1]))
-        print(f"\n{len(reports)} comparisons\n")
-        print(table(reports))
-        return
-    if not args.runs:
-        raise SystemExit("error: give the run directories (RUN_DIR ...) or --reread JSONL")
+    if bool(args.reread) == bool(args.runs):
+        raise SystemExit("error: give the run directories (RUN_DIR ...) or --reread JSONL, not both")
+    for path in args.reread or []:
+        for line in path.read_text().splitlines():
+            if line.strip():
+                reports.append(reread(json.loads(line)))
+                print(json.dumps(reports[-1]))
     if args.pair:
         if len(args.runs) != 1:
             raise SystemExit("error: --pair compares two checkpoints of one run: give one RUN_DIR")

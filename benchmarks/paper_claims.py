@@ -147,12 +147,9 @@ def evaluate_on_toward(run_dir: Path, trials: int, agent: str = "autonomous") ->
 def trained_on_toward(directory: Path) -> dict:
     """Learners trained on the toward goal (`<agent>/seed_K/curve.csv` under `directory`; such a
     directory keeps no summary.json): each agent's final rates per regime and its steps."""
-    from devlearn.plot import final_rates, read_curve
+    from devlearn.plot import collect, final_rates
 
-    runs: dict[str, dict[int, list[dict]]] = {}
-    for curve_path in sorted(Path(directory).rglob("seed_*/curve.csv")):
-        seed_dir = curve_path.parent
-        runs.setdefault(seed_dir.parent.name, {})[int(seed_dir.name.removeprefix("seed_"))] = read_curve(curve_path)
+    runs = collect(directory, finished_only=False)
     if not runs:
         raise SystemExit(f"--toward {directory}: no <agent>/seed_K/curve.csv under it")
     finals = {}

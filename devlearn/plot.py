@@ -35,18 +35,24 @@ def plot_run(curve_path: str | Path, out_path: str | Path, title: str = "") -> P
 FIGURES = {"hard": "figure5_hard", "uniform": "figure6_uniform"}
 
 
-def collect(sweep_dir: str | Path) -> dict[str, dict[int, list[dict]]]:
-    """{agent: {seed: curve rows}} for every run directory (one with curve.csv) under sweep_dir."""
+def collect(sweep_dir: str | Path, finished_only: bool = True) -> dict[str, dict[int, list[dict]]]:
+    """{agent: {seed: curve rows}} for every run directory (one with curve.csv) under sweep_dir.
+    A run without summary.json is unfinished and left out, unless `finished_only` is false: then
+    it is named by its directories, `<agent>/seed_K` (curves kept without their summaries)."""
     import json
 
     runs: dict[str, dict[int, list[dict]]] = {}
     for curve_path in sorted(Path(sweep_dir).rglob("curve.csv")):
         run_dir = curve_path.parent
         summary_path = run_dir / "summary.json"
-        if not summary_path.exists():
+        if summary_path.exists():
+            summary = json.loads(summary_path.read_text())
+            agent, seed = summary["agent"], int(summary["seed"])
+        elif not finished_only and run_dir.name.startswith("seed_"):
+            agent, seed = run_dir.parent.name, int(run_dir.name.removeprefix("seed_"))
+        else:
             continue  # unfinished run
-        summary = json.loads(summary_path.read_text())
-        runs.setdefault(summary["agent"], {})[int(summary["seed"])] = read_curve(curve_path)
+        runs.setdefault(agent, {})[seed] = read_curve(curve_path)
     return runs
 
 
@@ -174,7 +180,8 @@ def plot_sweep(sweep_dir: str | Path, out_dir: str | Path | None = None, referen
         figure.tight_layout()
         for suffix in (".png", ".pdf"):
             path = out_dir / f"{stem}{suffix}"
-            figure.savefig(path, dpi=110)
+            # no creation date in a PDF: the same curves make the same bytes
+            figure.savefig(path, dpi=110, metadata={"CreationDate": None} if suffix == ".pdf" else None)
             written.append(path)
         plt.close(figure)
     lines = [

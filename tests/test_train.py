@@ -440,3 +440,16 @@ def test_the_worst_fall_is_read_from_the_runs_best_so_far():
     curves = {0: curve(0.1, 0.9, 0.5, 0.8, 0.6), 1: list(reversed(curve(0.0, 0.3, 0.7)))}
     assert [round(x, 6) for x in worst_falls(curves, "hard")] == [0.4, 0.0]
     assert worst_falls(curves, "uniform") == []
+
+
+def test_a_curve_without_its_summary_is_read_by_its_directories_only_when_asked(tmp_path):
+    from devlearn.plot import collect
+    from devlearn.results import write_curve
+
+    rows = [{"timestep": 20000, "regime": "hard", "successes": 7, "trials": 10, "success_rate": 0.7}]
+    write_curve(tmp_path / "tile_sarsa" / "seed_3" / "curve.csv", rows)
+    write_curve(tmp_path / "scratch" / "curve.csv", rows)  # neither a summary nor a seed_K directory
+    assert collect(tmp_path) == {}  # unfinished runs are left out by default
+    kept = collect(tmp_path, finished_only=False)
+    assert list(kept) == ["tile_sarsa"] and list(kept["tile_sarsa"]) == [3]
+    assert kept["tile_sarsa"][3][0]["success_rate"] == 0.7
