@@ -451,3 +451,64 @@ def test_n_worlds_acted_together_are_n_one_world_controllers_in_world_order():
         assert batched.mode.tolist() == [int(c.mode[0]) for c in singles]
         modes |= set(batched.mode.tolist())
     assert {Mode.RL, Mode.FIRE} <= modes  # the walk took the worlds through plans and firing
+
+
+def test_a_plan_keeps_its_variables_while_its_rules_context_lies_within_them_when_asked():
+    """rl.keep_plan_variables (rl.plan_variables = 2): the one-variable rule {cx} gets a plan over
+    [cx, cy] from its sibling's context {cy, cx}; the sibling's context becomes {hx, cx}. With
+    the switch the plan stays over [cx, cy] (the same problem, with what it learned); without,
+    it is posed again over [cx, hx]. Once the rule's own context leaves the plan's variables
+    ({hx}), the plan goes either way."""
+    HX = perception.index("hx")
+
+    def plans(keep: bool) -> list:
+        settings = RLSettings(learner="model", reward="e2", plan_variables=2, keep_plan_variables=keep)
+        model, knowledge = knowledge_with([CX], rl=settings)
+        spaces = model.spaces
+        cx_dot = perception.index("cx_dot")
+        push = 2 * spaces.values(UX).index(300.0) + 2
+        model.rules.add(torch.tensor([[UX, push, push]]), torch.tensor([[cx_dot, *spaces.codes_with_sign(cx_dot, 1)]]), 0)
+        model.rules.context[1, :2] = torch.tensor([CY, CX])
+        knowledge.refresh()
+        uid = int(model.rules.uid[0])
+        first = knowledge.problems.get(uid)
+        seen = [first.context]
+        model.rules.context[1, :2] = torch.tensor([HX, CX])
+        knowledge.refresh()
+        seen += [knowledge.problems.get(uid).context, knowledge.problems.get(uid) is first]
+        model.rules.context[0, 0] = HX
+        knowledge.refresh()
+        seen.append(knowledge.problems.get(uid) is first)
+        return seen
+
+    assert plans(keep=True) == [[CX, CY], [CX, CY], True, False]
+    assert plans(keep=False) == [[CX, CY], [CX, HX], False, False]
+
+
+def test_a_rule_whose_plan_brought_e1_about_learns_its_context_among_the_plans_variables_when_asked():
+    """contexts.within_plan: the rule {cx, cy} has a plan over [cx, cy]; its activations now
+    succeed exactly when hx > 0, so a context search alone would pick {hx}. Once its plan has
+    ended an episode at E1 (reached), the search keeps to the plan's variables; before that,
+    or without the switch, the context becomes {hx}."""
+    HX = perception.index("hx")
+
+    def context_after_a_pass(within_plan: bool, reached: int) -> list[int]:
+        model, knowledge = knowledge_with([CX, CY], rl=RLSettings(learner="model", reward="e2"))
+        model.config.contexts.within_plan = within_plan
+        model.insert_landmark(HX, 0.0)
+        uid = int(model.rules.uid[0])
+        knowledge.refresh()
+        knowledge.problems.get(uid).reached = reached
+        knowledge.refresh()
+        assert model.plan_variables == ({uid: frozenset({CX, CY})} if within_plan and reached else {})
+        hx = torch.tensor([1.0, -1.0], dtype=torch.float64).repeat(100)
+        values = torch.zeros(200, perception.N_VARIABLES, dtype=torch.float64)
+        values[:, HX], values[:, CX], values[:, CY] = hx, torch.linspace(-1.0, 1.0, 200), 1.0
+        model.rules.record(torch.ones(200, 1, dtype=torch.bool), (hx > 0)[:, None], values)
+        model.rules.since_search[:] = model.config.rules.search_every
+        model.learn()
+        return model.rules.context_of(0)
+
+    assert context_after_a_pass(within_plan=False, reached=1) == [HX]
+    assert context_after_a_pass(within_plan=True, reached=0) == [HX]
+    assert context_after_a_pass(within_plan=True, reached=1) == [CX, CY]  # kept: no context in its space gains more

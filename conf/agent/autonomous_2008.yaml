@@ -26,6 +26,7 @@ abstraction:                   # the learned abstraction (devlearn/model), one s
     max_per_variable: 16         # landmarks per variable (bounds every table); our choice
     move_nearby: false           # off: a cut too near another rule's landmark is refused; measured: docs/ablations.md#move-nearby
     move_cost: strength          # a move must beat the gain the landmark gave its drawing rule (move_nearby only); measured: docs/ablations.md#move-cost
+    keep_good_bounds: false      # off: a move may shift another rule's Good cell (move_nearby only); measured: docs/ablations.md#keep-plans
   contexts:                    # contexts, CPTs and Good (devlearn/model/context.py)
     theta_sr: 0.6                # Good(CPT(r)) = {q : Pr(succeeds(r) | q) > theta_sr}; paper §3, eq. 1
     min_activations: 30          # a rule's activations before its context search; design §5
@@ -33,6 +34,7 @@ abstraction:                   # the learned abstraction (devlearn/model), one s
     min_count: 20                # activations for a CPT cell to count; our choice (design §5 starts at 5: docs/interpretation.md)
     max_variables: 3             # context variables at most; design §5
     positions_only: false        # off: any sensor may be a context variable (paper §2); measured: docs/ablations.md#positions-only
+    within_plan: false           # off: a rule whose plan works may take a context outside its plan's variables; measured: docs/ablations.md#keep-plans
   rules:                       # which contingencies become rules, their memory, which rules go
     memory: 200                  # real values of all variables kept for the last 200 activations; paper §2
     search_every: 20             # landmark and context search every 20 activations; design §5
@@ -62,6 +64,7 @@ rl:                            # the RL problem of each rule with |C| > 1 and Go
   settle_steps: 0              # off (0): every timestep counts in the model; measured: docs/ablations.md#settle-steps
   inherit_splits: false        # off: a split cell's transitions are dropped; measured: docs/ablations.md#inherit-splits
   shelve_plans: false          # off: a plan given up for a new context is gone; measured: docs/ablations.md#judge-and-shelve
+  keep_plan_variables: false   # off: a plan is posed again when its variables change; measured: docs/ablations.md#keep-plans
 explore:                       # the activation loop (paper §4)
   babble_probability: 0.2      # a random motor babbling action with this probability; paper §4
   min_weight: 0.001            # w_r = max(epsilon, I_r P_r), epsilon = 0.001; paper §4

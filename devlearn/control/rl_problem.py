@@ -51,6 +51,7 @@ class RLSettings:
     settle_steps: int = 0  # model: a timestep counts once its command's qualitative action was held this long
     inherit_splits: bool = False  # model: a landmark's new cells take the transitions of the cell it split
     shelve_plans: bool = False  # a rule's plan given up for a new context is kept, and taken back if it returns
+    keep_plan_variables: bool = False  # a rule's plan keeps its variables while the rule's context lies within them
 
     @property
     def planned(self) -> bool:
@@ -399,6 +400,10 @@ class RLProblems:
             existing = self.problems.get(uid)
             if existing is not None and existing.context == context:
                 alive[uid] = existing
+                continue
+            own = rules.context_of(r)
+            if existing is not None and self.settings.keep_plan_variables and own and set(own) <= set(existing.context):
+                alive[uid] = existing  # a sibling's context, or the rule's own within the plan's, changed
                 continue
             if existing is not None and self.settings.keep_reordered and sorted(existing.context) == sorted(context):
                 existing.reorder(context)

@@ -92,6 +92,7 @@ class LandmarkSettings:
     max_per_variable: int = 16
     move_nearby: bool = False  # a cut too near another rule's landmark may move it
     move_cost: str = "strength"  # move_nearby: a move's cost, the landmark's strength or the rules' loss now
+    keep_good_bounds: bool = False  # move_nearby: a landmark bounding another rule's Good cell does not move
 
     def __post_init__(self) -> None:
         if self.move_cost not in ("strength", "rules"):
@@ -226,6 +227,9 @@ class Abstraction:
         # False: the knowledge is frozen (no new landmark, context or rule); activations are
         # still recorded, so the CPTs keep counting (the ladder's rungs 0 and 1)
         self.learning = True
+        # contexts.within_plan: rule uid -> the variables of its plan, for the rules whose plans
+        # have ended an episode at E1 (set by the planner through `hold_contexts`)
+        self.plan_variables: dict[int, frozenset[int]] = {}
 
     # ------------------------------------------------------------------ the stream
     def observe(self, variables, command) -> list[LearningPass]:
@@ -344,6 +348,13 @@ class Abstraction:
             rows = torch.arange(len(due))
             allowed[rows, self.rules.e1[due, 0]] = False
             allowed[rows, self.rules.e2[due, 0]] = False
+            if config.contexts.within_plan and self.plan_variables:
+                uids = self.rules.uid.tolist()
+                for row, rule in enumerate(due):
+                    within = self.plan_variables.get(uids[rule])
+                    if within is not None:  # a plan that has worked keeps the space it learned in
+                        outside = [v for v in range(len(self.variables)) if v not in within]
+                        allowed[row, outside] = False
             learn_contexts(self.rules, due, self.spaces, allowed, config.contexts)
             self.rules.since_search[due] = 0
         self._drop_rules()
@@ -396,6 +407,8 @@ class Abstraction:
                 index = self.spaces.movable(variable, value)
                 if index is None or abs(self.spaces.values(variable)[index] - value) > separation:
                     continue
+                if self.config.landmarks.keep_good_bounds and self._bounds_good(variable, index, rule):
+                    continue
                 moved = self.spaces.codes_if_moved(variable, values[:, variable], index, value)
                 passes, gain = self._gain(column, moved, success)
                 if passes and gain > self._move_cost(rule, variable, index, value):
@@ -424,6 +437,29 @@ class Abstraction:
             loss = best_cell_reliability(before, success, min_count) - best_cell_reliability(after, success, min_count)
             cost += max(loss, 0.0)
         return cost
+
+    def _bounds_good(self, variable: int, index: int, rule: int) -> bool:
+        """landmarks.keep_good_bounds: whether landmark `index` of `variable` bounds (or is) a
+        Good cell of a rule other than `rule`: moved, that rule's plans would aim at another
+        place (a face landmark at cx = 1.95 moved to 1.55 for a hand-motion rule's cut, and push
+        left's Good cell took in the block's side: results/diagnosis/falls.md)."""
+        users = (self.rules.context == variable).any(1)
+        users[rule] = False
+        others = users.nonzero().reshape(-1).tolist()
+        if not others:
+            return False
+        tables = self.context_tables(others)
+        bounding = (2 * index, 2 * index + 1, 2 * index + 2)  # the landmark's code and the intervals beside it
+        for table, other in enumerate(others):
+            column = self.rules.context_of(other).index(variable)
+            if any(cell[column] in bounding for cell in tables.good(table)):
+                return True
+        return False
+
+    def hold_contexts(self, plan_variables: Mapping[int, frozenset[int]]) -> None:
+        """contexts.within_plan: these rules (uids) learn their contexts among these variables
+        (their plans'), until the next call."""
+        self.plan_variables = dict(plan_variables)
 
     def _gain(self, before: torch.Tensor, after: torch.Tensor, success: torch.Tensor) -> tuple[bool, float]:
         """Whether the best reliability of a CPT over these cells rises by landmarks.min_gain,

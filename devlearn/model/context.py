@@ -35,6 +35,7 @@ class ContextSettings:
     min_count: int = 20
     max_variables: int = 3
     positions_only: bool = False  # contexts over magnitude and boolean variables only, no direction of change
+    within_plan: bool = False  # a rule whose plan has brought E1 about learns its context among the plan's variables
 
 
 def reliability_estimate(successes: torch.Tensor, counts: torch.Tensor, z: float = 1.0) -> torch.Tensor:
