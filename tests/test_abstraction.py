@@ -518,7 +518,9 @@ def test_a_landmark_bounding_another_rules_good_cell_does_not_move_when_asked():
 
     def proposal(keep_good_bounds: bool, user: bool):
         landmarks = LandmarkSettings(move_nearby=True, keep_good_bounds=keep_good_bounds)
-        built = Abstraction(AbstractionConfig(landmarks=landmarks, variable_ranges={"m": 2000.0, "c": 44.0}), [MOTOR, relation])
+        built = Abstraction(
+            AbstractionConfig(landmarks=landmarks, variable_ranges={"m": 2000.0, "c": 44.0}), [MOTOR, relation]
+        )
         built.insert_landmark(1, -1.65, strength=0.06)
         c = torch.linspace(-6.0, 4.0, 200, dtype=torch.float64)
         built.rules.add(torch.tensor([[0, 0, 0]]), torch.tensor([[1, 0, 0]]), 0)

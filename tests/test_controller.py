@@ -467,7 +467,9 @@ def test_a_plan_keeps_its_variables_while_its_rules_context_lies_within_them_whe
         spaces = model.spaces
         cx_dot = perception.index("cx_dot")
         push = 2 * spaces.values(UX).index(300.0) + 2
-        model.rules.add(torch.tensor([[UX, push, push]]), torch.tensor([[cx_dot, *spaces.codes_with_sign(cx_dot, 1)]]), 0)
+        model.rules.add(
+            torch.tensor([[UX, push, push]]), torch.tensor([[cx_dot, *spaces.codes_with_sign(cx_dot, 1)]]), 0
+        )
         model.rules.context[1, :2] = torch.tensor([CY, CX])
         knowledge.refresh()
         uid = int(model.rules.uid[0])
