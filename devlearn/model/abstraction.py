@@ -407,11 +407,11 @@ class Abstraction:
                 index = self.spaces.movable(variable, value)
                 if index is None or abs(self.spaces.values(variable)[index] - value) > separation:
                     continue
-                if self.config.landmarks.keep_good_bounds and self._bounds_good(variable, index, rule):
-                    continue
                 moved = self.spaces.codes_if_moved(variable, values[:, variable], index, value)
                 passes, gain = self._gain(column, moved, success)
                 if passes and gain > self._move_cost(rule, variable, index, value):
+                    if self.config.landmarks.keep_good_bounds and self._bounds_good(variable, index, rule):
+                        continue
                     return variable, value, gain, index
         return None
 
