@@ -469,8 +469,8 @@ class Controller:
         if knowledge.policy(problem, not explore).knows_a_way(state):
             return None
         context = knowledge.contexts[rule]  # Good's variables: the plan's first ones
-        if problem.context[: len(context)] != context:
-            return None  # a learning pass changed the rule's context under this episode
+        if not context or problem.context[: len(context)] != context:
+            return None  # a learning pass changed the rule's context under this episode (or emptied it)
         cells = knowledge.tables.good_cells(rule)
         if not len(cells):
             return None
