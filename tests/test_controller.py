@@ -514,3 +514,23 @@ def test_a_rule_whose_plan_brought_e1_about_learns_its_context_among_the_plans_v
     assert context_after_a_pass(within_plan=False, reached=1) == [HX]
     assert context_after_a_pass(within_plan=True, reached=0) == [HX]
     assert context_after_a_pass(within_plan=True, reached=1) == [CX, CY]  # kept: no context in its space gains more
+
+
+def test_a_rule_whose_context_empties_under_an_rl_episode_ends_the_action_without_error():
+    """A learning pass may leave a rule with no context while a world is in its RL episode (the
+    world keeps the plan it started with); reaching toward Good from no context variable is not
+    tried: the next action is the plan's own, no error."""
+    settings = RLSettings(learner="model", reward="e2", reach_unplanned=True)
+    model, knowledge = knowledge_with([CX, CY], rl=settings)
+    controller = OneWorld(knowledge, torch.Generator().manual_seed(0))
+    codes, values = state(model, -1.0, -1.0)
+    controller.act(codes, values, None, explore=True)
+    assert controller.mode is Mode.RL
+    succeeding = torch.ones(200, 1, dtype=torch.bool)
+    model.rules.record(succeeding, succeeding, values[None].repeat(200, 1))  # now it succeeds anywhere
+    model.rules.context[0, :] = -1
+    knowledge.refresh()
+    assert knowledge.contexts[0] == [] and len(knowledge.tables.good_cells(0)) == 1  # one cell, Good
+    for _ in range(knowledge.explore.still_steps + 2):  # the hand stands still: the action ends
+        controller.act(codes, values, None, explore=True)
+    assert controller.mode is Mode.RL and controller.rl.taken >= 1
