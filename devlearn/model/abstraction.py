@@ -92,7 +92,6 @@ class LandmarkSettings:
     max_per_variable: int = 16
     move_nearby: bool = False  # a cut too near another rule's landmark may move it
     move_cost: str = "strength"  # move_nearby: a move's cost, the landmark's strength or the rules' loss now
-    keep_good_bounds: bool = False  # move_nearby: a landmark bounding another rule's Good cell does not move
 
     def __post_init__(self) -> None:
         if self.move_cost not in ("strength", "rules"):
@@ -410,8 +409,6 @@ class Abstraction:
                 moved = self.spaces.codes_if_moved(variable, values[:, variable], index, value)
                 passes, gain = self._gain(column, moved, success)
                 if passes and gain > self._move_cost(rule, variable, index, value):
-                    if self.config.landmarks.keep_good_bounds and self._bounds_good(variable, index, rule):
-                        continue
                     return variable, value, gain, index
         return None
 
@@ -437,24 +434,6 @@ class Abstraction:
             loss = best_cell_reliability(before, success, min_count) - best_cell_reliability(after, success, min_count)
             cost += max(loss, 0.0)
         return cost
-
-    def _bounds_good(self, variable: int, index: int, rule: int) -> bool:
-        """landmarks.keep_good_bounds: whether landmark `index` of `variable` bounds (or is) a
-        Good cell of a rule other than `rule`: moved, that rule's plans would aim at another
-        place (a face landmark at cx = 1.95 moved to 1.55 for a hand-motion rule's cut, and push
-        left's Good cell took in the block's side: results/diagnosis/falls.md)."""
-        users = (self.rules.context == variable).any(1)
-        users[rule] = False
-        others = users.nonzero().reshape(-1).tolist()
-        if not others:
-            return False
-        tables = self.context_tables(others)
-        bounding = (2 * index, 2 * index + 1, 2 * index + 2)  # the landmark's code and the intervals beside it
-        for table, other in enumerate(others):
-            column = self.rules.context_of(other).index(variable)
-            if any(cell[column] in bounding for cell in tables.good(table)):
-                return True
-        return False
 
     def hold_contexts(self, plan_variables: Mapping[int, frozenset[int]]) -> None:
         """contexts.within_plan: these rules (uids) learn their contexts among these variables
