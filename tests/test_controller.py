@@ -334,13 +334,7 @@ def test_a_one_variable_context_gets_a_plan_widened_by_its_siblings_contexts():
 
     def posed(plan_variables: int):
         settings = RLSettings(learner="model", reward="e2", plan_variables=plan_variables)
-        model, knowledge = knowledge_with([CX], rl=settings)
-        spaces = model.spaces
-        cx_dot = perception.index("cx_dot")
-        push = 2 * spaces.values(UX).index(300.0) + 2
-        model.rules.add(
-            torch.tensor([[UX, push, push]]), torch.tensor([[cx_dot, *spaces.codes_with_sign(cx_dot, 1)]]), 0
-        )
+        model, knowledge = knowledge_with([CX], movable=True, rl=settings)  # the sibling: cx' -> (0, inf)
         model.rules.context[1, :2] = torch.tensor([CY, CX])
         knowledge.refresh()
         return model, knowledge, knowledge.problems.get(int(model.rules.uid[0]))
@@ -463,13 +457,7 @@ def test_a_plan_keeps_its_variables_while_its_rules_context_lies_within_them_whe
 
     def plans(keep: bool) -> list:
         settings = RLSettings(learner="model", reward="e2", plan_variables=2, keep_plan_variables=keep)
-        model, knowledge = knowledge_with([CX], rl=settings)
-        spaces = model.spaces
-        cx_dot = perception.index("cx_dot")
-        push = 2 * spaces.values(UX).index(300.0) + 2
-        model.rules.add(
-            torch.tensor([[UX, push, push]]), torch.tensor([[cx_dot, *spaces.codes_with_sign(cx_dot, 1)]]), 0
-        )
+        model, knowledge = knowledge_with([CX], movable=True, rl=settings)  # the sibling: cx' -> (0, inf)
         model.rules.context[1, :2] = torch.tensor([CY, CX])
         knowledge.refresh()
         uid = int(model.rules.uid[0])
