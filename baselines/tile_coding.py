@@ -30,7 +30,6 @@ import torch
 
 from devlearn.learner import HeldActions, Learner, LearnerContext, TrainingSession, TrainingSetup
 from devlearn.task.envs import motor_choices
-from devlearn.world import perception
 
 _HASH_PRIME = 2_147_483_647  # 2^31 - 1: every product below stays inside int64
 
@@ -196,13 +195,14 @@ class TileSarsa(Learner):
         self.held = HeldActions(1, action_hold)
 
     def _group_columns(self, names: Sequence[str], tile_widths: dict) -> dict:
-        kinds = {v.name: v.kind for v in perception.VARIABLES}
+        world = self.context.world
+        kinds = {v.name: v.kind for v in world.variables}
         group = {"float": [], "widths": [], "motor": [], "direction": [], "boolean": []}
         for name in names:
-            column, kind = perception.index(name), kinds[name]
-            if kind == "continuous":
+            column, kind = world.index(name), kinds[name]
+            if kind == "magnitude":
                 if name not in tile_widths:
-                    raise ValueError(f"tile_sarsa: no tile width for continuous variable {name!r}")
+                    raise ValueError(f"tile_sarsa: no tile width for magnitude variable {name!r}")
                 group["float"].append(column)
                 group["widths"].append(float(tile_widths[name]))
             else:
@@ -272,7 +272,8 @@ class TileSarsa(Learner):
 
     def _group_names(self) -> list[list[str]]:
         return [
-            [perception.NAMES[c] for c in g["motor"] + g["float"] + g["boolean"] + g["direction"]] for g in self.groups
+            [self.context.world.names[c] for c in g["motor"] + g["float"] + g["boolean"] + g["direction"]]
+            for g in self.groups
         ]
 
     def load_state_dict(self, state: dict) -> None:

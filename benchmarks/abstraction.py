@@ -19,9 +19,9 @@ from omegaconf import OmegaConf
 
 from devlearn.config import CONF_DIR
 from devlearn.model import Abstraction, AbstractionConfig, save_abstraction
-from devlearn.model.abstraction import default_ranges
 from devlearn.model.babble import babble
-from devlearn.world.physics import Geometry, load_model
+from devlearn.world.arm_block import ARM_BLOCK
+from devlearn.world.world import WorldConfig
 
 
 def make_abstraction(overrides: list[str] = ()) -> tuple[Abstraction, dict]:
@@ -34,10 +34,11 @@ def make_abstraction(overrides: list[str] = ()) -> tuple[Abstraction, dict]:
             known = ", ".join(f"{s}.{k}" for s in settings for k in settings[s])
             raise SystemExit(f"unknown abstraction setting {key!r}; known: {known}")
         settings[section][name] = yaml.safe_load(value)  # 0.1 -> float, true -> bool, as Hydra reads them
-    config = AbstractionConfig.from_dict(
-        {**settings, "variable_ranges": default_ranges(Geometry.from_model(load_model()))}
-    )
-    return Abstraction(config), {"hold_min": conf.explore.babble_hold_min, "hold_max": conf.explore.babble_hold_max}
+    config = AbstractionConfig.from_dict({**settings, "variable_ranges": ARM_BLOCK.ranges(ARM_BLOCK.geometry())})
+    return Abstraction(config, ARM_BLOCK.variables), {
+        "hold_min": conf.explore.babble_hold_min,
+        "hold_max": conf.explore.babble_hold_max,
+    }
 
 
 def main() -> None:
@@ -64,7 +65,8 @@ def main() -> None:
                 flush=True,
             )
 
-    babble(abstraction, args.steps, seed=args.seed, learned=report, **babbling)
+    world = ARM_BLOCK.training_world(WorldConfig(), args.seed)
+    babble(abstraction, world, args.steps, seed=args.seed, learned=report, **babbling)
     seconds = time.perf_counter() - start
     memory = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"{args.steps / seconds:.0f} timesteps/s with the model learning; peak memory {memory:.0f} MiB")

@@ -123,6 +123,7 @@ def babble_with(learner: AutonomousLearner, steps: int, seed: int) -> None:
     explore = learner.knowledge.explore
     babble(
         learner.abstraction,
+        learner.context.world.training_world(WorldConfig(), seed),
         steps,
         seed=seed,
         hold_min=explore.babble_hold_min,

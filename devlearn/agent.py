@@ -23,9 +23,7 @@ import torch
 from devlearn.control.explore import Controller, ExploreSettings, Knowledge
 from devlearn.control.rl_problem import RLSettings
 from devlearn.learner import Learner, LearnerContext, TrainingSession, TrainingSetup
-from devlearn.model.abstraction import Abstraction, AbstractionConfig, LearningPass, default_ranges
-from devlearn.world import perception
-from devlearn.world.world import RESET_CAUSES, ArmBlockWorld, WorldConfig
+from devlearn.model.abstraction import Abstraction, AbstractionConfig, LearningPass
 
 
 def _settings(cls, values: dict | None, section: str):
@@ -50,15 +48,15 @@ class AutonomousLearner(Learner):
         super().__init__(context)
         try:
             config = AbstractionConfig.from_dict(
-                {**(abstraction or {}), "variable_ranges": default_ranges(context.geometry)}
+                {**(abstraction or {}), "variable_ranges": context.world.ranges(context.geometry)}
             )
         except (TypeError, ValueError) as error:
             raise ValueError(f"agent.abstraction: {error}") from None
-        self.abstraction = Abstraction(config)
+        self.abstraction = Abstraction(config, context.world.variables)
         geometry = context.geometry
         self.knowledge = Knowledge(
             self.abstraction,
-            perception.indices(perception.MOTORS),
+            context.world.indices(context.world.motors),
             (geometry.motor_low, geometry.motor_high),
             _settings(RLSettings, rl, "rl"),
             _settings(ExploreSettings, explore, "explore"),
@@ -69,7 +67,7 @@ class AutonomousLearner(Learner):
     def goal_event(self, goal: int) -> tuple[int, int, int]:
         """The evaluator's goal as a qualitative event: (variable, sign) -> the codes of that sign."""
         name, sign = self.context.goals[goal].target
-        variable = perception.index(name)
+        variable = self.context.world.index(name)
         return (variable, *self.abstraction.spaces.codes_with_sign(variable, sign))
 
     def reset(self, worlds: torch.Tensor) -> None:
@@ -170,13 +168,12 @@ class AutonomousTraining(TrainingSession):
 
     def __init__(self, learner: AutonomousLearner, setup: TrainingSetup):
         self.learner = learner
-        world_config = WorldConfig(**{**setup.world_config.__dict__, "block_resets": True})  # paper 5
-        self.world = ArmBlockWorld(1, world_config, seed=setup.seed)
+        self.world = learner.context.world.training_world(setup.world_config, setup.seed)
         self.generator = torch.Generator().manual_seed(setup.seed + 11)
         self.controller = Controller(learner.knowledge, self.generator, 1)
         self.needs_reset = True
         self.block_resets = 0
-        self.block_resets_by_cause = dict.fromkeys(RESET_CAUSES, 0)
+        self.block_resets_by_cause = dict.fromkeys(self.world.reset_cause_names, 0)
 
     def advance(self, steps: int) -> dict[str, Any]:
         model = self.learner.abstraction
@@ -205,7 +202,7 @@ class AutonomousTraining(TrainingSession):
         variables = self.world.step(command[None])[0]
         if bool(self.world.resets[0]):
             self.block_resets += 1
-            self.block_resets_by_cause[RESET_CAUSES[int(self.world.reset_causes[0]) - 1]] += 1
+            self.block_resets_by_cause[self.world.reset_cause_names[int(self.world.reset_causes[0]) - 1]] += 1
             if model.config.stream.break_at_resets:  # the jump is nobody's doing: no event spans it
                 self.learned(model.restart_stream())
         return variables

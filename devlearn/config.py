@@ -13,6 +13,7 @@ from devlearn import schema
 from devlearn.learner import LearnerContext
 from devlearn.task import Goal, TaskConfig
 from devlearn.task.trials import Trials, make_trials
+from devlearn.world.declaration import WorldDeclaration, world_named
 from devlearn.world.physics import Geometry, load_model
 from devlearn.world.world import WorldConfig
 
@@ -33,8 +34,14 @@ def geometry() -> Geometry:
     return Geometry.from_model(load_model())
 
 
+def world(cfg: DictConfig) -> WorldDeclaration:
+    """The declared world `env.world` names."""
+    return world_named(world_config(cfg).world)
+
+
 def learner_context(cfg: DictConfig) -> LearnerContext:
-    return LearnerContext(geometry(), goals(cfg), int(cfg.seed))
+    declared = world(cfg)
+    return LearnerContext(declared.geometry(), goals(cfg), int(cfg.seed), declared)
 
 
 def apply_threads(cfg: DictConfig) -> None:

@@ -17,9 +17,12 @@ from devlearn.checkpoints import read_checkpoint
 from devlearn.control.rl_problem import RLProblem, RLSettings
 from devlearn.model.abstraction import Abstraction, AbstractionConfig
 from devlearn.qualitative import cells
+from devlearn.world.declaration import WorldDeclaration, world_named
 
 
-def load_knowledge(path) -> tuple[Abstraction, list[RLProblem]]:
+def load_knowledge(path, world: WorldDeclaration | None = None) -> tuple[Abstraction, list[RLProblem]]:
+    """A checkpoint's abstraction and RL problems, read with `world`'s variables (the default world's
+    when not given)."""
     payload = read_checkpoint(path)
     state = payload["learner"].get("abstraction") if isinstance(payload["learner"], dict) else None
     if state is None:
@@ -28,7 +31,7 @@ def load_knowledge(path) -> tuple[Abstraction, list[RLProblem]]:
         config = AbstractionConfig.from_dict(state["config"])
     except (TypeError, ValueError) as error:
         raise ValueError(f"checkpoint {path} was written by another version of the abstraction ({error})") from None
-    abstraction = Abstraction(config)
+    abstraction = Abstraction(config, (world or world_named("arm_block")).variables)
     abstraction.load_state_dict(state)
     problems = payload["learner"].get("problems", {"problems": []})["problems"]
     return abstraction, [RLProblem.from_state(p, RLSettings()) for p in problems]

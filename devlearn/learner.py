@@ -1,6 +1,6 @@
 """The one protocol every learner implements; the training loop and evaluator know only this.
 
-Worlds run in batches of N. A learner sees the [N, 17] variables (order: perception.NAMES)
+Worlds run in batches of N. A learner sees the [N, V] variables (order: its world's declaration, `context.world.names`)
 and, when a task is set, each world's goal as an index into the configured goals; it
 answers with [N, 2] motor forces. It never touches the physics.
 """
@@ -8,23 +8,26 @@ answers with [N, 2] motor forces. It never touches the physics.
 from __future__ import annotations
 
 import abc
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, ClassVar, Sequence
 
 import torch
 
 from devlearn.task.config import TaskConfig
 from devlearn.task.goals import Goal
+from devlearn.world.declaration import WorldDeclaration, world_named
 from devlearn.world.physics import Geometry
 
 
 @dataclass(frozen=True)
 class LearnerContext:
-    """What a learner may know of its world before acting: sizes and the goal list."""
+    """What a learner may know of its world before acting: its declaration (variables, kinds,
+    spans, motors), its sizes and the goal list."""
 
     geometry: Geometry
     goals: Sequence[Goal]
     seed: int = 0
+    world: WorldDeclaration = field(default_factory=lambda: world_named("arm_block"))  # the default world
 
 
 @dataclass(frozen=True)

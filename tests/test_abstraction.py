@@ -6,7 +6,9 @@ import torch
 from devlearn.model import Abstraction, AbstractionConfig
 from devlearn.model.abstraction import RuleSettings, StreamSettings
 from devlearn.qualitative import QuantitySpaces, best_cutpoints
-from devlearn.world.perception import Variable
+from devlearn.world.arm_block import ARM_BLOCK
+from devlearn.world.declaration import Variable
+from devlearn.world.world import WorldConfig
 
 
 def test_cutpoint_lands_where_success_flips():
@@ -60,7 +62,7 @@ def test_one_value_codes_as_the_batched_coder_does():
 MOTOR = Variable("m", "m", "motor", "planted motor")
 RESPONSE = Variable("x_dot", "x'", "direction", "follows m -> (0, inf)")
 NOISE = Variable("y_dot", "y'", "direction", "independent of m")
-CONTEXT = Variable("c", "c", "continuous", "gates the response")
+CONTEXT = Variable("c", "c", "magnitude", "gates the response")
 
 
 def planted_stream(steps, seed, gate=False, probability=0.9):
@@ -155,7 +157,7 @@ def test_babbling_in_the_real_world_finds_the_dead_zone_and_motor_rules(tmp_path
     from devlearn.model.babble import babble
 
     model, babbling = make_abstraction()
-    babble(model, 8_000, seed=0, **babbling)
+    babble(model, ARM_BLOCK.training_world(WorldConfig(), 0), 8_000, seed=0, **babbling)
     for motor in ("ux", "uy"):
         marks = model.spaces.values(model.names.index(motor))
         for side in (300.0, -300.0):
@@ -211,7 +213,7 @@ def test_a_full_rule_set_makes_room_for_an_event_no_rule_predicts():
 def test_a_position_is_reachable_once_its_direction_is_predicted_both_ways():
     """Every event on c counts as a possible antecedent once rules reliably
     predict c' -> (-inf, 0) and c' -> (0, inf); one sign alone is not enough."""
-    position = Variable("c", "c", "continuous", "a position")
+    position = Variable("c", "c", "magnitude", "a position")
     rate = Variable("c_dot", "c'", "direction", "its change")
     model = Abstraction(settings({"m": 2000.0, "c": 10.0, "c_dot": 2.0}), [MOTOR, position, rate])
     model.insert_landmark(1, 2.0)
@@ -239,7 +241,7 @@ def test_babbling_in_the_real_world_finds_contact_rules_with_the_hand_block_cont
     from devlearn.model.babble import babble
 
     model, babbling = make_abstraction()
-    babble(model, 100_000, seed=0, **babbling)
+    babble(model, ARM_BLOCK.training_world(WorldConfig(), 0), 100_000, seed=0, **babbling)
     touching = 1  # the code of d's landmark 0
     contact = [r for name in ("bx_dot", "by_dot") for r in model.find_rules(e1=("d", touching), e2=(name, None))]
     described = [model.describe_rule(r) for r in contact]
@@ -293,7 +295,7 @@ def test_an_activation_records_the_state_before_e1_when_asked():
     """E1 = c -> (0, inf), brought about by a command issued at c = -3 and held while c rises
     -3, -2, -1, +1: the activation stores c = +1 (the row E1 is seen, the paper's reading) or
     -1 (state_before_e1: the row before), also when E1 is seen in a later chunk of the stream."""
-    position = Variable("c", "c", "continuous", "a position")
+    position = Variable("c", "c", "magnitude", "a position")
     rate = Variable("c_dot", "c'", "direction", "its change")
 
     def stored(chunk: int, **rules) -> float:
@@ -354,14 +356,12 @@ def test_a_full_rule_set_replaces_only_an_outpredicted_rule_when_asked(geometry)
     rule that a better one outpredicts may."""
     from collections import Counter
 
-    from devlearn.model.abstraction import default_ranges
-
     victims = {}
     for outpredicted in (False, True):
         config = AbstractionConfig(
-            rules=RuleSettings(replace_outpredicted=outpredicted), variable_ranges=default_ranges(geometry)
+            rules=RuleSettings(replace_outpredicted=outpredicted), variable_ranges=ARM_BLOCK.ranges(geometry)
         )
-        model = Abstraction(config)
+        model = Abstraction(config, ARM_BLOCK.variables)
         contact, hand = [7, 2, 2], [10, 2, 2]  # E2s: bx' -> (0, inf) (say), hx' -> (0, inf)
         model.rules.add(
             torch.tensor([[9, 1, 1], [0, 2, 2], [0, 2, 2], [2, 0, 0]]), torch.tensor([contact, hand, hand, contact]), 0
@@ -429,7 +429,7 @@ def test_a_cut_near_another_rules_landmark_moves_it_when_asked():
     from devlearn.model.abstraction import LandmarkSettings
     from devlearn.qualitative.quantity_space import QuantitySpaces
 
-    relation = Variable("c", "c", "continuous", "the hand in the block's frame")
+    relation = Variable("c", "c", "magnitude", "the hand in the block's frame")
 
     def model(move_nearby: bool, strength: float):
         landmarks = LandmarkSettings(move_nearby=move_nearby)
@@ -475,7 +475,7 @@ def test_a_move_is_judged_by_what_it_costs_the_rules_using_the_landmark_now():
     then the move is refused under "rules" (and made under "strength", blind to it)."""
     from devlearn.model.abstraction import LandmarkSettings
 
-    relation = Variable("c", "c", "continuous", "the hand in the block's frame")
+    relation = Variable("c", "c", "magnitude", "the hand in the block's frame")
 
     def proposal(cost: str, strength: float, user: bool):
         config = AbstractionConfig(

@@ -11,7 +11,7 @@ from devlearn.config import CONF_DIR
 from devlearn.control.backchain import Backchainer
 from devlearn.control.explore import exploration_weights
 from devlearn.control.rl_problem import RLProblem, RLSettings
-from devlearn.model.abstraction import Abstraction, AbstractionConfig, default_ranges
+from devlearn.model.abstraction import Abstraction, AbstractionConfig
 from devlearn.model.context import ContextSettings, ContextTables, reliability_estimate
 from devlearn.model.rules import RuleSet
 from devlearn.qualitative import cells
@@ -19,13 +19,14 @@ from devlearn.qualitative.quantity_space import QuantitySpaces
 from devlearn.results import read_curve
 from devlearn.train import run
 from devlearn.world import perception
-from devlearn.world.world import RESET_CAUSES, ArmBlockWorld
+from devlearn.world.arm_block import ARM_BLOCK
+from devlearn.world.world import RESET_CAUSES, ArmBlockWorld, WorldConfig
 
 UX, UY, HX_DOT, CX_DOT = perception.indices(["ux", "uy", "hx_dot", "cx_dot"])
 
 
 def _model_with_dead_zone(world):
-    model = Abstraction(AbstractionConfig(variable_ranges=default_ranges(world.geometry)))
+    model = Abstraction(AbstractionConfig(variable_ranges=ARM_BLOCK.ranges(world.geometry)), ARM_BLOCK.variables)
     for motor in (UX, UY):
         for value in (-300.0, 300.0):
             model.insert_landmark(motor, value)
@@ -366,7 +367,7 @@ def test_the_practice_diagnostic_runs_from_a_checkpoint(tmp_path):
     from devlearn.model.babble import babble
 
     model, babbling = make_abstraction()
-    babble(model, 3000, seed=0, **babbling)
+    babble(model, ARM_BLOCK.training_world(WorldConfig(), 0), 3000, seed=0, **babbling)
     save_abstraction(tmp_path / "abstraction.pt", model)
     alone = subprocess.run(
         [
@@ -527,7 +528,7 @@ def test_knowledge_learned_under_other_abstraction_settings_is_refused(tmp_path)
     from devlearn.registry import make_learner
 
     abstraction, _ = make_abstraction()
-    babble(abstraction, 500, seed=0)
+    babble(abstraction, ARM_BLOCK.training_world(WorldConfig(), 0), 500, seed=0)
     save_abstraction(tmp_path / "babble.pt", abstraction)
     for agent, refused in (("autonomous_2008", False), ("autonomous", True)):
         with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):

@@ -14,8 +14,9 @@ import torch
 
 from devlearn.control.explore import Controller, ExploreSettings, Knowledge, Mode
 from devlearn.control.rl_problem import RLSettings
-from devlearn.model.abstraction import Abstraction, AbstractionConfig, LearningPass, default_ranges
+from devlearn.model.abstraction import Abstraction, AbstractionConfig, LearningPass
 from devlearn.world import perception
+from devlearn.world.arm_block import ARM_BLOCK
 from devlearn.world.physics import Geometry, load_model
 
 UX, UY, CX, CY, HX_DOT = perception.indices(["ux", "uy", "cx", "cy", "hx_dot"])
@@ -80,7 +81,7 @@ def knowledge_with(
     context variable is > 0 (landmarks at 0 on cx, cy and +-300 on the motors), 100
     activations planted over the four quadrants of (cx, cy). movable: a second rule, for
     cx' -> (0, inf), lets backchaining move cx (into a one-variable Good set)."""
-    model = Abstraction(AbstractionConfig(variable_ranges=default_ranges(GEOMETRY)))
+    model = Abstraction(AbstractionConfig(variable_ranges=ARM_BLOCK.ranges(GEOMETRY)), ARM_BLOCK.variables)
     for motor in (UX, UY):
         for value in (-300.0, 300.0):
             model.insert_landmark(motor, value)

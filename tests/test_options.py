@@ -7,11 +7,13 @@ import torch
 from devlearn.control import options
 from devlearn.control.explore import Knowledge
 from devlearn.control.rl_problem import RLProblem, RLSettings
-from devlearn.model.abstraction import Abstraction, AbstractionConfig, LearningPass, default_ranges
+from devlearn.model.abstraction import Abstraction, AbstractionConfig, LearningPass
 from devlearn.model.babble import babble
 from devlearn.qualitative import cells
 from devlearn.world import perception
+from devlearn.world.arm_block import ARM_BLOCK
 from devlearn.world.physics import Geometry, load_model
+from devlearn.world.world import WorldConfig
 
 SIDE = 6  # a 6 x 6 grid of cells; actions: one code per motor, 0 = minus, 1 = rest, 2 = plus
 
@@ -186,8 +188,8 @@ def _hand_cells(hand_landmarks):
     """A frozen abstraction with the motors' landmarks at +-300 and the hand's (hx, hy) at
     `hand_landmarks`; returns it and a maker of model-learned problems over the hand's cells."""
     geometry = Geometry.from_model(load_model())
-    config = AbstractionConfig(variable_ranges=default_ranges(geometry))
-    model = Abstraction(config)
+    config = AbstractionConfig(variable_ranges=ARM_BLOCK.ranges(geometry))
+    model = Abstraction(config, ARM_BLOCK.variables)
     model.learning = False
     hx, hy, ux, uy = perception.indices(["hx", "hy", "ux", "uy"])
     for motor in (ux, uy):
@@ -231,10 +233,11 @@ def test_a_transition_model_learned_from_babbling_predicts_the_hand_cells():
             stream = changes.stream
             options.observe([problem], {0: 0}, no_rules, stream.codes, stream.activated, stream.succeeded, False)
 
-    babble(model, 40_000, seed=0, learned=count)
+    babble(model, ARM_BLOCK.training_world(WorldConfig(), 0), 40_000, seed=0, learned=count)
     chunks = []
     babble(
         model,
+        ARM_BLOCK.training_world(WorldConfig(), 1),
         10_000,
         seed=1,
         learned=lambda changes: changes.stream is not None and chunks.append(changes.stream.codes),
@@ -275,7 +278,7 @@ def _rule_with_context(model, context):
 
 def test_rl_problems_are_posed_reposed_on_a_new_context_and_gone_with_their_rule():
     geometry = Geometry.from_model(load_model())
-    model = Abstraction(AbstractionConfig(variable_ranges=default_ranges(geometry)))
+    model = Abstraction(AbstractionConfig(variable_ranges=ARM_BLOCK.ranges(geometry)), ARM_BLOCK.variables)
     cx, cy, d, ux, uy = perception.indices(["cx", "cy", "d", "ux", "uy"])
     for motor in (ux, uy):
         model.insert_landmark(motor, 300.0)
@@ -307,7 +310,7 @@ def test_the_plans_for_a_goal_hold_the_goal_prior_and_the_exploring_plans_none(g
     """One (s, a) seen twice, E1 then E2 both times: exploring, Q = 1; acting for a goal, its
     goal plan's Q = 2 / (2 + rl.goal_prior_failures), the exploring plan still Q = 1."""
     geometry = Geometry.from_model(load_model())
-    model = Abstraction(AbstractionConfig(variable_ranges=default_ranges(geometry)))
+    model = Abstraction(AbstractionConfig(variable_ranges=ARM_BLOCK.ranges(geometry)), ARM_BLOCK.variables)
     cx, cy, ux, uy = perception.indices(["cx", "cy", "ux", "uy"])
     for variable, landmark in ((ux, 300.0), (uy, 300.0), (cx, 0.0), (cy, 0.0)):
         model.insert_landmark(variable, landmark)
@@ -366,7 +369,7 @@ def test_a_plan_over_its_variables_in_another_order_is_the_same_plan():
 
     geometry = Geometry.from_model(load_model())
     for keep in (False, True):
-        model = Abstraction(AbstractionConfig(variable_ranges=default_ranges(geometry)))
+        model = Abstraction(AbstractionConfig(variable_ranges=ARM_BLOCK.ranges(geometry)), ARM_BLOCK.variables)
         cx, cy, ux, uy = perception.indices(["cx", "cy", "ux", "uy"])
         for variable, landmark in ((ux, 300.0), (uy, 300.0), (cx, 0.0), (cy, 0.0)):
             model.insert_landmark(variable, landmark)
@@ -391,7 +394,7 @@ def test_a_plan_given_up_for_another_context_is_taken_back_when_the_context_retu
     geometry = Geometry.from_model(load_model())
     cx, cy, d, ux, uy = perception.indices(["cx", "cy", "d", "ux", "uy"])
     for shelve in (False, True):
-        model = Abstraction(AbstractionConfig(variable_ranges=default_ranges(geometry)))
+        model = Abstraction(AbstractionConfig(variable_ranges=ARM_BLOCK.ranges(geometry)), ARM_BLOCK.variables)
         for variable, landmark in ((ux, 300.0), (uy, 300.0), (cx, 0.0), (cy, 0.0), (d, 1.0)):
             model.insert_landmark(variable, landmark)
         _rule_with_context(model, [cx, cy])

@@ -93,9 +93,12 @@ def test_the_paper_claims_are_read_where_planted(geometry):
     import torch
 
     from benchmarks.paper_claims import measure_seed
-    from devlearn.model.abstraction import Abstraction, AbstractionConfig, default_ranges
+    from devlearn.model.abstraction import Abstraction, AbstractionConfig
+    from devlearn.world.arm_block import ARM_BLOCK
 
-    abstraction = Abstraction(AbstractionConfig.from_dict({"variable_ranges": default_ranges(geometry)}))
+    abstraction = Abstraction(
+        AbstractionConfig.from_dict({"variable_ranges": ARM_BLOCK.ranges(geometry)}), ARM_BLOCK.variables
+    )
     index = perception.index
     planted = (("ux", 305.0), ("ux", -298.0), ("uy", 310.0), ("bx", 12.8), ("bx", 10.5), ("hy", -9.9), ("hx", 4.0))
     for name, value in planted:

@@ -23,7 +23,7 @@ def hold(world, motors, steps):
 def test_seventeen_variables_one_table():
     assert len(perception.VARIABLES) == 17
     kinds = [v.kind for v in perception.VARIABLES]
-    assert kinds.count("motor") == 2 and kinds.count("direction") == 7 and kinds.count("continuous") == 7
+    assert kinds.count("motor") == 2 and kinds.count("direction") == 7 and kinds.count("magnitude") == 7
     with pytest.raises(KeyError, match="unknown variable"):
         perception.index("hz")
 

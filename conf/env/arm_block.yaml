@@ -1,5 +1,6 @@
 # The arm/block world (design §3). Sizes, reach, motor range and the dead zone live
 # in devlearn/world/arm_block.xml, the one source of truth for physics.
+world: arm_block           # the declared world (devlearn/world/declaration.py): the hand on its 2-DOF arm, paper §5
 control_timestep: 0.05     # paper §5 / design §3: 340,000 steps ~ 4.7 h; 10 physics substeps of 5 ms
 placement_margin: 1.0      # our choice: "within reach" = block centre in the hand's reach box shrunk by this
 start_gap: 1.0             # our choice: hand and block start at least this far apart (edge to edge)

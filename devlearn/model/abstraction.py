@@ -33,7 +33,7 @@ from devlearn.model.rules import RuleSet
 from devlearn.qualitative import cells
 from devlearn.qualitative.cutpoint import best_cutpoints
 from devlearn.qualitative.quantity_space import Insertion, QuantitySpaces
-from devlearn.world import perception
+from devlearn.world.declaration import Variable, rates_of
 
 
 @dataclass
@@ -120,7 +120,7 @@ class RuleSettings:
 class AbstractionConfig:
     """Every threshold, by concern; conf/agent/autonomous.yaml gives each one's source."""
 
-    not_configured: ClassVar[tuple] = ("variable_ranges",)  # filled from the world's geometry
+    not_configured: ClassVar[tuple] = ("variable_ranges",)  # filled from the world's declaration (its spans)
 
     stream: StreamSettings = field(default_factory=StreamSettings)
     contingencies: ContingencySettings = field(default_factory=ContingencySettings)
@@ -164,29 +164,8 @@ _SECTIONS = {
 }
 
 
-def default_ranges(geometry) -> dict[str, float]:
-    """Span of each variable in the arm/block world, for tolerances and landmark spacing."""
-    reach = max(high - low for low, high in zip(geometry.reach_low, geometry.reach_high))
-    tray = 2 * max(geometry.tray_half)
-    ranges = {
-        "ux": geometry.motor_high - geometry.motor_low,
-        "uy": geometry.motor_high - geometry.motor_low,
-        "hx": reach,
-        "hy": reach,
-        "bx": tray,
-        "by": tray,
-        "ba": 1.0,
-        "cx": reach + tray,
-        "cy": reach + tray,
-        "d": (2**0.5) * (reach + tray),
-    }
-    for name, source in perception.DIRECTION_OF.items():
-        ranges[name] = ranges[source]
-    return ranges
-
-
 class Abstraction:
-    def __init__(self, config: AbstractionConfig, variables: Sequence[perception.Variable] = perception.VARIABLES):
+    def __init__(self, config: AbstractionConfig, variables: Sequence[Variable]):
         self.config = config
         self.variables = list(variables)
         self.names = [v.name for v in self.variables]
@@ -202,18 +181,16 @@ class Abstraction:
                 tolerances[i] = stream.direction_dead_band
         self.separation = ranges * landmarks.separation_fraction
         self.spaces = QuantitySpaces(n, tolerances, landmarks.max_per_variable)
-        for i, kind in enumerate(self.kinds):  # initial landmarks (docs/interpretation.md)
-            if kind in ("motor", "direction") or self.names[i] == "d":
-                self.spaces.insert(i, 0.0)
-            elif kind == "boolean":
-                self.spaces.insert(i, 0.5)
+        for i, variable in enumerate(self.variables):  # initial landmarks (docs/interpretation.md)
+            for value in variable.initial_landmarks:
+                self.spaces.insert(i, value)
         self.table = ContingencyTable(EventIndex(self.spaces.n_values()), stream.window)
         self.rules = RuleSet(n, config.rules.memory, config.contexts.max_variables, config.rules.tau)
         self.motor = torch.tensor([k == "motor" for k in self.kinds])
         # a direction of change is -, 0 or +: no speed thresholds unless configured
         self.learns_landmarks = [kind != "direction" for kind in self.kinds]
         # magnitude variable -> its direction-of-change variable: how a position is moved
-        self.rates = perception.rates_of(self.variables)
+        self.rates = rates_of(self.variables)
         self.motor_columns = self.motor.nonzero().reshape(-1).numpy()
         self.carry = torch.zeros(0, n, dtype=torch.float64)  # last window + 1 rows, unresolved
         self.buffer = np.zeros((stream.chunk, n), dtype=np.float64)  # rows not yet processed

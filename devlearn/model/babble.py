@@ -6,29 +6,27 @@ redrawn inside the window would blur every cut on the motors)."""
 
 from __future__ import annotations
 
-from typing import Callable
+from typing import Any, Callable
 
 import numpy as np
 import torch
 
 from devlearn.model.abstraction import Abstraction, LearningPass
-from devlearn.world.world import ArmBlockWorld, WorldConfig
 
 
 def babble(
     abstraction: Abstraction,
+    world: Any,
     steps: int,
     seed: int = 0,
     hold_min: int = 6,
     hold_max: int = 12,
-    world_config: WorldConfig | None = None,
     learned: Callable[[LearningPass], None] | None = None,
-) -> ArmBlockWorld:
-    """Feed `steps` timesteps of babbling in one world (block resets on) to the abstraction;
-    `learned` (an agent's `Knowledge.absorb`, a benchmark's report) is given each learning
-    pass's changes as it happens."""
-    config = world_config or WorldConfig(block_resets=True)
-    world = ArmBlockWorld(1, config, seed=seed)
+) -> Any:
+    """Feed `steps` timesteps of babbling in `world` (one world, its block resets on: its
+    declaration's `training_world`) to the abstraction; `learned` (an agent's
+    `Knowledge.absorb`, a benchmark's report) is given each learning pass's changes as it
+    happens. The motors' draws come from `seed` + 1."""
     generator = torch.Generator().manual_seed(seed + 1)
     low, high = world.geometry.motor_low, world.geometry.motor_high
     variables = world.reset()
@@ -36,11 +34,12 @@ def babble(
         raise ValueError(f"need 1 <= hold_min <= hold_max, got {hold_min}, {hold_max}")
     # numpy between the draws: a few tensor ops on two numbers cost more than the arithmetic,
     # and this loop runs once per timestep (the generator's draws are the same either way)
-    motors = np.zeros((1, 2), dtype=np.float64)
-    left = np.zeros((1, 2), dtype=np.int64)  # timesteps each motor still holds its command
+    n_motors = len(abstraction.motor_columns)
+    motors = np.zeros((1, n_motors), dtype=np.float64)
+    left = np.zeros((1, n_motors), dtype=np.int64)  # timesteps each motor still holds its command
     for _ in range(steps):
-        drawn = torch.rand(1, 2, generator=generator, dtype=torch.float64).numpy()
-        holds = torch.randint(hold_min, hold_max + 1, (1, 2), generator=generator).numpy()
+        drawn = torch.rand(1, n_motors, generator=generator, dtype=torch.float64).numpy()
+        holds = torch.randint(hold_min, hold_max + 1, (1, n_motors), generator=generator).numpy()
         redraw = left <= 0
         motors = np.where(redraw, low + (high - low) * drawn, motors)
         left = np.where(redraw, holds, left) - 1

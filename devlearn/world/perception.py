@@ -1,40 +1,32 @@
 """Perception: the 17 variables of paper Fig. 4, one named table, computed in batch.
 
-`VARIABLES` is the single source of truth for names, order and kinds; every other part
-of the project (learners, evaluator, environments, configs) indexes variables through
-`index(name)`. Perception is a pure function of the physics positions, the motor command
-and the previous step's values (for the direction-of-change variables).
+`VARIABLES` is the arm/block world's single source of truth for names, order and kinds (its
+declaration, devlearn/world/arm_block.py, hands them to the learners); the task, the
+environments and configs index variables through `index(name)`. Perception is a pure function
+of the physics positions, the motor command and the previous step's values (for the
+direction-of-change variables).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 import torch
 
+from devlearn.world.declaration import Variable
 from devlearn.world.physics import BLOCK_X, BLOCK_Y, BLOCK_Z, HAND_X, HAND_Y, Geometry
-
-
-@dataclass(frozen=True)
-class Variable:
-    name: str  # identifier used in code, configs and observation keys
-    symbol: str  # the paper's notation
-    kind: str  # motor | continuous | boolean | direction
-    meaning: str
-
 
 VARIABLES: tuple[Variable, ...] = (
     Variable("ux", "ux", "motor", "force command on the hand's x joint, in [-1000, 1000]"),
     Variable("uy", "uy", "motor", "force command on the hand's y joint, in [-1000, 1000]"),
-    Variable("hx", "hx", "continuous", "hand position, x (left - / right +)"),
-    Variable("hy", "hy", "continuous", "hand position, y (toward - / away +)"),
-    Variable("bx", "bx", "continuous", "block position, x"),
-    Variable("by", "by", "continuous", "block position, y"),
+    Variable("hx", "hx", "magnitude", "hand position, x (left - / right +)"),
+    Variable("hy", "hy", "magnitude", "hand position, y (toward - / away +)"),
+    Variable("bx", "bx", "magnitude", "block position, x"),
+    Variable("by", "by", "magnitude", "block position, y"),
     Variable("ba", "ba", "boolean", "block in view (1) or fallen off the tray (0)"),
-    Variable("cx", "cx", "continuous", "hand centre in the block's frame, x (hx - bx)"),
-    Variable("cy", "cy", "continuous", "hand centre in the block's frame, y (hy - by)"),
-    Variable("d", "d", "continuous", "distance between hand and block squares, 0 when touching"),
+    Variable("cx", "cx", "magnitude", "hand centre in the block's frame, x (hx - bx)"),
+    Variable("cy", "cy", "magnitude", "hand centre in the block's frame, y (hy - by)"),
+    # its landmark at 0 is touching (the design's initial landmark; paper Fig. 4)
+    Variable("d", "d", "magnitude", "distance between hand and block squares, 0 when touching", landmarks=(0.0,)),
     Variable("hx_dot", "hx'", "direction", "per-step change of hx"),
     Variable("hy_dot", "hy'", "direction", "per-step change of hy"),
     Variable("bx_dot", "bx'", "direction", "per-step change of bx"),
@@ -47,21 +39,10 @@ VARIABLES: tuple[Variable, ...] = (
 NAMES: tuple[str, ...] = tuple(v.name for v in VARIABLES)
 N_VARIABLES = len(VARIABLES)
 _INDEX = {v.name: i for i, v in enumerate(VARIABLES)}
-CONTINUOUS: tuple[str, ...] = tuple(v.name for v in VARIABLES if v.kind == "continuous")
+CONTINUOUS: tuple[str, ...] = tuple(v.name for v in VARIABLES if v.kind == "magnitude")
 MOTORS: tuple[str, ...] = ("ux", "uy")
-# Each direction-of-change variable follows the continuous variable it differentiates.
+# Each direction-of-change variable follows the magnitude it differentiates.
 DIRECTION_OF: dict[str, str] = {f"{name}_dot": name for name in CONTINUOUS}
-
-
-def rates_of(variables) -> dict[int, int]:
-    """Positions of (magnitude variable -> its direction-of-change variable) in a variable list,
-    by the naming rule above (`x_dot` is the direction of change of `x`)."""
-    names = [v.name for v in variables]
-    return {
-        names.index(v.name[: -len("_dot")]): i
-        for i, v in enumerate(variables)
-        if v.kind == "direction" and v.name.endswith("_dot") and v.name[: -len("_dot")] in names
-    }
 
 
 def index(name: str) -> int:

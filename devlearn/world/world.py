@@ -20,6 +20,7 @@ import numpy as np
 import torch
 
 from devlearn.world import perception
+from devlearn.world.declaration import DECLARED
 from devlearn.world.physics import BatchedPhysics, Geometry
 from devlearn.world.placement import Placement
 
@@ -52,6 +53,7 @@ def clip_motors(motors, geometry: Geometry, n_worlds: int) -> torch.Tensor:
 class WorldConfig:
     """Knobs of the world (conf/env/arm_block.yaml documents each)."""
 
+    world: str = "arm_block"
     control_timestep: float = 0.05
     placement_margin: float = 1.0
     start_gap: float = 1.0
@@ -63,6 +65,8 @@ class WorldConfig:
     idle_motion: float = 1e-3
 
     def __post_init__(self) -> None:
+        if self.world not in DECLARED:
+            raise ValueError(f"unknown env.world {self.world!r}; the worlds are {', '.join(sorted(DECLARED))}")
         if self.fallen_steps < 1:
             raise ValueError(
                 f"env.fallen_steps must be at least 1 (the learner sees the block gone), got {self.fallen_steps}"
@@ -71,6 +75,8 @@ class WorldConfig:
 
 class ArmBlockWorld:
     """N independent worlds stepped in one call; variables are a [N, 17] float64 tensor."""
+
+    reset_cause_names = RESET_CAUSES  # a reset's cause code c names reset_cause_names[c - 1]
 
     def __init__(self, n_worlds: int, config: WorldConfig | None = None, seed: int = 0):
         self.config = config or WorldConfig()

@@ -1,0 +1,36 @@
+"""The arm/block world's declaration (`env.world: arm_block`, the default): the 17 variables of
+paper Fig. 4 (devlearn/world/perception.py), their spans in the asset's geometry, and its
+batched world (devlearn/world/world.py)."""
+
+from __future__ import annotations
+
+from devlearn.world.declaration import WorldDeclaration
+from devlearn.world.perception import VARIABLES
+from devlearn.world.physics import Geometry, load_model
+from devlearn.world.world import ArmBlockWorld
+
+
+def spans(geometry: Geometry) -> dict[str, float]:
+    """Span of each motor, magnitude and boolean: a motor its force range, a hand position the
+    hand's reach, a block position the tray, a hand-block relation both."""
+    reach = max(high - low for low, high in zip(geometry.reach_low, geometry.reach_high))
+    tray = 2 * max(geometry.tray_half)
+    return {
+        "ux": geometry.motor_high - geometry.motor_low,
+        "uy": geometry.motor_high - geometry.motor_low,
+        "hx": reach,
+        "hy": reach,
+        "bx": tray,
+        "by": tray,
+        "ba": 1.0,
+        "cx": reach + tray,
+        "cy": reach + tray,
+        "d": (2**0.5) * (reach + tray),
+    }
+
+
+def geometry() -> Geometry:
+    return Geometry.from_model(load_model())
+
+
+ARM_BLOCK = WorldDeclaration("arm_block", VARIABLES, spans, ArmBlockWorld, geometry)

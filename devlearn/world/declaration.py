@@ -1,0 +1,103 @@
+"""A world is a declaration: what the learners may know of it before they act.
+
+A world declares its variables (name, the paper's symbol, kind and meaning, and any landmark
+it starts with), the span of each in its geometry, and how to build N of it. The abstraction,
+the controllers and every learner take names, kinds, spans and motors from the declaration, so
+no learner's code names a world's variables. `world_named` finds a declared world by the name
+`env.world` gives it (conf/env/).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib
+from dataclasses import dataclass
+from typing import Any, Callable
+
+KINDS = ("motor", "magnitude", "boolean", "direction")
+# the declared worlds: name -> module:attribute of its declaration (imported when asked for)
+DECLARED = {"arm_block": "devlearn.world.arm_block:ARM_BLOCK"}
+
+
+@dataclass(frozen=True)
+class Variable:
+    name: str  # identifier used in code, configs and observation keys
+    symbol: str  # the paper's notation
+    kind: str  # motor | magnitude | boolean | direction (`x_dot` is the direction of change of `x`)
+    meaning: str
+    landmarks: tuple[float, ...] | None = None  # its first landmarks; None: those of its kind
+
+    def __post_init__(self) -> None:
+        if self.kind not in KINDS:
+            raise ValueError(f"variable {self.name!r}: unknown kind {self.kind!r}; the kinds are {', '.join(KINDS)}")
+
+    @property
+    def initial_landmarks(self) -> tuple[float, ...]:
+        """Where its quantity space starts cut: a motor or a direction of change at 0 (its sign,
+        paper 2.1), a boolean between false and true, a magnitude nowhere unless declared."""
+        if self.landmarks is not None:
+            return self.landmarks
+        return {"motor": (0.0,), "direction": (0.0,), "boolean": (0.5,)}.get(self.kind, ())
+
+
+def rates_of(variables) -> dict[int, int]:
+    """Positions of (magnitude variable -> its direction-of-change variable) in a variable list,
+    by the naming rule (`x_dot` is the direction of change of `x`)."""
+    names = [v.name for v in variables]
+    return {
+        names.index(v.name[: -len("_dot")]): i
+        for i, v in enumerate(variables)
+        if v.kind == "direction" and v.name.endswith("_dot") and v.name[: -len("_dot")] in names
+    }
+
+
+@dataclass(frozen=True)
+class WorldDeclaration:
+    """One world as the learners may know it: its variables in the order of the [N, V] tensor
+    its perception returns, their spans in its geometry, its builder and its geometry."""
+
+    name: str
+    variables: tuple[Variable, ...]
+    spans: Callable[[Any], dict[str, float]]  # geometry -> span of each motor, magnitude and boolean
+    make: Callable[..., Any]  # (n_worlds, world config, seed) -> the batched world
+    geometry: Callable[[], Any]  # its sizes, read off its asset
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(v.name for v in self.variables)
+
+    @property
+    def motors(self) -> tuple[str, ...]:
+        return tuple(v.name for v in self.variables if v.kind == "motor")
+
+    def index(self, name: str) -> int:
+        """Column of a variable in the [N, V] tensor; a clear error for an unknown name."""
+        try:
+            return self.names.index(name)
+        except ValueError:
+            raise KeyError(
+                f"unknown variable {name!r} in world {self.name!r}; its variables are {', '.join(self.names)}"
+            ) from None
+
+    def indices(self, names) -> list[int]:
+        return [self.index(n) for n in names]
+
+    def training_world(self, config, seed: int):
+        """One world as undirected training sees it: its config with the block resets on (paper 5)."""
+        return self.make(1, dataclasses.replace(config, block_resets=True), seed=seed)
+
+    def ranges(self, geometry) -> dict[str, float]:
+        """Span of every variable in this geometry, for the abstraction's tolerances and landmark
+        spacing: a direction of change spans what its magnitude spans."""
+        ranges = dict(self.spans(geometry))
+        for magnitude, rate in rates_of(self.variables).items():
+            ranges[self.variables[rate].name] = ranges[self.variables[magnitude].name]
+        return ranges
+
+
+def world_named(name: str) -> WorldDeclaration:
+    """The declared world of that name; a clear error for an unknown one."""
+    if name not in DECLARED:
+        raise ValueError(f"unknown world {name!r}; the worlds are {', '.join(sorted(DECLARED))}")
+    module, attribute = DECLARED[name].split(":")
+    return getattr(importlib.import_module(module), attribute)

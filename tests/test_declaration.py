@@ -1,0 +1,84 @@
+"""A world is a declaration: the learner's code takes every name, kind and span from it."""
+
+import ast
+from pathlib import Path
+
+import pytest
+
+from devlearn.model import Abstraction, AbstractionConfig
+from devlearn.world.arm_block import ARM_BLOCK
+from devlearn.world.declaration import DECLARED, Variable, WorldDeclaration, world_named
+from devlearn.world.world import WorldConfig
+
+PACKAGE = Path(__file__).resolve().parent.parent / "devlearn"
+
+
+def test_the_arm_block_declaration_spans_every_variable_and_a_direction_spans_its_magnitude():
+    geometry = ARM_BLOCK.geometry()
+    ranges = ARM_BLOCK.ranges(geometry)
+    assert set(ranges) == set(ARM_BLOCK.names) and len(ARM_BLOCK.names) == 17
+    assert ARM_BLOCK.motors == ("ux", "uy") and ranges["ux"] == geometry.motor_high - geometry.motor_low == 2000.0
+    for name in ARM_BLOCK.names:
+        if name.endswith("_dot"):
+            assert ranges[name] == ranges[name[: -len("_dot")]]
+    assert ranges["cx"] == ranges["hx"] + ranges["bx"]
+
+
+def test_initial_landmarks_come_from_the_declaration_by_kind_unless_declared():
+    model = Abstraction(AbstractionConfig(variable_ranges=ARM_BLOCK.ranges(ARM_BLOCK.geometry())), ARM_BLOCK.variables)
+    marks = {name: model.spaces.values(i) for i, name in enumerate(model.names)}
+    assert marks["ux"] == [0.0] and marks["hx_dot"] == [0.0] and marks["ba"] == [0.5]
+    assert marks["d"] == [0.0]  # declared: touching
+    assert marks["hx"] == [] and marks["cx"] == []
+    assert Variable("x", "x", "magnitude", "a position", landmarks=(1.0, 2.0)).initial_landmarks == (1.0, 2.0)
+
+
+def test_a_declared_world_other_than_the_arm_block_drives_the_abstraction_by_its_own_names():
+    """Two joint angles and a torque: the abstraction learns nothing of the arm/block names."""
+    variables = (
+        Variable("tau", "tau", "motor", "a torque"),
+        Variable("q", "q", "magnitude", "a joint angle", landmarks=(0.5,)),
+        Variable("q_dot", "q'", "direction", "its change"),
+    )
+    world = WorldDeclaration("hinge", variables, lambda geometry: {"tau": 4.0, "q": 3.0}, make=None, geometry=None)
+    assert world.ranges(None) == {"tau": 4.0, "q": 3.0, "q_dot": 3.0}
+    model = Abstraction(AbstractionConfig(variable_ranges=world.ranges(None)), world.variables)
+    assert model.names == ["tau", "q", "q_dot"] and model.rates == {1: 2}
+    assert model.spaces.values(1) == [0.5]
+    with pytest.raises(KeyError, match="unknown variable 'hx' in world 'hinge'; its variables are tau, q, q_dot"):
+        world.index("hx")
+
+
+def test_an_unknown_kind_world_or_env_world_is_refused_in_one_line():
+    with pytest.raises(ValueError, match="unknown kind 'continuous'"):
+        Variable("x", "x", "continuous", "a position")
+    with pytest.raises(ValueError, match="unknown world 'moon'; the worlds are arm_block"):
+        world_named("moon")
+    with pytest.raises(ValueError, match="unknown env.world 'moon'"):
+        WorldConfig(world="moon")
+    assert world_named("arm_block") is ARM_BLOCK
+
+
+def test_the_learner_packages_name_no_declared_world_variable():
+    """devlearn/model, devlearn/qualitative and devlearn/control hold no string that is a
+    variable name of a declared world (comments and docstrings aside): they read names from
+    the declaration."""
+    names = {name for world in DECLARED for name in world_named(world).names}
+    found = []
+    for package in ("model", "qualitative", "control"):
+        for path in sorted((PACKAGE / package).glob("*.py")):
+            tree = ast.parse(path.read_text())
+            docstrings = {
+                id(node.body[0].value)
+                for node in ast.walk(tree)
+                if isinstance(node, (ast.Module, ast.FunctionDef, ast.ClassDef, ast.AsyncFunctionDef))
+                and node.body
+                and isinstance(node.body[0], ast.Expr)
+                and isinstance(node.body[0].value, ast.Constant)
+            }
+            found += [
+                f"{path.relative_to(PACKAGE)}:{node.lineno}: {node.value!r}"
+                for node in ast.walk(tree)
+                if isinstance(node, ast.Constant) and node.value in names and id(node) not in docstrings
+            ]
+    assert found == []
