@@ -20,7 +20,7 @@ from torchrl.envs import ObservationNorm, TransformedEnv
 
 from devlearn.learner import HeldActions, Learner, LearnerContext, TrainingSession, TrainingSetup
 from devlearn.task.envs import DiscreteMotors, HitBlockEnv, motor_choices
-from devlearn.task.hit_block import observation_size, task_observation
+from devlearn.task.hit_block import TaskObservation
 
 MOTOR_KINDS = ("continuous", "bins", "signs")
 
@@ -35,7 +35,8 @@ class NeuralLearner(Learner):
         if action_hold < 1:
             raise ValueError(f"{self.name}: action_hold must be >= 1, got {action_hold}")
         self.n_goals = len(context.goals)
-        self.observation_size = observation_size(self.n_goals)
+        self.observation = TaskObservation(context.world, self.n_goals)
+        self.observation_size = self.observation.size
         self.action_hold, self.motors, self.normalisation_frames = action_hold, motors, normalisation_frames
         self.motor_table = None if motors == "continuous" else motor_choices(context.geometry, motors, motor_bins)
         # ObservationNorm statistics, set from a random-motor rollout when training starts
@@ -75,7 +76,7 @@ class NeuralLearner(Learner):
             self.reset(torch.ones(len(variables), dtype=torch.bool))
         due = self._held.due()
         if due.any():
-            observation = self.normalise(task_observation(variables[due], goals[due], self.n_goals).to(torch.float32))
+            observation = self.normalise(self.observation(variables[due], goals[due]).to(torch.float32))
             with torch.no_grad():
                 self._held.set(due, self.forces(self.decide(observation, explore)))
         self._held.tick()

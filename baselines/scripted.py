@@ -12,10 +12,6 @@ from __future__ import annotations
 import torch
 
 from devlearn.learner import HeldActions, Learner, LearnerContext
-from devlearn.world import perception
-
-_HAND = perception.indices(["hx", "hy"])
-_BLOCK = perception.indices(["bx", "by"])
 
 
 def force_towards(error: torch.Tensor, dead_zone: float, gain: float, tolerance: float, high: float) -> torch.Tensor:
@@ -42,13 +38,14 @@ class ScriptedController(Learner):
         self.clearance = clearance  # sideways gap kept while going round the block
         self.gain, self.tolerance = gain, tolerance
         self.directions = torch.tensor([g.direction for g in context.goals], dtype=torch.float64)
+        self.hand_columns, self.block_columns = context.world.indices(["hx", "hy"]), context.world.indices(["bx", "by"])
 
     def act(self, variables: torch.Tensor, goals: torch.Tensor, explore: bool = False) -> torch.Tensor:
         geometry = self.context.geometry
         touch = geometry.contact_distance
         g = self.directions[goals]  # [N, 2]
         perpendicular = torch.stack([-g[:, 1], g[:, 0]], dim=1)
-        hand, block = variables[:, _HAND], variables[:, _BLOCK]
+        hand, block = variables[:, self.hand_columns], variables[:, self.block_columns]
         relative = hand - block
         behind = (relative * -g).sum(dim=1)
         across = (relative * perpendicular).sum(dim=1)

@@ -27,7 +27,6 @@ from devlearn import config as project_config
 from devlearn.checkpoints import load_learner_state
 from devlearn.registry import make_learner
 from devlearn.task.evaluator import evaluate
-from devlearn.task.hit_block import task_observation
 
 
 def play(learner, trials, world_config, task, explore: bool, dead_zone: float) -> dict:
@@ -36,7 +35,7 @@ def play(learner, trials, world_config, task, explore: bool, dead_zone: float) -
 
     def recording_act(variables, goals, **_):
         if not commands:
-            observation = task_observation(variables, goals, learner.n_goals).to(torch.float32)
+            observation = learner.observation(variables, goals).to(torch.float32)
             with torch.no_grad():
                 start_values.append(learner.state_value(learner.normalise(observation)))
         motors = act(variables, goals, explore=explore)

@@ -11,7 +11,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from devlearn import schema
 from devlearn.learner import LearnerContext
-from devlearn.task import Goal, TaskConfig
+from devlearn.task import Goal, TaskConfig, goal_events
 from devlearn.task.trials import Trials, make_trials
 from devlearn.world.declaration import WorldDeclaration, world_named
 from devlearn.world.physics import Geometry, load_model
@@ -93,9 +93,9 @@ def check_overrides(argv: list[str], config_name: str, validate=None) -> None:
 
 
 def check_task(cfg: DictConfig) -> None:
-    """The task and world a run would use are well formed (goals, world knobs)."""
-    goals(cfg)
-    world_config(cfg)
+    """The task and world a run would use are well formed (goals, world knobs, the goals'
+    variables in the world's)."""
+    goal_events(goals(cfg), world(cfg))
 
 
 def first_line(error: BaseException) -> str:

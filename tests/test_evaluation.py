@@ -10,10 +10,11 @@ import torch
 
 from baselines.scripted import RandomMotors, ScriptedController
 from devlearn.learner import Learner
-from devlearn.task import TaskConfig, block_outcomes
+from devlearn.task import TaskConfig, block_outcomes, goal_events
 from devlearn.task.evaluator import evaluate
 from devlearn.task.trials import easy, make_trials, possible
 from devlearn.world import perception
+from devlearn.world.arm_block import ARM_BLOCK
 from tests.conftest import xy
 
 LEFT, RIGHT, FORWARD = 0, 1, 2
@@ -77,7 +78,7 @@ def test_block_outcomes_target_wrong_and_ties(goals):
     v[1, bx_dot] = -0.5  # left, goal right: wrong
     v[2, bx_dot], v[2, by_dot] = -0.3, 0.4  # both fire, forward larger: goal left fails
     v[3, bx_dot] = -0.01  # below the threshold: nothing yet
-    outcome = block_outcomes(v, torch.tensor([LEFT, RIGHT, LEFT, LEFT]), goals, threshold=0.02)
+    outcome = block_outcomes(v, torch.tensor([LEFT, RIGHT, LEFT, LEFT]), goal_events(goals, ARM_BLOCK), threshold=0.02)
     assert outcome.tolist() == [1, -1, -1, 0]
 
 

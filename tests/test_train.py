@@ -429,6 +429,18 @@ def test_the_autonomous_agent_learns_the_same_whatever_goals_it_is_evaluated_on(
     assert (tmp_path / "left" / "knowledge.jsonl").read_text() == (tmp_path / "others" / "knowledge.jsonl").read_text()
 
 
+def test_same_knowledge_reads_a_nan_in_both_as_the_same_number_and_a_changed_one_as_a_difference():
+    """A DQN's loss before its first update is NaN in both runs: the same; NaN against a
+    number, or a changed tensor element, differs."""
+    from benchmarks.same_knowledge import differences
+
+    nan = float("nan")
+    weights = torch.tensor([1.0, nan])
+    assert differences({"loss": nan, "w": weights}, {"loss": nan, "w": weights.clone()}) == []
+    assert differences({"loss": nan}, {"loss": 0.5}) == ["differs: loss"]
+    assert differences({"w": weights}, {"w": torch.tensor([1.5, nan])}) == ["differs: w"]
+
+
 def test_the_worst_fall_is_read_from_the_runs_best_so_far():
     from devlearn.plot import worst_falls
 

@@ -9,6 +9,16 @@ envs.py       the same as a torchrl EnvBase and the gymnasium `devlearn/HitBlock
 """
 
 from devlearn.task.config import PAPER_GOALS, REGIMES, TaskConfig
-from devlearn.task.goals import Goal, block_outcomes, goals_from_config, select_goals
+from devlearn.task.goals import Goal, GoalEvents, block_outcomes, goal_events, goals_from_config, select_goals
 
-__all__ = ["PAPER_GOALS", "REGIMES", "TaskConfig", "Goal", "block_outcomes", "goals_from_config", "select_goals"]
+__all__ = [
+    "PAPER_GOALS",
+    "REGIMES",
+    "TaskConfig",
+    "Goal",
+    "GoalEvents",
+    "block_outcomes",
+    "goal_events",
+    "goals_from_config",
+    "select_goals",
+]

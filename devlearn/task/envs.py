@@ -19,7 +19,7 @@ from torchrl.data import Bounded, Composite, OneHot, Unbounded
 from torchrl.envs import EnvBase, Transform
 
 from devlearn.task.config import TaskConfig
-from devlearn.task.hit_block import HitBlockTask, observation_bounds, observation_size, task_observation
+from devlearn.task.hit_block import HitBlockTask
 from devlearn.world.world import WorldConfig, refuse_non_finite
 
 
@@ -69,7 +69,7 @@ class HitBlockEnv(EnvBase):
         self.task = HitBlockTask(n_worlds, world_config, task_config, seed=seed)
         self.n_worlds, self.action_hold, self.n_goals = n_worlds, action_hold, len(self.task.goals)
         geometry = self.task.geometry
-        size = observation_size(self.n_goals)
+        size = self.task.observation.size
         self.observation_spec = Composite(
             observation=Unbounded((n_worlds, size), dtype=torch.float32), shape=(n_worlds,)
         )
@@ -83,7 +83,7 @@ class HitBlockEnv(EnvBase):
         )
 
     def _observation(self) -> torch.Tensor:
-        return task_observation(self.task.variables, self.task.goal, self.n_goals).to(torch.float32)
+        return self.task.observation(self.task.variables, self.task.goal).to(torch.float32)
 
     def _reset(self, tensordict: TensorDictBase | None, **kwargs) -> TensorDictBase:
         worlds = None
@@ -136,7 +136,7 @@ class HitBlockGymEnv(gym.Env):
 
     Gymnasium's conventions, so that an off-the-shelf library starts outside the dead zone:
     the action is in [-1, 1]^2 (forces = 1000 x action; |action| < 0.3 moves nothing) and the
-    observation box is finite (`observation_bounds`; values outside it are clipped)."""
+    observation box is finite (`TaskObservation.bounds`; values outside it are clipped)."""
 
     metadata = {"render_modes": []}
 
@@ -146,7 +146,7 @@ class HitBlockGymEnv(gym.Env):
         self.env = HitBlockEnv(1, world_config or WorldConfig(), task_config or TaskConfig(), action_hold)
         self.goals = self.env.task.goals
         geometry = self.env.task.geometry
-        low, high = observation_bounds(geometry, len(self.goals))
+        low, high = self.env.task.observation.bounds(geometry)
         self.observation_space = gym.spaces.Box(low.numpy().astype(np.float32), high.numpy().astype(np.float32))
         self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
         self.force_scale = geometry.motor_high  # action 1 = full force

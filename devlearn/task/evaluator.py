@@ -14,10 +14,10 @@ from typing import TYPE_CHECKING
 import torch
 
 from devlearn.task.config import TaskConfig
-from devlearn.task.goals import block_outcomes
+from devlearn.task.goals import block_outcomes, goal_events
 from devlearn.task.trials import Trials
-from devlearn.world import perception
-from devlearn.world.world import ArmBlockWorld, WorldConfig
+from devlearn.world.declaration import world_named
+from devlearn.world.world import WorldConfig
 
 if TYPE_CHECKING:
     from devlearn.learner import Learner
@@ -67,32 +67,35 @@ def evaluate(
     trials: Trials,
     world_config: WorldConfig,
     task: TaskConfig | None = None,
-    world: ArmBlockWorld | None = None,
+    world=None,
     record: bool = False,
 ) -> EvaluationResult:
-    """Run every trial side by side in one batched world; the learner acts greedily.
-    `record` keeps each trial's hand and block positions step by step (trial replays)."""
+    """Run every trial side by side in one batched world (of the declared world
+    `world_config.world` names, built here unless given); the learner acts greedily. `record`
+    keeps each trial's hand and block positions step by step (trial replays)."""
     task = task or TaskConfig()
     steps, motion_threshold = task.steps, task.motion_threshold
     n = len(trials)
     world_config = WorldConfig(**{**world_config.__dict__, "block_resets": False})
-    world = world or ArmBlockWorld(n, world_config, seed=trials.seed)
+    declared = world_named(world_config.world)
+    world = world or declared.make(n, world_config, seed=trials.seed)
+    events = goal_events(trials.goals, declared)
     variables = world.reset(hand_xy=trials.hand, block_xy=trials.block)
     learner.begin_trials()
     learner.reset(torch.ones(n, dtype=torch.bool))
     outcome = torch.zeros(n, dtype=torch.long)
     when = torch.full((n,), steps, dtype=torch.long)
     done = torch.zeros(n, dtype=torch.bool)
-    block_columns = perception.indices(["bx", "by"])
+    block_columns = declared.indices(["bx", "by"])
     block_start = variables[:, block_columns].clone()
     block_motion = torch.zeros(n, 2, dtype=torch.float64)
-    positions = perception.indices(["hx", "hy", "bx", "by"])
+    positions = declared.indices(["hx", "hy", "bx", "by"])
     path = [variables[:, positions].clone()] if record else None
     for t in range(1, steps + 1):
         motors = learner.act(variables.clone(), trials.goal, explore=False)
         motors = torch.where(done[:, None], torch.zeros_like(motors), motors)
         variables = world.step(motors)
-        now = block_outcomes(variables, trials.goal, trials.goals, motion_threshold)
+        now = block_outcomes(variables, trials.goal, events, motion_threshold)
         fresh = (~done) & (now != 0)
         outcome[fresh], when[fresh] = now[fresh], t
         live = ~done

@@ -14,7 +14,7 @@ from typing import Mapping, Sequence
 
 import torch
 
-from devlearn.world import perception
+from devlearn.world.declaration import WorldDeclaration
 
 
 @dataclass(frozen=True)
@@ -41,7 +41,6 @@ def _goal_event(goal: str, pair, what: str) -> tuple[str, int]:
     if isinstance(pair, (str, bytes)) or not isinstance(pair, Sequence) or len(pair) != 2:
         raise ValueError(f"goal {goal!r}: {what} must be [variable, sign], e.g. [bx_dot, -1]; got {pair!r}")
     variable, sign = pair
-    perception.index(variable)  # unknown variable: clear error
     if sign not in (-1, 1):
         raise ValueError(f"goal {goal!r}: {what} sign must be -1 or 1, got {sign!r}")
     return (str(variable), int(sign))
@@ -71,26 +70,33 @@ def select_goals(goals: Sequence[Goal], names: Sequence[str] | None) -> list[Goa
     return [by_name[n] for n in names]
 
 
-def _event_columns(goals: Sequence[Goal]) -> tuple[torch.Tensor, torch.Tensor]:
-    """[G, 1 + W] variable columns and signs; column 0 is the target event."""
+@dataclass(frozen=True)
+class GoalEvents:
+    """The goals' events in one world's columns: [G, 1 + W] variable columns and signs,
+    column 0 the target event (a sign of 0 pads: it never fires)."""
+
+    columns: torch.Tensor
+    signs: torch.Tensor
+
+
+def goal_events(goals: Sequence[Goal], world: WorldDeclaration) -> GoalEvents:
+    """The goals' events in `world`'s variables; a clear error for a variable it does not have."""
     width = 1 + max(len(g.wrong) for g in goals)
     columns = torch.zeros(len(goals), width, dtype=torch.long)
-    signs = torch.zeros(len(goals), width, dtype=torch.float64)  # sign 0 pads: never fires
+    signs = torch.zeros(len(goals), width, dtype=torch.float64)
     for i, goal in enumerate(goals):
         for j, (variable, sign) in enumerate((goal.target, *goal.wrong)):
-            columns[i, j] = perception.index(variable)
+            columns[i, j] = world.index(variable)
             signs[i, j] = sign
-    return columns, signs
+    return GoalEvents(columns, signs)
 
 
-def block_outcomes(
-    variables: torch.Tensor, goal: torch.Tensor, goals: Sequence[Goal], threshold: float
-) -> torch.Tensor:
+def block_outcomes(variables: torch.Tensor, goal: torch.Tensor, events: GoalEvents, threshold: float) -> torch.Tensor:
     """[N] +1 the target event fired, -1 a wrong one did, 0 neither, at this step.
 
     Events fire when sign * value > threshold; if several fire at once, the largest wins.
     """
-    columns, signs = _event_columns(goals)
+    columns, signs = events.columns, events.signs
     values = torch.gather(variables, 1, columns[goal]) * signs[goal]
     fired = values > threshold
     winner = values.masked_fill(~fired, float("-inf")).argmax(dim=1)

@@ -16,31 +16,40 @@ from dataclasses import dataclass
 import torch
 
 from devlearn.task.config import TaskConfig
-from devlearn.task.goals import block_outcomes
+from devlearn.task.goals import block_outcomes, goal_events
 from devlearn.task.trials import draw_trials
-from devlearn.world import perception
+from devlearn.world.declaration import WorldDeclaration, world_named
 from devlearn.world.physics import Geometry
 from devlearn.world.placement import Placement
-from devlearn.world.world import ArmBlockWorld, WorldConfig
-
-_SENSORS = [i for i, v in enumerate(perception.VARIABLES) if v.kind != "motor"]
+from devlearn.world.world import WorldConfig
 
 
-def observation_size(n_goals: int) -> int:
-    """Length of `task_observation`: the sensor variables plus one slot per goal."""
-    return len(_SENSORS) + n_goals
+class TaskObservation:
+    """The observation of the learners trained on the task: the world's sensors (every variable
+    but the motors, in its declaration's order; the arm/block world's 15) and the goal, one-hot."""
+
+    def __init__(self, world: WorldDeclaration, n_goals: int):
+        self.sensors = [i for i, v in enumerate(world.variables) if v.kind != "motor"]
+        self.names = [world.variables[i].name for i in self.sensors]
+        self.n_goals = n_goals
+        self.size = len(self.sensors) + n_goals  # the sensors plus one slot per goal
+
+    def __call__(self, variables: torch.Tensor, goals: torch.Tensor) -> torch.Tensor:
+        one_hot = torch.nn.functional.one_hot(goals.long(), self.n_goals).to(variables.dtype)
+        return torch.cat([variables[:, self.sensors], one_hot], dim=1)
+
+    def bounds(self, geometry: Geometry) -> tuple[torch.Tensor, torch.Tensor]:
+        """Finite (low, high) of the observation, for libraries that want a bounded box: the hand
+        in its reach, the block on the tray (an episode ends at its first motion), the relation
+        their difference, a per-step change no larger than its variable's span, goal slots in [0, 1]."""
+        low, high = hand_block_bounds(geometry)
+        lows = torch.tensor([low[n] for n in self.names] + [0.0] * self.n_goals, dtype=torch.float64)
+        highs = torch.tensor([high[n] for n in self.names] + [1.0] * self.n_goals, dtype=torch.float64)
+        return lows, highs
 
 
-def task_observation(variables: torch.Tensor, goals: torch.Tensor, n_goals: int) -> torch.Tensor:
-    """The baselines' observation vector: the 15 sensor variables and the goal (one-hot)."""
-    one_hot = torch.nn.functional.one_hot(goals.long(), n_goals).to(variables.dtype)
-    return torch.cat([variables[:, _SENSORS], one_hot], dim=1)
-
-
-def observation_bounds(geometry: Geometry, n_goals: int) -> tuple[torch.Tensor, torch.Tensor]:
-    """Finite (low, high) of `task_observation`, for libraries that want a bounded box: the hand
-    in its reach, the block on the tray (an episode ends at its first motion), the relation
-    their difference, a per-step change no larger than its variable's span, goal slots in [0, 1]."""
+def hand_block_bounds(geometry: Geometry) -> tuple[dict[str, float], dict[str, float]]:
+    """Where the hand, the block, their relation and the changes of each can lie, by name."""
     slack = geometry.hand_half  # the joint limits are soft: the hand can press a little past them
     low, high = {}, {}
     for axis, (h, b) in enumerate((("hx", "bx"), ("hy", "by"))):
@@ -56,15 +65,12 @@ def observation_bounds(geometry: Geometry, n_goals: int) -> tuple[torch.Tensor, 
     for name in ("hx", "hy", "bx", "by", "cx", "cy", "d"):
         span = high[name] - low[name]
         low[f"{name}_dot"], high[f"{name}_dot"] = -span, span
-    names = [perception.VARIABLES[i].name for i in _SENSORS]
-    lows = torch.tensor([low[n] for n in names] + [0.0] * n_goals, dtype=torch.float64)
-    highs = torch.tensor([high[n] for n in names] + [1.0] * n_goals, dtype=torch.float64)
-    return lows, highs
+    return low, high
 
 
 @dataclass
 class TaskStep:
-    variables: torch.Tensor  # [N, 17] after the step
+    variables: torch.Tensor  # [N, V] after the step
     reward: torch.Tensor  # [N] float64
     terminated: torch.Tensor  # [N] bool: success or wrong direction
     truncated: torch.Tensor  # [N] bool: the time limit, not terminated
@@ -74,9 +80,12 @@ class TaskStep:
 class HitBlockTask:
     def __init__(self, n_worlds: int, world_config: WorldConfig, config: TaskConfig, seed: int = 0):
         world_config = WorldConfig(**{**world_config.__dict__, "block_resets": False})
-        self.world = ArmBlockWorld(n_worlds, world_config, seed=seed)
+        self.declaration = world_named(world_config.world)
+        self.world = self.declaration.make(n_worlds, world_config, seed=seed)
         self.geometry: Geometry = self.world.geometry
         self.goals, self.config, self.n_worlds = config.goal_list(), config, n_worlds
+        self.events = goal_events(self.goals, self.declaration)
+        self.observation = TaskObservation(self.declaration, len(self.goals))
         self.generator = torch.Generator().manual_seed(seed + 7919)
         self.placement = Placement(self.geometry, world_config.placement_margin, world_config.start_gap)
         self.goal = torch.zeros(n_worlds, dtype=torch.long)
@@ -120,7 +129,7 @@ class HitBlockTask:
     def step(self, motors: torch.Tensor) -> TaskStep:
         variables = self.world.step(motors)
         self.elapsed += 1
-        outcome = block_outcomes(variables, self.goal, self.goals, self.config.motion_threshold)
+        outcome = block_outcomes(variables, self.goal, self.events, self.config.motion_threshold)
         reward = torch.full((self.n_worlds,), self.config.step_reward, dtype=torch.float64)
         reward = torch.where(outcome == 1, self.config.success_reward, reward)
         reward = torch.where(outcome == -1, self.config.wrong_reward, reward)
