@@ -65,7 +65,7 @@ def diagnose(run_dir: Path, regime: str) -> list[dict]:
     learner = make_learner(cfg.agent, project_config.learner_context(cfg))
     trials = project_config.trials(cfg, regime)
     world_config, task = project_config.world_config(cfg), project_config.task(cfg)
-    dead_zone = project_config.geometry().dead_zone
+    dead_zone = project_config.world(cfg).geometry().dead_zone
     training = {row["timestep"]: row.get("training", {}) for row in map(json.loads, open(run_dir / "knowledge.jsonl"))}
     rows, before = [], {}
     for checkpoint in sorted((run_dir / "checkpoints").glob("step_*.pt")):

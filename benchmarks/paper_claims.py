@@ -173,9 +173,9 @@ def main(argv=None) -> None:
     parser.add_argument("--agent", default="autonomous", help="whose runs: autonomous (default) or autonomous_2008")
     args = parser.parse_args(argv)
     torch.set_num_threads(1)
-    from devlearn.config import geometry as world_geometry
+    from devlearn.world.arm_block import ARM_BLOCK
 
-    geometry = world_geometry()
+    geometry = ARM_BLOCK.geometry()
     seeds = final_checkpoints(args.runs, args.agent)
     per_seed, orders, toward, floor = {}, {}, {}, {}
     for seed, run_dir in seeds.items():

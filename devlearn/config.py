@@ -14,7 +14,6 @@ from devlearn.learner import LearnerContext
 from devlearn.task import Goal, TaskConfig, goal_events
 from devlearn.task.trials import Trials, make_trials
 from devlearn.world.declaration import WorldDeclaration, world_named
-from devlearn.world.physics import Geometry, load_model
 from devlearn.world.world import WorldConfig
 
 
@@ -28,10 +27,6 @@ def task(cfg: DictConfig) -> TaskConfig:
 
 def goals(cfg: DictConfig) -> list[Goal]:
     return task(cfg).goal_list()
-
-
-def geometry() -> Geometry:
-    return Geometry.from_model(load_model())
 
 
 def world(cfg: DictConfig) -> WorldDeclaration:
@@ -51,8 +46,9 @@ def apply_threads(cfg: DictConfig) -> None:
 
 
 def trials(cfg: DictConfig, regime: str | None = None) -> Trials:
+    geometry = world(cfg).geometry()
     return make_trials(
-        int(cfg.seed), regime or cfg.eval.regime, int(cfg.eval.trials), task(cfg), geometry(), world_config(cfg)
+        int(cfg.seed), regime or cfg.eval.regime, int(cfg.eval.trials), task(cfg), geometry, world_config(cfg)
     )
 
 

@@ -6,7 +6,8 @@ the same trials.
 
 Regimes filter goals with two geometric predicates:
   possible(goal): the hand can stand behind the block's face opposite the goal
-    direction: the point block - (2.0 + approach_margin) * direction lies within reach.
+    direction: the point block - (2.0 + approach_margin) * direction lies within reach
+    (the world's geometry says where: `within_reach`).
   easy(goal): one straight-line motion does it: the hand starts wholly behind that face,
     (hand - block) . (-direction) >= 2.0, so a straight line to the face touches nothing
     else first. (The reach box is convex, so that line stays within reach.)
@@ -41,9 +42,7 @@ def possible(
     """[n, G] bool: the hand can get behind the block for each goal."""
     del hand  # possibility depends on the block alone: the hand can always go round it
     stand = block[:, None, :] - (geometry.contact_distance + approach_margin) * _directions(goals)[None]
-    low = torch.tensor(geometry.reach_low, dtype=torch.float64)
-    high = torch.tensor(geometry.reach_high, dtype=torch.float64)
-    return ((stand >= low) & (stand <= high)).all(dim=2)
+    return geometry.within_reach(stand)
 
 
 def easy(goals: Sequence[Goal], hand: torch.Tensor, block: torch.Tensor, geometry: Geometry) -> torch.Tensor:

@@ -16,7 +16,7 @@ from typing import Any, Callable
 
 KINDS = ("motor", "magnitude", "boolean", "direction")
 # the declared worlds: name -> module:attribute of its declaration (imported when asked for)
-DECLARED = {"arm_block": "devlearn.world.arm_block:ARM_BLOCK"}
+DECLARED = {"arm_block": "devlearn.world.arm_block:ARM_BLOCK", "serial_arm": "devlearn.world.serial_arm:SERIAL_ARM"}
 
 
 @dataclass(frozen=True)

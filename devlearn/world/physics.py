@@ -14,6 +14,7 @@ from pathlib import Path
 
 import mujoco
 import numpy as np
+import torch
 
 ASSET_PATH = Path(__file__).with_name("arm_block.xml")
 # qpos layout fixed by the asset: hand_x, hand_y, block_x, block_y, block_z.
@@ -43,6 +44,24 @@ class Geometry:
         """Centre-to-centre distance (per axis) at which hand and block touch: 2.0."""
         return self.hand_half + self.block_half
 
+    def within_reach(self, points: torch.Tensor) -> torch.Tensor:
+        """[..., 2] hand positions -> [...] bool: inside the hand's reach box."""
+        low = torch.tensor(self.reach_low, dtype=torch.float64)
+        high = torch.tensor(self.reach_high, dtype=torch.float64)
+        return ((points >= low) & (points <= high)).all(dim=-1)
+
+    def placeable(self, blocks: torch.Tensor, margin: float) -> torch.Tensor:
+        """[..., 2] block centres -> [...] bool: where a block may be put, within reach shrunk by
+        `margin`. Blocks are drawn in that box already: every one is placeable."""
+        return torch.ones(blocks.shape[:-1], dtype=torch.bool)
+
+    def beyond_reach(self, blocks: np.ndarray, margin: float) -> np.ndarray:
+        """[N, 2] block centres -> [N] bool: farther than `margin` past the reach box, where the
+        hand cannot touch the block."""
+        low = np.asarray(self.reach_low, dtype=np.float64) - margin
+        high = np.asarray(self.reach_high, dtype=np.float64) + margin
+        return ((blocks < low) | (blocks > high)).any(axis=1)
+
     @classmethod
     def from_model(cls, model: mujoco.MjModel) -> "Geometry":
         hand = model.geom("hand")
@@ -64,13 +83,20 @@ class Geometry:
 
 
 class BatchedPhysics:
-    """N independent arm/block worlds, advanced together one control step at a time."""
+    """N independent arm/block worlds, advanced together one control step at a time. A world
+    with another asset subclasses it: its `load_model`, `read_geometry` and hand placement."""
+
+    load_model = staticmethod(load_model)
+
+    @staticmethod
+    def read_geometry(model: mujoco.MjModel):
+        return Geometry.from_model(model)
 
     def __init__(self, n_worlds: int, control_timestep: float = 0.05):
         if n_worlds < 1:
             raise ValueError(f"n_worlds must be >= 1, got {n_worlds}")
-        self.model = load_model()
-        self.geometry = Geometry.from_model(self.model)
+        self.model = self.load_model()
+        self.geometry = self.read_geometry(self.model)
         substeps = control_timestep / self.model.opt.timestep
         if abs(substeps - round(substeps)) > 1e-9 or round(substeps) < 1:
             raise ValueError(
@@ -87,13 +113,20 @@ class BatchedPhysics:
         for i in worlds:
             self.qpos[i] = self.datas[i].qpos
 
+    def hands(self, worlds) -> np.ndarray:
+        """[K, 2] the hand centres of these worlds."""
+        return self.qpos[worlds, HAND_X : HAND_Y + 1].copy()
+
+    def _place_hand(self, data: mujoco.MjData, hand_xy: np.ndarray) -> None:
+        data.qpos[HAND_X : HAND_Y + 1] = hand_xy
+
     def place(self, worlds, hand_xy: np.ndarray | None, block_xy: np.ndarray | None) -> None:
         """Teleport hand and/or block of the given worlds; their velocities are zeroed."""
         for row, i in enumerate(np.asarray(worlds).reshape(-1)):
             data = self.datas[i]
             if hand_xy is not None:
-                data.qpos[HAND_X : HAND_Y + 1] = hand_xy[row]
-                data.qvel[HAND_X : HAND_Y + 1] = 0.0
+                self._place_hand(data, hand_xy[row])
+                data.qvel[HAND_X : HAND_Y + 1] = 0.0  # the hand's two joints, the first two dofs
             if block_xy is not None:
                 data.qpos[BLOCK_X : BLOCK_Y + 1] = block_xy[row]
                 data.qpos[BLOCK_Z] = 0.0  # the slide joint is measured from the resting height

@@ -24,9 +24,6 @@ from devlearn.world.declaration import DECLARED
 from devlearn.world.physics import BatchedPhysics, Geometry
 from devlearn.world.placement import Placement
 
-_BA = perception.index("ba")
-_BLOCK_CHANGE = perception.indices(["bx_dot", "by_dot"])
-_BLOCK_POSITION = perception.indices(["bx", "by"])
 # why a block was reset: `ArmBlockWorld.reset_causes` holds a world's cause at the last step
 NO_RESET = 0
 RESET_CAUSES = ("fell", "out_of_reach", "idle")  # codes 1, 2, 3, in order of precedence
@@ -74,23 +71,30 @@ class WorldConfig:
 
 
 class ArmBlockWorld:
-    """N independent worlds stepped in one call; variables are a [N, 17] float64 tensor."""
+    """N independent worlds stepped in one call; variables are a [N, 17] float64 tensor. A world
+    with another body pushing the same block subclasses it: its physics, its variables
+    (which name the block's `bx`, `by`, `ba`, `bx_dot`, `by_dot`) and its perception."""
 
     reset_cause_names = RESET_CAUSES  # a reset's cause code c names reset_cause_names[c - 1]
+    physics_class = BatchedPhysics
+    declared_variables = perception.VARIABLES
+
+    def perceive(self, qpos: torch.Tensor, motors: torch.Tensor, previous: torch.Tensor | None) -> torch.Tensor:
+        return perception.perceive(qpos, motors, previous, self.geometry)
 
     def __init__(self, n_worlds: int, config: WorldConfig | None = None, seed: int = 0):
         self.config = config or WorldConfig()
-        self.physics = BatchedPhysics(n_worlds, self.config.control_timestep)
+        names = [v.name for v in self.declared_variables]
+        self._ba, self._block_position = names.index("ba"), [names.index("bx"), names.index("by")]
+        self._block_change = [names.index("bx_dot"), names.index("by_dot")]
+        self.physics = self.physics_class(n_worlds, self.config.control_timestep)
         self.geometry: Geometry = self.physics.geometry
         self.n_worlds = n_worlds
         self.generator = torch.Generator().manual_seed(seed)
         self.placement = Placement(self.geometry, self.config.placement_margin, self.config.start_gap)
-        margin = self.config.out_of_reach_margin
-        self._reach_low = np.asarray(self.geometry.reach_low, dtype=np.float64) - margin
-        self._reach_high = np.asarray(self.geometry.reach_high, dtype=np.float64) + margin
         # a block whose centre lies within this of the tray's centre line rests on the tray
         self._tray_support = np.asarray(self.geometry.tray_half, dtype=np.float64) + self.geometry.block_half
-        self.variables = torch.zeros(n_worlds, perception.N_VARIABLES, dtype=torch.float64)
+        self.variables = torch.zeros(n_worlds, len(names), dtype=torch.float64)
         self.idle = torch.zeros(n_worlds, dtype=torch.long)
         self.resets = torch.zeros(n_worlds, dtype=torch.bool)  # block reset at the last step
         self.reset_causes = torch.zeros(n_worlds, dtype=torch.long)  # its cause: 1 + RESET_CAUSES index
@@ -124,7 +128,7 @@ class ArmBlockWorld:
 
     def _perceive_reset(self, worlds: torch.Tensor, motors: torch.Tensor) -> None:
         qpos = torch.from_numpy(self.physics.qpos[worlds.numpy()].copy())
-        self.variables[worlds] = perception.perceive(qpos, motors, None, self.geometry)
+        self.variables[worlds] = self.perceive(qpos, motors, None)
 
     # ----------------------------------------------------------------- stepping
     def step(self, motors: torch.Tensor) -> torch.Tensor:
@@ -132,10 +136,10 @@ class ArmBlockWorld:
         motors = clip_motors(motors, self.geometry, self.n_worlds)
         self.physics.step(motors.numpy())
         qpos = torch.from_numpy(self.physics.qpos.copy())
-        self.variables = perception.perceive(qpos, motors, self.variables, self.geometry)
+        self.variables = self.perceive(qpos, motors, self.variables)
         # bookkeeping on numpy views of the tensors: per-step torch ops on a few numbers cost
         # more than the arithmetic
-        moved = np.abs(self.variables.numpy()[:, _BLOCK_CHANGE]).max(axis=1) > self.config.idle_motion
+        moved = np.abs(self.variables.numpy()[:, self._block_change]).max(axis=1) > self.config.idle_motion
         idle = self.idle.numpy()
         idle += 1
         idle[moved] = 0
@@ -143,7 +147,7 @@ class ArmBlockWorld:
         self.reset_causes = torch.from_numpy(np.zeros(self.n_worlds, dtype=np.int64))
         if self.config.block_resets:
             self._reset_blocks(motors, self._block_reset_causes(moved))
-        gone = self.variables.numpy()[:, _BA] < 0.5  # what the learner sees at this step
+        gone = self.variables.numpy()[:, self._ba] < 0.5  # what the learner sees at this step
         self.gone_steps = np.where(gone, self.gone_steps + 1, 0)
         return self.variables
 
@@ -152,11 +156,11 @@ class ArmBlockWorld:
         in RESET_CAUSES, the first that holds): the block fell (it has been seen gone for
         `fallen_steps` steps), left reach, or has not moved for `idle_steps`."""
         values = self.variables.numpy()
-        block = values[:, _BLOCK_POSITION]
-        out_of_reach = ((block < self._reach_low) | (block > self._reach_high)).any(axis=1)
+        block = values[:, self._block_position]
+        out_of_reach = self.geometry.beyond_reach(block, self.config.out_of_reach_margin)
         # a block still sliding or falling is not out of reach yet
         if self.config.out_of_reach_at_rest and out_of_reach.any():
-            on_tray = (np.abs(block) < self._tray_support).all(axis=1) & (values[:, _BA] > 0.5)
+            on_tray = (np.abs(block) < self._tray_support).all(axis=1) & (values[:, self._ba] > 0.5)
             out_of_reach &= ~moved & on_tray
         idle = self.idle.numpy() >= self.config.idle_steps
         fell = self.gone_steps >= self.config.fallen_steps
@@ -171,7 +175,7 @@ class ArmBlockWorld:
         if len(rows) == 0:
             return
         worlds = torch.from_numpy(rows)
-        hand = torch.from_numpy(self.physics.qpos[rows, :2].copy())
+        hand = torch.from_numpy(self.physics.hands(rows))
         block = self.placement.block_for(hand, self.generator)
         self.physics.place(rows, None, block.numpy())
         # A teleported block has no direction of change: the reset step reads as rest.
