@@ -4,11 +4,18 @@ and the same torque moves the hand another way in another pose."""
 import mujoco
 import numpy as np
 import pytest
+import torch
 
+from devlearn.task import TaskConfig
+from devlearn.task.trials import make_trials
+from devlearn.world.serial_arm import SERIAL_ARM, SerialArmWorld
 from devlearn.world.serial_kinematics import SerialArm, load_model
+from devlearn.world.world import WorldConfig
 
 MODEL = load_model()
 ARM = SerialArm.from_model(MODEL)
+SERIAL = WorldConfig(world="serial_arm")
+GEOMETRY = SERIAL_ARM.geometry()
 
 
 def posed(angles, torques=(0.0, 0.0), seconds=0.0):
@@ -55,3 +62,83 @@ def test_the_same_shoulder_torque_moves_the_hand_another_way_in_another_pose():
     cosine = a @ b / (np.linalg.norm(a) * np.linalg.norm(b))
     assert cosine < np.cos(np.pi / 4)
     assert np.linalg.norm(a) > 1.5 * np.linalg.norm(b)  # extended: the hand is farther from the turning joint
+
+
+# ---------------------------------------------------------------- the world
+
+
+def test_the_serial_world_perceives_its_21_variables_with_the_hand_where_its_angles_put_it():
+    world = SerialArmWorld(2, SERIAL, seed=0)
+    hand, block = torch.tensor([[4.0, 0.0], [0.0, -3.0]], dtype=torch.float64), torch.zeros(2, 2, dtype=torch.float64)
+    before = world.reset(hand_xy=hand, block_xy=block).clone()
+    index = SERIAL_ARM.index
+    assert before.shape == (2, 21) and SERIAL_ARM.names[:4] == ("tau1", "tau2", "q1", "q2")
+    assert torch.allclose(before[:, [index("hx"), index("hy")]], hand, atol=1e-9)
+    angles = before[:, [index("q1"), index("q2")]].numpy()
+    assert np.allclose(ARM.forward(angles), hand.numpy(), atol=1e-9)
+    assert before[0, index("d")] == pytest.approx(2.0)  # centres 4 apart: less the block's half-width and the disc's radius
+    after = world.step(torch.tensor([[600.0, 0.0], [0.0, -600.0]], dtype=torch.float64))
+    for name in ("q1", "hx", "cx", "d"):
+        assert torch.allclose(after[:, index(name + "_dot")], after[:, index(name)] - before[:, index(name)])
+    assert torch.allclose(after[:, index("cx")], after[:, index("hx")] - after[:, index("bx")])
+
+
+def test_the_disc_touching_a_face_reads_d_zero_and_pushes_the_block():
+    world = SerialArmWorld(1, SERIAL, seed=0)
+    world.reset(
+        hand_xy=torch.tensor([[2.5, 0.0]], dtype=torch.float64), block_xy=torch.zeros(1, 2, dtype=torch.float64)
+    )
+    index, pushed = SERIAL_ARM.index, False
+    for _ in range(60):  # sweep the hand toward -x with the shoulder (it points the hand's motion round it)
+        values = world.step(torch.tensor([[800.0, 0.0]], dtype=torch.float64))[0]
+        pushed |= bool(values[index("bx_dot")] < -0.02)
+        if pushed:
+            break
+    assert pushed and float(values[index("d")]) < 0.05
+
+
+def test_serial_placement_and_trials_put_every_hand_where_the_arm_reaches():
+    world = SerialArmWorld(64, WorldConfig(world="serial_arm", block_resets=True), seed=3)
+    world.reset()
+    hands = world.variables[:, [SERIAL_ARM.index("hx"), SERIAL_ARM.index("hy")]]
+    assert bool(GEOMETRY.within_reach(hands).all())
+    for regime in ("hard", "uniform"):
+        trials = make_trials(100, regime, 100, TaskConfig(), GEOMETRY, SERIAL)
+        assert bool(GEOMETRY.within_reach(trials.hand).all())
+        stand = trials.block - 2.5 * torch.tensor([trials.goals[g].direction for g in trials.goal.tolist()])
+        assert bool(GEOMETRY.within_reach(stand).all())  # the hand can get behind the block for its goal
+
+
+def test_the_serial_task_env_passes_check_env_specs():
+    from torchrl.envs.utils import check_env_specs
+
+    from devlearn.task.envs import HitBlockEnv
+
+    env = HitBlockEnv(3, SERIAL, TaskConfig())
+    check_env_specs(env)
+    assert env.observation_spec["observation"].shape == (3, 19 + 3)  # 21 variables less the two torques, the goal
+
+
+def test_the_default_agent_learns_the_serial_arms_motor_rules_with_env_serial_arm_alone(tmp_path):
+    """No change of code or conf beyond env=serial_arm: 4,000 steps give rules whose antecedent
+    is a torque on a joint angle's change."""
+    from devlearn.checkpoints import read_checkpoint
+    from devlearn.inspect import load_knowledge
+    from devlearn.train import run
+    from tests.conftest import autonomous_config
+
+    cfg = autonomous_config(
+        tmp_path,
+        "env=serial_arm",
+        "train.steps=4000",
+        "train.checkpoint_every=4000",
+        "eval.trials=4",
+        agent="autonomous",
+    )
+    run(cfg)
+    checkpoint = tmp_path / "checkpoints" / "step_0004000.pt"
+    assert read_checkpoint(checkpoint)["agent"] == "autonomous"
+    abstraction, _ = load_knowledge(checkpoint, SERIAL_ARM)
+    rules = [abstraction.describe_rule(r) for r in range(len(abstraction.rules))]
+    assert any(": tau1 -> " in r and "=> q1' -> " in r for r in rules)
+    assert any(": tau2 -> " in r and "=> q2' -> " in r for r in rules)
