@@ -4,7 +4,9 @@ The scripted controller proves the evaluation tasks solvable and the evaluator r
 For the goal direction g it works in the block's frame: `behind` = (hand - block) . (-g)
 (how far the hand is on the side it must push from) and `across` = the perpendicular
 offset. It goes round the block (out sideways, back along -g), lines up, and strikes
-with full force along g. It touches the block only in the strike.
+with full force along g. It touches the block only in the strike. On a serial arm (a
+geometry with an `arm`) the hand's moves become the joints' through the arm's Jacobian,
+and the hand goes behind the block down a passing lane (its reach is no box).
 """
 
 from __future__ import annotations
@@ -31,14 +33,18 @@ class ScriptedController(Learner):
         clearance: float = 0.7,
         gain: float = 700.0,
         tolerance: float = 0.05,
+        joint_gain: float = 10000.0,
     ):
         super().__init__(context)
         self.stand_off = stand_off  # how far behind the face the hand lines up
         self.line_up = line_up  # |across| below this counts as level with the block
         self.clearance = clearance  # sideways gap kept while going round the block
-        self.gain, self.tolerance = gain, tolerance
+        self.gain, self.tolerance, self.joint_gain = gain, tolerance, joint_gain
         self.directions = torch.tensor([g.direction for g in context.goals], dtype=torch.float64)
         self.hand_columns, self.block_columns = context.world.indices(["hx", "hy"]), context.world.indices(["bx", "by"])
+        # a world whose hand is on a serial arm is driven through the arm's Jacobian
+        self.arm = getattr(context.geometry, "arm", None)
+        self.angle_columns = context.world.indices(["q1", "q2"]) if self.arm is not None else None
 
     def act(self, variables: torch.Tensor, goals: torch.Tensor, explore: bool = False) -> torch.Tensor:
         geometry = self.context.geometry
@@ -52,13 +58,11 @@ class ScriptedController(Learner):
 
         # Which side to pass the block on: the hand's own side, unless reach forbids it.
         side = torch.where(across >= 0, 1.0, -1.0)
-        low = torch.tensor(geometry.reach_low, dtype=torch.float64)
-        high = torch.tensor(geometry.reach_high, dtype=torch.float64)
         # Aim past the `clear_sideways` threshold by twice the tolerance, so the hand stops
         # (within tolerance of its aim) on the far side of the threshold.
         passing = touch + self.clearance + 2 * self.tolerance
         waypoint = block + passing * side[:, None] * perpendicular
-        blocked = ((waypoint < low) | (waypoint > high)).any(dim=1)
+        blocked = ~geometry.within_reach(waypoint)
         side = torch.where(blocked, -side, side)
 
         in_position = behind >= touch + 0.5 * self.stand_off
@@ -69,17 +73,53 @@ class ScriptedController(Learner):
         target_across = torch.where(
             in_position, torch.zeros_like(across), torch.where(clear_sideways, across, side * passing)
         )
+        if self.arm is not None:  # the arm's reach is no box: go behind on a straight line down the passing lane
+            lane = torch.where(across >= 0, passing + self.clearance, -passing - self.clearance)
+            target_across = torch.where(clear_sideways & ~in_position, lane, target_across)
         # Going round: first sideways (keep `behind`), then back along -g (keep `across`).
         error_behind = target_behind - behind
         error_across = target_across - across
         error_behind = torch.where(~in_position & ~clear_sideways, torch.zeros_like(error_behind), error_behind)
         along, sideways = -g * error_behind[:, None], perpendicular * error_across[:, None]
         move = along + sideways
-        motors = force_towards(move, geometry.dead_zone, self.gain, self.tolerance, geometry.motor_high)
         # Once lined up, keep striking until contact: the strike itself shrinks `behind`.
         strike = level & (behind >= 0.5 * touch)
+        if self.arm is not None:
+            return self._joint_torques(variables[:, self.angle_columns], move, g, strike)
+        motors = force_towards(move, geometry.dead_zone, self.gain, self.tolerance, geometry.motor_high)
         motors = torch.where(strike[:, None], g * geometry.motor_high, motors)
         return motors
+
+    def _joint_torques(self, angles: torch.Tensor, move: torch.Tensor, g: torch.Tensor, strike: torch.Tensor):
+        """The serial arm: the hand's move becomes the joints' (inverse Jacobian, the elbow kept
+        off straight by its limit), each driven past the dead zone in proportion (the joints' damping
+        is `joint_gain` / `gain` times the hand's in the arm/block world); a strike turns them at
+        full torque in the ratio that moves the hand along the goal."""
+        geometry, arm = self.context.geometry, self.arm
+        q1, q12 = angles[:, 0], angles[:, 0] + angles[:, 1]
+        jacobian = torch.stack(
+            [
+                torch.stack(
+                    [-arm.upper_arm * torch.sin(q1) - arm.forearm * torch.sin(q12), -arm.forearm * torch.sin(q12)], 1
+                ),
+                torch.stack(
+                    [arm.upper_arm * torch.cos(q1) + arm.forearm * torch.cos(q12), arm.forearm * torch.cos(q12)], 1
+                ),
+            ],
+            dim=1,
+        )  # [N, 2 (x, y), 2 (joints)]
+        # the joints' speeds past the dead zone in the ratio of the turn, so the hand keeps its
+        # direction: both scaled down together when one would pass the motor's limit
+        turn = torch.linalg.solve(jacobian, move[:, :, None])[:, :, 0]
+        room = geometry.motor_high - geometry.dead_zone
+        speed = self.joint_gain * turn.abs()
+        speed = speed * (room / speed.amax(dim=1, keepdim=True).clamp(min=room))
+        moving = turn.abs() > self.tolerance / (arm.upper_arm + arm.forearm)
+        torques = torch.where(moving, torch.sign(turn) * (geometry.dead_zone + speed), torch.zeros_like(turn))
+        way = torch.linalg.solve(jacobian, g[:, :, None])[:, :, 0]
+        most = way.abs().amax(dim=1, keepdim=True).clamp(min=1e-9)
+        full = torch.sign(way) * (geometry.dead_zone + room * way.abs() / most)
+        return torch.where(strike[:, None], full, torques)
 
 
 class RandomMotors(Learner):

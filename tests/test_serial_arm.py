@@ -76,7 +76,9 @@ def test_the_serial_world_perceives_its_21_variables_with_the_hand_where_its_ang
     assert torch.allclose(before[:, [index("hx"), index("hy")]], hand, atol=1e-9)
     angles = before[:, [index("q1"), index("q2")]].numpy()
     assert np.allclose(ARM.forward(angles), hand.numpy(), atol=1e-9)
-    assert before[0, index("d")] == pytest.approx(2.0)  # centres 4 apart: less the block's half-width and the disc's radius
+    assert before[0, index("d")] == pytest.approx(
+        2.0
+    )  # centres 4 apart: less the block's half-width and the disc's radius
     after = world.step(torch.tensor([[600.0, 0.0], [0.0, -600.0]], dtype=torch.float64))
     for name in ("q1", "hx", "cx", "d"):
         assert torch.allclose(after[:, index(name + "_dot")], after[:, index(name)] - before[:, index(name)])
@@ -142,3 +144,17 @@ def test_the_default_agent_learns_the_serial_arms_motor_rules_with_env_serial_ar
     rules = [abstraction.describe_rule(r) for r in range(len(abstraction.rules))]
     assert any(": tau1 -> " in r and "=> q1' -> " in r for r in rules)
     assert any(": tau2 -> " in r and "=> q2' -> " in r for r in rules)
+
+
+@pytest.mark.parametrize("regime", ["hard", "uniform"])
+def test_the_scripted_controller_solves_the_serial_arms_trials(regime):
+    """Inverse Jacobian to the point behind the block, then the strike: the task is solvable
+    on the serial arm (50 trials of tuning seed 100)."""
+    from baselines.scripted import ScriptedController
+    from devlearn.learner import LearnerContext
+    from devlearn.task.evaluator import evaluate
+
+    task = TaskConfig()
+    learner = ScriptedController(LearnerContext(GEOMETRY, task.goal_list(), 100, SERIAL_ARM))
+    result = evaluate(learner, make_trials(100, regime, 50, task, GEOMETRY, SERIAL), SERIAL, task)
+    assert result.success_rate >= 0.9
