@@ -155,9 +155,9 @@ class Knowledge:
         model = self.abstraction
         self.tables = model.context_tables()
         self.problems.sync(model.rules, self.tables, model.spaces)
-        if model.config.contexts.within_plan:
+        if model.config.contexts.within_plan or model.config.landmarks.keep_reached_bounds:
             reached = {uid: frozenset(p.context) for uid, p in self.problems.problems.items() if p.reached}
-            model.hold_contexts(reached)
+            model.reached_plans(reached)
         self.index_of = {uid: i for i, uid in enumerate(model.rules.uid.tolist())}
         self.contexts = [model.rules.context_of(r) for r in range(len(model.rules))]  # each rule's C
         self.e1, self.e2 = model.rules.e1.numpy(), model.rules.e2.numpy()  # each rule's events, read every step
