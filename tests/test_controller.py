@@ -476,6 +476,19 @@ def test_a_plan_keeps_its_variables_while_its_rules_context_lies_within_them_whe
     assert plans(keep=False) == [[CX, CY], [CX, HX], False, False]
 
 
+def context_searched_on_hx(model) -> list[int]:
+    """Rule 0's context after a learning pass over 200 activations that succeed exactly when
+    hx > 0 (cx spread, cy fixed): a free search picks {hx}."""
+    hx_column = perception.index("hx")
+    hx = torch.tensor([1.0, -1.0], dtype=torch.float64).repeat(100)
+    values = torch.zeros(200, perception.N_VARIABLES, dtype=torch.float64)
+    values[:, hx_column], values[:, CX], values[:, CY] = hx, torch.linspace(-1.0, 1.0, 200), 1.0
+    model.rules.record(torch.ones(200, 1, dtype=torch.bool), (hx > 0)[:, None], values)
+    model.rules.since_search[:] = model.config.rules.search_every
+    model.learn()
+    return model.rules.context_of(0)
+
+
 def test_a_rule_whose_plan_brought_e1_about_learns_its_context_among_the_plans_variables_when_asked():
     """contexts.within_plan: the rule {cx, cy} has a plan over [cx, cy]; its activations now
     succeed exactly when hx > 0, so a context search alone would pick {hx}. Once its plan has
@@ -492,13 +505,7 @@ def test_a_rule_whose_plan_brought_e1_about_learns_its_context_among_the_plans_v
         knowledge.problems.get(uid).reached = reached
         knowledge.refresh()
         assert model.plan_variables == ({uid: frozenset({CX, CY})} if within_plan and reached else {})
-        hx = torch.tensor([1.0, -1.0], dtype=torch.float64).repeat(100)
-        values = torch.zeros(200, perception.N_VARIABLES, dtype=torch.float64)
-        values[:, HX], values[:, CX], values[:, CY] = hx, torch.linspace(-1.0, 1.0, 200), 1.0
-        model.rules.record(torch.ones(200, 1, dtype=torch.bool), (hx > 0)[:, None], values)
-        model.rules.since_search[:] = model.config.rules.search_every
-        model.learn()
-        return model.rules.context_of(0)
+        return context_searched_on_hx(model)
 
     assert context_after_a_pass(within_plan=False, reached=1) == [HX]
     assert context_after_a_pass(within_plan=True, reached=0) == [HX]
@@ -538,10 +545,4 @@ def test_the_planner_tells_the_abstraction_which_plans_reached_e1_for_keep_reach
     knowledge.problems.get(uid).reached = 1
     knowledge.refresh()
     assert model.plan_variables == {uid: frozenset({CX, CY})}
-    hx = torch.tensor([1.0, -1.0], dtype=torch.float64).repeat(100)
-    values = torch.zeros(200, perception.N_VARIABLES, dtype=torch.float64)
-    values[:, HX], values[:, CX], values[:, CY] = hx, torch.linspace(-1.0, 1.0, 200), 1.0
-    model.rules.record(torch.ones(200, 1, dtype=torch.bool), (hx > 0)[:, None], values)
-    model.rules.since_search[:] = model.config.rules.search_every
-    model.learn()
-    assert model.rules.context_of(0) == [HX]
+    assert context_searched_on_hx(model) == [HX]

@@ -10,14 +10,10 @@ from devlearn.world.physics import Geometry, load_model
 from devlearn.world.world import ArmBlockWorld
 
 
-def spans(geometry: Geometry) -> dict[str, float]:
-    """Span of each motor, magnitude and boolean: a motor its force range, a hand position the
-    hand's reach, a block position the tray, a hand-block relation both."""
-    reach = max(high - low for low, high in zip(geometry.reach_low, geometry.reach_high))
-    tray = 2 * max(geometry.tray_half)
+def hand_and_block_spans(reach: float, tray: float) -> dict[str, float]:
+    """The spans of a hand over a tray and a block on it (every world that pushes this block):
+    a hand position the hand's reach, a block position the tray, a hand-block relation both."""
     return {
-        "ux": geometry.motor_high - geometry.motor_low,
-        "uy": geometry.motor_high - geometry.motor_low,
         "hx": reach,
         "hy": reach,
         "bx": tray,
@@ -27,6 +23,14 @@ def spans(geometry: Geometry) -> dict[str, float]:
         "cy": reach + tray,
         "d": (2**0.5) * (reach + tray),
     }
+
+
+def spans(geometry: Geometry) -> dict[str, float]:
+    """Span of each motor, magnitude and boolean: a motor its force range, the rest the hand's
+    and the block's (`hand_and_block_spans`)."""
+    reach = max(high - low for low, high in zip(geometry.reach_low, geometry.reach_high))
+    motor = geometry.motor_high - geometry.motor_low
+    return {"ux": motor, "uy": motor, **hand_and_block_spans(reach, 2 * max(geometry.tray_half))}
 
 
 def geometry() -> Geometry:

@@ -21,7 +21,9 @@ import mujoco
 import numpy as np
 import torch
 
+from devlearn.world.arm_block import hand_and_block_spans
 from devlearn.world.declaration import Variable, WorldDeclaration
+from devlearn.world.perception import VARIABLES as ARM_BLOCK_VARIABLES
 from devlearn.world.physics import BatchedPhysics
 from devlearn.world.serial_kinematics import SerialArm, load_model
 from devlearn.world.world import ArmBlockWorld
@@ -29,29 +31,18 @@ from devlearn.world.world import ArmBlockWorld
 # qpos layout fixed by the asset: shoulder, elbow, block_x, block_y, block_z
 SHOULDER, ELBOW, BLOCK_X, BLOCK_Y, BLOCK_Z = range(5)
 
+_SHARED = {v.name: v for v in ARM_BLOCK_VARIABLES}  # the hand's, the block's and the relation's, as there
 VARIABLES: tuple[Variable, ...] = (
     Variable("tau1", "tau1", "motor", "torque on the shoulder, in [-1000, 1000]"),
     Variable("tau2", "tau2", "motor", "torque on the elbow, in [-1000, 1000]"),
     Variable("q1", "q1", "magnitude", "shoulder angle (0: the upper arm along +x)"),
     Variable("q2", "q2", "magnitude", "elbow angle (0: the forearm straight on)"),
-    Variable("hx", "hx", "magnitude", "hand centre, x (left - / right +)"),
-    Variable("hy", "hy", "magnitude", "hand centre, y (toward - / away +)"),
-    Variable("bx", "bx", "magnitude", "block position, x"),
-    Variable("by", "by", "magnitude", "block position, y"),
-    Variable("ba", "ba", "boolean", "block in view (1) or fallen off the tray (0)"),
-    Variable("cx", "cx", "magnitude", "hand centre in the block's frame, x (hx - bx)"),
-    Variable("cy", "cy", "magnitude", "hand centre in the block's frame, y (hy - by)"),
+    *(_SHARED[name] for name in ("hx", "hy", "bx", "by", "ba", "cx", "cy")),
     # its landmark at 0 is touching, as in the arm/block world
     Variable("d", "d", "magnitude", "distance between the hand's disc and the block's square, 0 when touching", (0.0,)),
     Variable("q1_dot", "q1'", "direction", "per-step change of q1"),
     Variable("q2_dot", "q2'", "direction", "per-step change of q2"),
-    Variable("hx_dot", "hx'", "direction", "per-step change of hx"),
-    Variable("hy_dot", "hy'", "direction", "per-step change of hy"),
-    Variable("bx_dot", "bx'", "direction", "per-step change of bx"),
-    Variable("by_dot", "by'", "direction", "per-step change of by"),
-    Variable("cx_dot", "cx'", "direction", "per-step change of cx"),
-    Variable("cy_dot", "cy'", "direction", "per-step change of cy"),
-    Variable("d_dot", "d'", "direction", "per-step change of d"),
+    *(_SHARED[f"{name}_dot"] for name in ("hx", "hy", "bx", "by", "cx", "cy", "d")),
 )
 _MAGNITUDES = [i for i, v in enumerate(VARIABLES) if v.kind == "magnitude"]
 assert [VARIABLES[i].name + "_dot" for i in _MAGNITUDES] == [v.name for v in VARIABLES[12:]]
@@ -167,24 +158,15 @@ class SerialArmWorld(ArmBlockWorld):
 
 
 def spans(geometry: SerialGeometry) -> dict[str, float]:
-    """Span of each motor, magnitude and boolean: a torque its range, an angle its joint's, a
-    hand position its placement box, a block position the tray, a relation both."""
-    reach = geometry.reach_high[0] - geometry.reach_low[0]
-    tray = 2 * max(geometry.tray_half)
-    arm = geometry.arm
+    """Span of each motor, magnitude and boolean: a torque its range, an angle its joint's, the
+    rest the hand's (over its placement box) and the block's (`hand_and_block_spans`)."""
+    arm, torque = geometry.arm, geometry.motor_high - geometry.motor_low
     return {
-        "tau1": geometry.motor_high - geometry.motor_low,
-        "tau2": geometry.motor_high - geometry.motor_low,
+        "tau1": torque,
+        "tau2": torque,
         "q1": arm.shoulder_range[1] - arm.shoulder_range[0],
         "q2": arm.elbow_range[1] - arm.elbow_range[0],
-        "hx": reach,
-        "hy": reach,
-        "bx": tray,
-        "by": tray,
-        "ba": 1.0,
-        "cx": reach + tray,
-        "cy": reach + tray,
-        "d": (2**0.5) * (reach + tray),
+        **hand_and_block_spans(geometry.reach_high[0] - geometry.reach_low[0], 2 * max(geometry.tray_half)),
     }
 
 
