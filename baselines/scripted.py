@@ -96,18 +96,7 @@ class ScriptedController(Learner):
         is `joint_gain` / `gain` times the hand's in the arm/block world); a strike turns them at
         full torque in the ratio that moves the hand along the goal."""
         geometry, arm = self.context.geometry, self.arm
-        q1, q12 = angles[:, 0], angles[:, 0] + angles[:, 1]
-        jacobian = torch.stack(
-            [
-                torch.stack(
-                    [-arm.upper_arm * torch.sin(q1) - arm.forearm * torch.sin(q12), -arm.forearm * torch.sin(q12)], 1
-                ),
-                torch.stack(
-                    [arm.upper_arm * torch.cos(q1) + arm.forearm * torch.cos(q12), arm.forearm * torch.cos(q12)], 1
-                ),
-            ],
-            dim=1,
-        )  # [N, 2 (x, y), 2 (joints)]
+        jacobian = torch.from_numpy(arm.jacobian(angles.numpy()))  # [N, 2 (x, y), 2 (joints)]
         # the joints' speeds past the dead zone in the ratio of the turn, so the hand keeps its
         # direction: both scaled down together when one would pass the motor's limit
         turn = torch.linalg.solve(jacobian, move[:, :, None])[:, :, 0]

@@ -158,3 +158,12 @@ def test_the_scripted_controller_solves_the_serial_arms_trials(regime):
     learner = ScriptedController(LearnerContext(GEOMETRY, task.goal_list(), 100, SERIAL_ARM))
     result = evaluate(learner, make_trials(100, regime, 50, task, GEOMETRY, SERIAL), SERIAL, task)
     assert result.success_rate >= 0.9
+
+
+def test_the_jacobian_is_the_hand_motion_per_joint_turn():
+    angles, step = np.array([[0.3, 1.2], [1.5, 0.4]]), 1e-6
+    for joint in (0, 1):
+        nudged = angles.copy()
+        nudged[:, joint] += step
+        slope = (ARM.forward(nudged) - ARM.forward(angles)) / step
+        assert np.allclose(ARM.jacobian(angles)[:, :, joint], slope, atol=1e-4)

@@ -76,9 +76,8 @@ def evaluate(
     task = task or TaskConfig()
     steps, motion_threshold = task.steps, task.motion_threshold
     n = len(trials)
-    world_config = WorldConfig(**{**world_config.__dict__, "block_resets": False})
     declared = world_named(world_config.world)
-    world = world or declared.make(n, world_config, seed=trials.seed)
+    world = world or declared.task_worlds(n, world_config, trials.seed)
     events = goal_events(trials.goals, declared)
     variables = world.reset(hand_xy=trials.hand, block_xy=trials.block)
     learner.begin_trials()

@@ -79,9 +79,8 @@ class TaskStep:
 
 class HitBlockTask:
     def __init__(self, n_worlds: int, world_config: WorldConfig, config: TaskConfig, seed: int = 0):
-        world_config = WorldConfig(**{**world_config.__dict__, "block_resets": False})
         self.declaration = world_named(world_config.world)
-        self.world = self.declaration.make(n_worlds, world_config, seed=seed)
+        self.world = self.declaration.task_worlds(n_worlds, world_config, seed)
         self.geometry: Geometry = self.world.geometry
         self.goals, self.config, self.n_worlds = config.goal_list(), config, n_worlds
         self.events = goal_events(self.goals, self.declaration)

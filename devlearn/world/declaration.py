@@ -86,6 +86,11 @@ class WorldDeclaration:
         """One world as undirected training sees it: its config with the block resets on (paper 5)."""
         return self.make(1, dataclasses.replace(config, block_resets=True), seed=seed)
 
+    def task_worlds(self, n_worlds: int, config, seed: int):
+        """N worlds as the task's trials and episodes see them: the block resets off (a trial ends
+        at the block's first motion)."""
+        return self.make(n_worlds, dataclasses.replace(config, block_resets=False), seed=seed)
+
     def ranges(self, geometry) -> dict[str, float]:
         """Span of every variable in this geometry, for the abstraction's tolerances and landmark
         spacing: a direction of change spans what its magnitude spans."""

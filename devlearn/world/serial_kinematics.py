@@ -2,7 +2,8 @@
 
 `SerialArm` holds the shoulder's position, the two link lengths and the joint limits as the
 compiled model has them (no number written twice), and maps joint angles to the hand's
-position (forward) and back (inverse, the one elbow bend the limits allow). The world, the
+position (forward) and back (inverse, the one elbow bend the limits allow), and gives the
+hand's motion per joint turn (`jacobian`). The world, the
 trial placement and the scripted controller put the hand where they want it through these.
 """
 
@@ -49,6 +50,19 @@ class SerialArm:
         x = self.shoulder[0] + self.upper_arm * np.cos(q1) + self.forearm * np.cos(q12)
         y = self.shoulder[1] + self.upper_arm * np.sin(q1) + self.forearm * np.sin(q12)
         return np.stack([x, y], axis=-1)
+
+    def jacobian(self, angles: np.ndarray) -> np.ndarray:
+        """[..., 2] joint angles -> [..., 2, 2] d(hand x, y) / d(shoulder, elbow)."""
+        angles = np.asarray(angles, dtype=np.float64)
+        q1, q12 = angles[..., 0], angles[..., 0] + angles[..., 1]
+        l1, l2 = self.upper_arm, self.forearm
+        return np.stack(
+            [
+                np.stack([-l1 * np.sin(q1) - l2 * np.sin(q12), -l2 * np.sin(q12)], axis=-1),
+                np.stack([l1 * np.cos(q1) + l2 * np.cos(q12), l2 * np.cos(q12)], axis=-1),
+            ],
+            axis=-2,
+        )
 
     def inverse(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """[..., 2] hand positions -> ([..., 2] joint angles, [...] reachable): the elbow bends
