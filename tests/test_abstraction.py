@@ -506,36 +506,3 @@ def test_a_move_is_judged_by_what_it_costs_the_rules_using_the_landmark_now():
     assert proposal("strength", 0.06, user=True)[3] == 0  # the strength test does not see it
     assert proposal("rules", float("inf"), user=False) is None  # given landmarks stay
 
-
-def test_a_landmark_bounding_a_good_cell_whose_plan_reached_e1_does_not_move_when_asked():
-    """landmarks.keep_reached_bounds: a push's face cut at c = -2.0 would move the landmark at
-    -1.65 (strength 0.06, so the move's gain beats it). A second rule whose context is c
-    succeeds exactly above -1.65: its Good cell is (-1.65, inf), bounded by that landmark. With
-    the switch the move is refused once that rule's plan has brought its E1 about, and goes
-    ahead while no plan has (its Good cell may still be wrong)."""
-    from devlearn.model.abstraction import LandmarkSettings
-
-    relation = Variable("c", "c", "magnitude", "the hand in the block's frame")
-
-    def proposal(keep: bool, reached: bool):
-        landmarks = LandmarkSettings(move_nearby=True, keep_reached_bounds=keep)
-        built = Abstraction(
-            AbstractionConfig(landmarks=landmarks, variable_ranges={"m": 2000.0, "c": 44.0}), [MOTOR, relation]
-        )
-        built.insert_landmark(1, -1.65, strength=0.06)
-        c = torch.linspace(-6.0, 4.0, 200, dtype=torch.float64)
-        built.rules.add(torch.tensor([[0, 0, 0]]), torch.tensor([[1, 0, 0]]), 0)
-        built.rules.record(torch.ones(200, 1, dtype=torch.bool), (c < -2.0)[:, None], torch.stack([c * 0, c], 1))
-        near = torch.linspace(-2.5, -1.0, 200, dtype=torch.float64)
-        built.rules.add(torch.tensor([[0, 2, 2]]), torch.tensor([[1, 2, 2]]), 0)
-        activated = torch.zeros(200, 2, dtype=torch.bool)
-        activated[:, 1] = True
-        built.rules.record(activated, activated & (near > -1.65)[:, None], torch.stack([near * 0, near], 1))
-        built.rules.context[1, 0] = 1
-        assert built.context_tables([1]).good(0) == [[2]]  # Good: (-1.65, inf)
-        built.reached_plans({int(built.rules.uid[1]): frozenset({1})} if reached else {})
-        return built._landmark_for(0, built.rules.cutpoints([0], [1])[0])
-
-    assert proposal(keep=False, reached=True)[3] == 0  # moved under the other rule's Good
-    assert proposal(keep=True, reached=True) is None
-    assert proposal(keep=True, reached=False)[3] == 0  # no plan reached E1 there yet: it moves

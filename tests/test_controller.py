@@ -531,18 +531,3 @@ def test_a_rule_whose_context_empties_under_an_rl_episode_ends_the_action_withou
         controller.act(codes, values, None, explore=True)
     assert controller.mode is Mode.RL and controller.rl.taken >= 1
 
-
-def test_the_planner_tells_the_abstraction_which_plans_reached_e1_for_keep_reached_bounds_alone():
-    """landmarks.keep_reached_bounds without contexts.within_plan: the reached plans reach the
-    abstraction (their landmarks are held), and the context search stays free ({hx} wins)."""
-    HX = perception.index("hx")
-    model, knowledge = knowledge_with([CX, CY], rl=RLSettings(learner="model", reward="e2"))
-    model.config.landmarks.keep_reached_bounds = True
-    model.insert_landmark(HX, 0.0)
-    uid = int(model.rules.uid[0])
-    knowledge.refresh()
-    assert model.plan_variables == {}
-    knowledge.problems.get(uid).reached = 1
-    knowledge.refresh()
-    assert model.plan_variables == {uid: frozenset({CX, CY})}
-    assert context_searched_on_hx(model) == [HX]

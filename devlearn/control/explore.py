@@ -155,7 +155,7 @@ class Knowledge:
         model = self.abstraction
         self.tables = model.context_tables()
         self.problems.sync(model.rules, self.tables, model.spaces)
-        if model.config.contexts.within_plan or model.config.landmarks.keep_reached_bounds:
+        if model.config.contexts.within_plan:
             reached = {uid: frozenset(p.context) for uid, p in self.problems.problems.items() if p.reached}
             model.reached_plans(reached)
         self.index_of = {uid: i for i, uid in enumerate(model.rules.uid.tolist())}

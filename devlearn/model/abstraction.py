@@ -92,7 +92,6 @@ class LandmarkSettings:
     max_per_variable: int = 16
     move_nearby: bool = False  # a cut too near another rule's landmark may move it
     move_cost: str = "strength"  # move_nearby: a move's cost, the landmark's strength or the rules' loss now
-    keep_reached_bounds: bool = False  # move_nearby: no move of a landmark bounding a Good cell whose plan reached E1
 
     def __post_init__(self) -> None:
         if self.move_cost not in ("strength", "rules"):
@@ -204,7 +203,7 @@ class Abstraction:
         # False: the knowledge is frozen (no new landmark, context or rule); activations are
         # still recorded, so the CPTs keep counting (the ladder's rungs 0 and 1)
         self.learning = True
-        # contexts.within_plan, landmarks.keep_reached_bounds: rule uid -> the variables of its
+        # contexts.within_plan: rule uid -> the variables of its
         # plan, for the rules whose plans have ended an episode at E1 (set by the planner
         # through `reached_plans`)
         self.plan_variables: dict[int, frozenset[int]] = {}
@@ -388,8 +387,6 @@ class Abstraction:
                 moved = self.spaces.codes_if_moved(variable, values[:, variable], index, value)
                 passes, gain = self._gain(column, moved, success)
                 if passes and gain > self._move_cost(rule, variable, index, value):
-                    if self.config.landmarks.keep_reached_bounds and self._bounds_reached_good(variable, index, rule):
-                        continue
                     return variable, value, gain, index
         return None
 
@@ -416,33 +413,10 @@ class Abstraction:
             cost += max(loss, 0.0)
         return cost
 
-    def _bounds_reached_good(self, variable: int, index: int, rule: int) -> bool:
-        """landmarks.keep_reached_bounds: whether landmark `index` of `variable` bounds (or is) a
-        Good cell of a rule other than `rule` whose plan has brought its E1 about (`reached_plans`).
-        Moved, that plan would aim at another place: a face landmark at cx = 2.005 moved to 1.764
-        and the push left's Good cell took in the block's side (results/diagnosis/falls.md). A
-        Good cell no plan has reached yet may still be wrong, and its landmarks move."""
-        uids = self.rules.uid.tolist()
-        others = [
-            r
-            for r in (self.rules.context == variable).any(1).nonzero().reshape(-1).tolist()
-            if r != rule and uids[r] in self.plan_variables
-        ]
-        if not others:
-            return False
-        tables = self.context_tables(others)
-        bounding = (2 * index, 2 * index + 1, 2 * index + 2)  # the landmark's code and the intervals beside it
-        for table, other in enumerate(others):
-            column = self.rules.context_of(other).index(variable)
-            if any(cell[column] in bounding for cell in tables.good(table)):
-                return True
-        return False
-
     def reached_plans(self, plan_variables: Mapping[int, frozenset[int]]) -> None:
         """The rules (uids) whose plans have brought their E1 about, with their plans' variables,
         until the next call: with contexts.within_plan they learn their contexts among those
-        variables; with landmarks.keep_reached_bounds the landmarks bounding their Good cells
-        stay where they are."""
+        variables."""
         self.plan_variables = dict(plan_variables)
 
     def _gain(self, before: torch.Tensor, after: torch.Tensor, success: torch.Tensor) -> tuple[bool, float]:
