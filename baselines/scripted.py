@@ -22,6 +22,16 @@ def force_towards(error: torch.Tensor, dead_zone: float, gain: float, tolerance:
     return torch.where(error.abs() > tolerance, force, torch.zeros_like(force))
 
 
+def torques_along(arm, angles: torch.Tensor, direction: torch.Tensor, dead_zone: float, strength: float) -> torch.Tensor:
+    """[N, 2] joint angles, [N, 2] hand directions -> [N, 2] torques that move a serial arm's hand
+    along each direction (inverse Jacobian): the joint that turns most at `dead_zone` +
+    `strength`, the other past the dead zone in the ratio of the turns."""
+    jacobian = torch.from_numpy(arm.jacobian(angles.numpy()))  # [N, 2 (x, y), 2 (joints)]
+    way = torch.linalg.solve(jacobian, direction[:, :, None])[:, :, 0]
+    most = way.abs().amax(dim=1, keepdim=True).clamp(min=1e-9)
+    return torch.sign(way) * (dead_zone + strength * way.abs() / most)
+
+
 class ScriptedController(Learner):
     name = "scripted"
 
@@ -105,9 +115,7 @@ class ScriptedController(Learner):
         speed = speed * (room / speed.amax(dim=1, keepdim=True).clamp(min=room))
         moving = turn.abs() > self.tolerance / (arm.upper_arm + arm.forearm)
         torques = torch.where(moving, torch.sign(turn) * (geometry.dead_zone + speed), torch.zeros_like(turn))
-        way = torch.linalg.solve(jacobian, g[:, :, None])[:, :, 0]
-        most = way.abs().amax(dim=1, keepdim=True).clamp(min=1e-9)
-        full = torch.sign(way) * (geometry.dead_zone + room * way.abs() / most)
+        full = torques_along(arm, angles, g, geometry.dead_zone, room)
         return torch.where(strike[:, None], full, torques)
 
 

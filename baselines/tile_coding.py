@@ -24,7 +24,7 @@ update removes from Q(s, a); each of the 16 active weights moves by alpha / 16
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from typing import Mapping, Sequence, Union
 
 import torch
 
@@ -146,7 +146,8 @@ class SarsaLambda:
 # ---------------------------------------------------------------------------- 3. the learner
 # tile widths of the continuous variables (paper silent): positions 4.0, the hand-block relation
 # 2.0, the squares' width (docs/interpretation.md)
-TILE_WIDTHS = {"hx": 4.0, "hy": 4.0, "bx": 4.0, "by": 4.0, "cx": 4.0, "cy": 4.0, "d": 2.0}
+TILE_WIDTHS = {"hx": 4.0, "hy": 4.0, "bx": 4.0, "by": 4.0, "cx": 4.0, "cy": 4.0, "d": 2.0, "q1": 1.0, "q2": 1.0}
+DESIGNER_INPUTS = {"arm_block": ("cx", "cy"), "serial_arm": ("cx", "cy", "q1", "q2")}  # conf/agent/tile_sarsa.yaml says why
 
 
 class TileSarsa(Learner):
@@ -164,8 +165,8 @@ class TileSarsa(Learner):
         action_hold: int = 10,
         motor_bins: int = 10,
         direction_threshold: float = 0.05,
-        state_variables: Sequence[str] = ("cx", "cy"),
-        tile_groups: Sequence[Sequence[str]] | None = None,
+        state_variables: Union[Mapping[str, Union[Sequence[str], str]], Sequence[str], str] = DESIGNER_INPUTS,
+        tile_groups: Union[Sequence[Sequence[str]], Mapping[str, Sequence[Sequence[str]]], None] = None,
         tile_widths: dict = TILE_WIDTHS,
         alpha_per_feature: bool = False,
         traces: str = "replacing",
@@ -180,7 +181,10 @@ class TileSarsa(Learner):
         self.alpha, self.gamma, self.lam, self.epsilon = alpha, gamma, lam, epsilon
         self.alpha_per_feature, self.action_hold, self.training_worlds = alpha_per_feature, action_hold, training_worlds
         self.traces = traces
-        self.state_variables = list(state_variables)
+        # The inputs may be given per world (a mapping from the world's name: what a designer
+        # tells the tile coder of that world) or as "all", every variable of the world.
+        state_variables, tile_groups = self._for_world(state_variables), self._for_world(tile_groups)
+        self.state_variables = list(context.world.names) if state_variables == "all" else list(state_variables)
         # Each group of variables is tiled jointly by its own 16 tilings; one group of all the
         # state variables is the paper's learner, several groups sum their values (linear).
         groups = [list(g) for g in tile_groups] if tile_groups else [self.state_variables]
@@ -193,6 +197,15 @@ class TileSarsa(Learner):
         self.direction_threshold = direction_threshold
         self.generator = torch.Generator().manual_seed(context.seed)
         self.held = HeldActions(1, action_hold)
+
+    def _for_world(self, setting):
+        """A setting given per world (a mapping from world names) -> this world's; else as given."""
+        if not isinstance(setting, Mapping):
+            return setting
+        world = self.context.world.name
+        if world not in setting:
+            raise ValueError(f"tile_sarsa: no inputs given for world {world!r} (given for {', '.join(setting)})")
+        return setting[world]
 
     def _group_columns(self, names: Sequence[str], tile_widths: dict) -> dict:
         world = self.context.world

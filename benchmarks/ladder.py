@@ -12,6 +12,10 @@ A failing rung says where the fault is.
           counted from a scripted stream of the world (straight strokes beside the block), never
           typed in. Then the abstraction is frozen (no new landmark, context or rule; the CPTs
           keep counting) and the agent explores as in training, learning its RL problems.
+          On the serial arm (`env=serial_arm`) the motor rules are each torque turning its
+          own joint (tau -> q'), the strokes toward the block both torques in the ratio that
+          moves the hand that way, and `--pose q1=...` adds a joint angle to the contact
+          rules' contexts (what a torque does to the hand depends on the pose).
           Where rung 1 loses, one difference at a time: `--experience babble` counts the CPTs
           and plans from babbling instead of strokes; `--babbled-landmarks` adds the landmarks
           on cx, cy that `--fill` babbling steps learn (rung 0's rules on rung 1's cells).
@@ -51,14 +55,17 @@ from devlearn.learner import TrainingSetup
 from devlearn.model.babble import babble
 from devlearn.registry import make_learner
 from devlearn.task.evaluator import evaluate
-from devlearn.world import perception
-from devlearn.world.world import ArmBlockWorld, WorldConfig
+from devlearn.world.declaration import WorldDeclaration
+from devlearn.world.world import WorldConfig
 
-UX, UY, CX, CY, D = perception.indices(["ux", "uy", "cx", "cy", "d"])
-HAND_MOTION = {UX: perception.indices(["hx_dot", "cx_dot"]), UY: perception.indices(["hy_dot", "cy_dot"])}
-D_DOT, BX_DOT, BY_DOT = perception.indices(["d_dot", "bx_dot", "by_dot"])
+# Rung 0's knowledge of what each motor moves whatever the pose: in the arm/block world each
+# force moves the hand along one axis; on the serial arm each torque turns its own joint (the
+# hand's motion depends on the pose, and is left to the plans)
+MOTOR_MOTION = {
+    "arm_block": {"ux": ("hx_dot", "cx_dot"), "uy": ("hy_dot", "cy_dot")},
+    "serial_arm": {"tau1": ("q1_dot",), "tau2": ("q2_dot",)},
+}
 FACES = (-2.0, 0.0, 2.0)  # the block's faces in the hand's frame (squares of side 2.0), and its centre
-DEAD_ZONE = 300.0
 REST = 3  # steps at rest before each stroke
 
 
@@ -68,18 +75,23 @@ def perfect_knowledge(
     seed: int,
     experience: str = "strokes",
     relation_landmarks: dict[int, list[float]] | None = None,
+    pose: tuple[str, list[float]] | None = None,
 ) -> list[str]:
     """Write rung 0's landmarks and rules into the learner's abstraction, count their CPTs from
     `fill_steps` timesteps of experience, freeze the abstraction; returns the rules.
 
     experience: "strokes" (scripted strokes beside the block) or "babble" (random motor
     babbling, rung 1's experience); relation_landmarks: more landmarks on cx, cy (those a
-    babbling run learned: rung 0's rules on rung 1's quantity spaces)."""
-    model = learner.abstraction
+    babbling run learned: rung 0's rules on rung 1's quantity spaces); pose: (variable, its
+    landmarks), a third variable of the contact rules' contexts (a serial arm's joint angle, on
+    which what a torque does to the hand depends)."""
+    model, world = learner.abstraction, learner.context.world
     model.learning = False
-    spaces = model.spaces
-    for motor in (UX, UY):
-        for value in (-DEAD_ZONE, DEAD_ZONE):
+    spaces, dead_zone = model.spaces, learner.context.geometry.dead_zone
+    motion = {world.index(m): world.indices(moved) for m, moved in MOTOR_MOTION[world.name].items()}
+    CX, CY, D = world.indices(["cx", "cy", "d"])
+    for motor in motion:
+        for value in (-dead_zone, dead_zone):
             model.insert_landmark(motor, value)
     for relation in (CX, CY):
         for value in FACES:
@@ -88,29 +100,34 @@ def perfect_knowledge(
         for value in values:
             if all(abs(value - mark) > 0.05 for mark in spaces.values(relation)):
                 model.insert_landmark(relation, value)
+    contact_context = [CX, CY]
+    if pose is not None:
+        contact_context.append(world.index(pose[0]))
+        for value in pose[1]:
+            model.insert_landmark(contact_context[-1], value)
 
     def push(motor: int, sign: int) -> tuple[int, int, int]:
-        """motor -> (300, inf) or (-inf, -300): beyond the dead zone."""
-        code = 2 * spaces.values(motor).index(DEAD_ZONE) + 2 if sign > 0 else 0
+        """motor -> (dead zone, inf) or (-inf, -dead zone): beyond the dead zone."""
+        code = 2 * spaces.values(motor).index(dead_zone) + 2 if sign > 0 else 0
         return (motor, code, code)
 
     def direction(variable: int, sign: int) -> tuple[int, int, int]:
         return (variable, *spaces.codes_with_sign(variable, sign))
 
-    touch = (D, 1, 1)  # d -> 0: the squares touch
+    touch = (D, 1, 1)  # d -> 0: the hand touches the block
     rules: list[tuple[tuple, tuple, list[int]]] = []
-    for motor, moved in HAND_MOTION.items():
+    for motor, moved in motion.items():
         for sign in (-1, 1):
             rules += [(push(motor, sign), direction(variable, sign), []) for variable in moved]
-            rules.append((push(motor, sign), direction(D_DOT, -1), [CX, CY]))  # toward the block
-    for block_motion in (BX_DOT, BY_DOT):
+            rules.append((push(motor, sign), direction(world.index("d_dot"), -1), [CX, CY]))  # toward the block
+    for block_motion in world.indices(["bx_dot", "by_dot"]):
         for sign in (-1, 1):
-            rules.append((touch, direction(block_motion, sign), [CX, CY]))
+            rules.append((touch, direction(block_motion, sign), contact_context))
     model.rules.add(torch.tensor([r[0] for r in rules]), torch.tensor([r[1] for r in rules]), 0)
     for r, (_, _, context) in enumerate(rules):
         model.rules.context[r, : len(context)] = torch.tensor(context, dtype=torch.long)
     if experience == "strokes":
-        scripted_strokes(model, fill_steps, seed, learner.knowledge.absorb)
+        scripted_strokes(model, world, fill_steps, seed, learner.knowledge.absorb)
     else:
         babble_with(learner, fill_steps, seed)
     learner.knowledge.refresh()
@@ -136,7 +153,8 @@ def babbled_relation_landmarks(cfg, steps: int, seed: int) -> dict[int, list[flo
     """The landmarks on cx, cy that `steps` babbling timesteps give a fresh learner (rung 1's)."""
     learner = make_learner(cfg.agent, project_config.learner_context(cfg))
     babble_with(learner, steps, seed)
-    return {relation: list(learner.abstraction.spaces.values(relation)) for relation in (CX, CY)}
+    relations = learner.context.world.indices(["cx", "cy"])
+    return {relation: list(learner.abstraction.spaces.values(relation)) for relation in relations}
 
 
 def babbled_knowledge(learner: AutonomousLearner, steps: int, seed: int) -> list[str]:
@@ -149,14 +167,19 @@ def babbled_knowledge(learner: AutonomousLearner, steps: int, seed: int) -> list
     return [model.describe_rule(r) for r in range(len(model.rules)) if model.names[int(model.rules.e1[r, 0])] == "d"]
 
 
-def scripted_strokes(model, steps: int, seed: int, learned=lambda changes: None) -> None:
+def scripted_strokes(model, world: WorldDeclaration, steps: int, seed: int, learned=lambda changes: None) -> None:
     """The world under straight strokes: the hand placed beside one of the block's four faces
-    (0.2-6 beyond it, up to 3 off its axis), a few steps at rest, then one motor pushed
-    beyond the dead zone, the other at rest, held 10-40 steps: toward the block half the
-    time (a touch from that side, or a miss when off its axis), any way the other half."""
-    world = ArmBlockWorld(1, WorldConfig(block_resets=True), seed=seed + 211)
+    (0.2-6 beyond it, up to 3 off its axis), a few steps at rest, then held 10-40 steps: half
+    the time a stroke toward the block (a touch from that side, or a miss when off its axis; on a
+    serial arm both torques, in the ratio that moves the hand that way), the other half one
+    motor pushed beyond the dead zone, the other at rest, any way."""
+    from baselines.scripted import torques_along
+
+    batched = world.training_world(WorldConfig(), seed + 211)
     generator = torch.Generator().manual_seed(seed + 223)
-    geometry = world.geometry
+    geometry = batched.geometry
+    arm = getattr(geometry, "arm", None)
+    angles = world.indices(["q1", "q2"]) if arm is not None else None
     low, high = torch.tensor(geometry.reach_low), torch.tensor(geometry.reach_high)
 
     def uniform(a: float, b: float) -> float:
@@ -173,23 +196,32 @@ def scripted_strokes(model, steps: int, seed: int, learned=lambda changes: None)
         hand = (block + offset).clamp(low, high)
         if bool(((hand - block).abs() < geometry.contact_distance + 0.2).all()):
             continue  # the reach clipped the hand onto the block
-        variables = world.reset(hand_xy=hand[None], block_xy=block[None])[0]
+        if not bool(geometry.within_reach(hand)):
+            continue  # the serial arm cannot put its hand there
+        variables = batched.reset(hand_xy=hand[None], block_xy=block[None])[0]
         learned(model.restart_stream())
         command = rest.clone()
-        if uniform(0, 1) < 0.5:
-            push = axis, -side  # toward the block
+        toward_block = uniform(0, 1) < 0.5
+        if toward_block:
+            push = axis, -side
         else:
             push = int(torch.randint(2, (), generator=generator)), 1.0 if uniform(0, 1) < 0.5 else -1.0
-        command[push[0]] = push[1] * uniform(DEAD_ZONE, geometry.motor_high)
+        strength = uniform(geometry.dead_zone, geometry.motor_high)
+        if arm is not None and toward_block:
+            toward = torch.zeros(1, 2, dtype=torch.float64)
+            toward[0, axis] = -side
+            command = torques_along(arm, variables[angles][None], toward, geometry.dead_zone, strength - geometry.dead_zone)[0]
+        else:
+            command[push[0]] = push[1] * strength
         hold = int(torch.randint(10, 41, (), generator=generator))
         for t in range(REST + hold):  # at rest first, so the stroke's motor event happens in the stream
             issued = command if t >= REST else rest
             for changes in model.observe(variables, issued):
                 learned(changes)
-            variables = world.step(issued[None])[0]
+            variables = batched.step(issued[None])[0]
             done += 1
     learned(model.restart_stream())
-    world.close()
+    batched.close()
 
 
 def evaluation(learner, cfg) -> dict:
@@ -290,6 +322,12 @@ def main(argv=None) -> None:
         action="store_true",
         help="rung 0: add the landmarks on cx, cy that --fill babbling steps learn (rung 1's quantity spaces)",
     )
+    parser.add_argument(
+        "--pose",
+        default=None,
+        metavar="VARIABLE=V1,V2,...",
+        help="rung 0: the contact rules' contexts also hold this variable, with these landmarks (e.g. q1=0,0.5,1,1.5)",
+    )
     parser.add_argument("--practice", type=int, default=100_000, help="timesteps the agent explores, knowledge frozen")
     parser.add_argument("--every", type=int, default=20_000, help="evaluate every this many practice timesteps")
     parser.add_argument("--run-dir", default=None, help="rung 2: the run directory (default runs/ladder/seed_K)")
@@ -315,7 +353,11 @@ def main(argv=None) -> None:
     start = time.perf_counter()
     if args.rung == 0:
         landmarks = babbled_relation_landmarks(cfg, args.fill, args.seed) if args.babbled_landmarks else None
-        rules = perfect_knowledge(learner, args.fill, args.seed, args.experience, landmarks)
+        pose = None
+        if args.pose:
+            name, _, values = args.pose.partition("=")
+            pose = (name, [float(v) for v in values.split(",") if v])
+        rules = perfect_knowledge(learner, args.fill, args.seed, args.experience, landmarks, pose)
     else:
         rules = babbled_knowledge(learner, args.fill, args.seed)
     print(

@@ -17,12 +17,12 @@ from devlearn.checkpoints import read_checkpoint
 from devlearn.control.rl_problem import RLProblem, RLSettings
 from devlearn.model.abstraction import Abstraction, AbstractionConfig
 from devlearn.qualitative import cells
-from devlearn.world.declaration import WorldDeclaration, world_named
+from devlearn.world.declaration import WorldDeclaration, world_with_names
 
 
 def load_knowledge(path, world: WorldDeclaration | None = None) -> tuple[Abstraction, list[RLProblem]]:
-    """A checkpoint's abstraction and RL problems, read with `world`'s variables (the default world's
-    when not given)."""
+    """A checkpoint's abstraction and RL problems, read with `world`'s variables (when not given, the
+    declared world whose variables the abstraction was learned over)."""
     payload = read_checkpoint(path)
     state = payload["learner"].get("abstraction") if isinstance(payload["learner"], dict) else None
     if state is None:
@@ -31,7 +31,7 @@ def load_knowledge(path, world: WorldDeclaration | None = None) -> tuple[Abstrac
         config = AbstractionConfig.from_dict(state["config"])
     except (TypeError, ValueError) as error:
         raise ValueError(f"checkpoint {path} was written by another version of the abstraction ({error})") from None
-    abstraction = Abstraction(config, (world or world_named("arm_block")).variables)
+    abstraction = Abstraction(config, (world or world_with_names(state["names"])).variables)
     abstraction.load_state_dict(state)
     problems = payload["learner"].get("problems", {"problems": []})["problems"]
     return abstraction, [RLProblem.from_state(p, RLSettings()) for p in problems]
@@ -128,9 +128,9 @@ def main(argv=None) -> None:
         sys.exit(2)
     if args.figures:
         from devlearn.pictures import draw_knowledge
-        from devlearn.world.physics import Geometry, load_model
 
-        for path in draw_knowledge(abstraction, args.figures, problems, Geometry.from_model(load_model())):
+        geometry = world_with_names(abstraction.names).geometry()
+        for path in draw_knowledge(abstraction, args.figures, problems, geometry):
             print(path, file=sys.stderr)
     if args.json:
         print(json.dumps(knowledge))

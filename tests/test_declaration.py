@@ -59,6 +59,15 @@ def test_an_unknown_kind_world_or_env_world_is_refused_in_one_line():
     assert world_named("arm_block") is ARM_BLOCK
 
 
+def test_a_world_is_found_by_its_variables_names_as_a_checkpoint_stores_them():
+    from devlearn.world.declaration import world_with_names
+
+    assert world_with_names(list(ARM_BLOCK.names)) is ARM_BLOCK
+    assert world_with_names(world_named("serial_arm").names).name == "serial_arm"
+    with pytest.raises(ValueError, match="no declared world has the variables ux, hx"):
+        world_with_names(["ux", "hx"])
+
+
 def test_the_learner_packages_name_no_declared_world_variable():
     """devlearn/model, devlearn/qualitative and devlearn/control hold no string that is a
     variable name of a declared world (comments and docstrings aside): they read names from

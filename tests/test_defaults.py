@@ -18,7 +18,7 @@ from devlearn.task import TaskConfig
 from devlearn.world.world import WorldConfig
 
 VARIANTS = {  # what each variant changes
-    "tile_sarsa_paper": {"state_variables", "tile_widths.cx", "tile_widths.cy"},
+    "tile_sarsa_paper": {"state_variables.arm_block", "state_variables.serial_arm", "tile_widths.cx", "tile_widths.cy"},
     "autonomous": {  # the default: the paper's mechanisms with the measured switches
         "abstraction.stream.break_at_resets",
         "abstraction.landmarks.move_nearby",

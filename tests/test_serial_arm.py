@@ -140,7 +140,8 @@ def test_the_default_agent_learns_the_serial_arms_motor_rules_with_env_serial_ar
     run(cfg)
     checkpoint = tmp_path / "checkpoints" / "step_0004000.pt"
     assert read_checkpoint(checkpoint)["agent"] == "autonomous"
-    abstraction, _ = load_knowledge(checkpoint, SERIAL_ARM)
+    abstraction, _ = load_knowledge(checkpoint)  # the world is the one whose variables it learned over
+    assert tuple(abstraction.names) == SERIAL_ARM.names
     rules = [abstraction.describe_rule(r) for r in range(len(abstraction.rules))]
     assert any(": tau1 -> " in r and "=> q1' -> " in r for r in rules)
     assert any(": tau2 -> " in r and "=> q2' -> " in r for r in rules)
@@ -167,3 +168,24 @@ def test_the_jacobian_is_the_hand_motion_per_joint_turn():
         nudged[:, joint] += step
         slope = (ARM.forward(nudged) - ARM.forward(angles)) / step
         assert np.allclose(ARM.jacobian(angles)[:, :, joint], slope, atol=1e-4)
+
+
+def test_one_point_is_asked_of_the_reach_as_a_batch_is():
+    inside, outside = torch.tensor([0.0, 0.0]), torch.tensor([0.0, 40.0])
+    assert bool(GEOMETRY.within_reach(inside)) and not bool(GEOMETRY.within_reach(outside))
+    assert GEOMETRY.within_reach(torch.stack([inside, outside])).tolist() == [True, False]
+
+
+def test_the_tile_coder_takes_its_inputs_for_the_world_it_is_in():
+    """tile_sarsa's state_variables per world: the relation and the pose on the serial arm; "all"
+    is every variable of the world; a world given no inputs is refused in one line."""
+    from baselines.tile_coding import TileSarsa
+    from devlearn.learner import LearnerContext
+
+    task = TaskConfig()
+    context = LearnerContext(GEOMETRY, task.goal_list(), 100, SERIAL_ARM)
+    assert TileSarsa(context).state_variables == ["cx", "cy", "q1", "q2"]
+    everything = TileSarsa(context, state_variables={"serial_arm": "all"})
+    assert everything.state_variables == list(SERIAL_ARM.names)
+    with pytest.raises(ValueError, match="no inputs given for world 'serial_arm'"):
+        TileSarsa(context, state_variables={"arm_block": ["cx", "cy"]})

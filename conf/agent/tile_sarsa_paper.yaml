@@ -7,7 +7,9 @@ defaults:
   - _self_
 
 name: tile_sarsa_paper
-state_variables: [ux, uy, hx, hy, bx, by, ba, cx, cy, d, hx_dot, hy_dot, bx_dot, by_dot, cx_dot, cy_dot, d_dot]   # all 17; paper §5.1
+state_variables:          # every variable of the world (the arm/block world's 17); paper §5.1
+  arm_block: all
+  serial_arm: all
 tile_widths:
   cx: 2.0   # the width before tile_sarsa's tuning study, which tuned tile_sarsa only; our choice
   cy: 2.0   # as cx

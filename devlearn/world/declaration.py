@@ -106,3 +106,14 @@ def world_named(name: str) -> WorldDeclaration:
         raise ValueError(f"unknown world {name!r}; the worlds are {', '.join(sorted(DECLARED))}")
     module, attribute = DECLARED[name].split(":")
     return getattr(importlib.import_module(module), attribute)
+
+
+def world_with_names(names) -> WorldDeclaration:
+    """The declared world whose variables are these names, in this order (a checkpoint's
+    abstraction stores its names); a clear error when no world declares them."""
+    names = tuple(names)
+    for name in DECLARED:
+        world = world_named(name)
+        if world.names == names:
+            return world
+    raise ValueError(f"no declared world has the variables {', '.join(names)}; the worlds are {', '.join(sorted(DECLARED))}")

@@ -92,14 +92,14 @@ class SerialGeometry:
 
     def within_reach(self, points: torch.Tensor) -> torch.Tensor:
         """[..., 2] hand positions -> [...] bool: the arm can put its hand there."""
-        return torch.from_numpy(self.arm.inverse(np.asarray(points, dtype=np.float64))[1])
+        return torch.from_numpy(np.asarray(self.arm.inverse(np.asarray(points, dtype=np.float64))[1]))
 
     def placeable(self, blocks: torch.Tensor, margin: float) -> torch.Tensor:
         """[..., 2] block centres -> [...] bool: the hand reaches the block's centre and every
         point `margin` round it, so it can get to each of its faces."""
         centres = np.asarray(blocks, dtype=np.float64)[..., None, :]
         points = np.concatenate([centres, centres + margin * _AROUND], axis=-2)
-        return torch.from_numpy(self.arm.inverse(points)[1].all(axis=-1))
+        return torch.from_numpy(np.asarray(self.arm.inverse(points)[1].all(axis=-1)))
 
     def beyond_reach(self, blocks: np.ndarray, margin: float) -> np.ndarray:
         """[N, 2] block centres -> [N] bool: the hand reaches no point within `margin` of the
