@@ -65,6 +65,10 @@ MOTOR_MOTION = {
     "arm_block": {"ux": ("hx_dot", "cx_dot"), "uy": ("hy_dot", "cy_dot")},
     "serial_arm": {"tau1": ("q1_dot",), "tau2": ("q2_dot",)},
 }
+# The motor value past which the motion it makes is seen (a direction of change beyond its
+# tolerance): the dead zone in the arm/block world; on the serial arm a joint turns 0.01 rad per
+# step (q' tolerance) only at 300 (dry friction) + 1000 (damping) x 0.01 / 0.05 s = 500
+SEEN_MOTION = {"arm_block": 300.0, "serial_arm": 500.0}
 FACES = (-2.0, 0.0, 2.0)  # the block's faces in the hand's frame (squares of side 2.0), and its centre
 REST = 3  # steps at rest before each stroke
 
@@ -76,6 +80,7 @@ def perfect_knowledge(
     experience: str = "strokes",
     relation_landmarks: dict[int, list[float]] | None = None,
     pose: tuple[str, list[float]] | None = None,
+    plan_pose: list[tuple[str, list[float]]] | None = None,
 ) -> list[str]:
     """Write rung 0's landmarks and rules into the learner's abstraction, count their CPTs from
     `fill_steps` timesteps of experience, freeze the abstraction; returns the rules.
@@ -84,14 +89,15 @@ def perfect_knowledge(
     babbling, rung 1's experience); relation_landmarks: more landmarks on cx, cy (those a
     babbling run learned: rung 0's rules on rung 1's quantity spaces); pose: (variable, its
     landmarks), a third variable of the contact rules' contexts (a serial arm's joint angle, on
-    which what a torque does to the hand depends)."""
+    which what a torque does to the hand depends); plan_pose: variables with their landmarks
+    that the contact rules' plans hold beside the contexts (their Good stays over cx, cy)."""
     model, world = learner.abstraction, learner.context.world
     model.learning = False
-    spaces, dead_zone = model.spaces, learner.context.geometry.dead_zone
+    spaces, seen = model.spaces, SEEN_MOTION[world.name]
     motion = {world.index(m): world.indices(moved) for m, moved in MOTOR_MOTION[world.name].items()}
     CX, CY, D = world.indices(["cx", "cy", "d"])
     for motor in motion:
-        for value in (-dead_zone, dead_zone):
+        for value in (-seen, seen):
             model.insert_landmark(motor, value)
     for relation in (CX, CY):
         for value in FACES:
@@ -106,9 +112,12 @@ def perfect_knowledge(
         for value in pose[1]:
             model.insert_landmark(contact_context[-1], value)
 
+    if plan_pose:
+        widen_contact_plans(learner, [(world.index(name), values) for name, values in plan_pose])
+
     def push(motor: int, sign: int) -> tuple[int, int, int]:
-        """motor -> (dead zone, inf) or (-inf, -dead zone): beyond the dead zone."""
-        code = 2 * spaces.values(motor).index(dead_zone) + 2 if sign > 0 else 0
+        """motor -> (seen, inf) or (-inf, -seen): past where its motion is seen."""
+        code = 2 * spaces.values(motor).index(seen) + 2 if sign > 0 else 0
         return (motor, code, code)
 
     def direction(variable: int, sign: int) -> tuple[int, int, int]:
@@ -132,6 +141,26 @@ def perfect_knowledge(
         babble_with(learner, fill_steps, seed)
     learner.knowledge.refresh()
     return [model.describe_rule(r) for r in range(len(model.rules))]
+
+
+def widen_contact_plans(learner: AutonomousLearner, pose: list[tuple[int, list[float]]]) -> None:
+    """The contact rules' plans (E1 on d) hold these variables beside their contexts, cut at these
+    landmarks: a plan's state that says what a torque does (a benchmark fixture, not a setting)."""
+    model, problems = learner.abstraction, learner.knowledge.problems
+    for variable, values in pose:
+        for value in values:
+            model.insert_landmark(variable, value)
+    contact, added = model.names.index("d"), [variable for variable, _ in pose]
+    plan_contexts = problems.plan_contexts
+
+    def widened(rules) -> list[list[int]]:
+        contexts = plan_contexts(rules)
+        return [
+            c + [v for v in added if v not in c] if c and int(rules.e1[r, 0]) == contact else c
+            for r, c in enumerate(contexts)
+        ]
+
+    problems.plan_contexts = widened
 
 
 def babble_with(learner: AutonomousLearner, steps: int, seed: int) -> None:
@@ -172,7 +201,7 @@ def scripted_strokes(model, world: WorldDeclaration, steps: int, seed: int, lear
     (0.2-6 beyond it, up to 3 off its axis), a few steps at rest, then held 10-40 steps: half
     the time a stroke toward the block (a touch from that side, or a miss when off its axis; on a
     serial arm both torques, in the ratio that moves the hand that way), the other half one
-    motor pushed beyond the dead zone, the other at rest, any way."""
+    motor pushed past where its motion is seen (SEEN_MOTION), the other at rest, any way."""
     from baselines.scripted import torques_along
 
     batched = world.training_world(WorldConfig(), seed + 211)
@@ -206,7 +235,7 @@ def scripted_strokes(model, world: WorldDeclaration, steps: int, seed: int, lear
             push = axis, -side
         else:
             push = int(torch.randint(2, (), generator=generator)), 1.0 if uniform(0, 1) < 0.5 else -1.0
-        strength = uniform(geometry.dead_zone, geometry.motor_high)
+        strength = uniform(SEEN_MOTION[world.name], geometry.motor_high)  # the strongest motor past where its motion is seen
         if arm is not None and toward_block:
             toward = torch.zeros(1, 2, dtype=torch.float64)
             toward[0, axis] = -side
@@ -295,6 +324,15 @@ def rescore(args) -> None:
     print(json.dumps({**final, "rescored": args.overrides}), flush=True)
 
 
+def parse_pose(text: str) -> tuple[str, list[float]]:
+    """"q1=0,0.5,1" -> ("q1", [0.0, 0.5, 1.0])."""
+    name, _, values = text.partition("=")
+    try:
+        return name, [float(v) for v in values.split(",") if v]
+    except ValueError:
+        raise SystemExit(f"--pose / --plan-pose: expected VARIABLE=V1,V2,..., got {text!r}") from None
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--rung", type=int, choices=[0, 1, 2], required=True)
@@ -328,6 +366,13 @@ def main(argv=None) -> None:
         metavar="VARIABLE=V1,V2,...",
         help="rung 0: the contact rules' contexts also hold this variable, with these landmarks (e.g. q1=0,0.5,1,1.5)",
     )
+    parser.add_argument(
+        "--plan-pose",
+        action="append",
+        default=[],
+        metavar="VARIABLE=V1,V2,...",
+        help="rung 0: the contact rules' plans also hold this variable, with these landmarks (repeatable)",
+    )
     parser.add_argument("--practice", type=int, default=100_000, help="timesteps the agent explores, knowledge frozen")
     parser.add_argument("--every", type=int, default=20_000, help="evaluate every this many practice timesteps")
     parser.add_argument("--run-dir", default=None, help="rung 2: the run directory (default runs/ladder/seed_K)")
@@ -353,11 +398,9 @@ def main(argv=None) -> None:
     start = time.perf_counter()
     if args.rung == 0:
         landmarks = babbled_relation_landmarks(cfg, args.fill, args.seed) if args.babbled_landmarks else None
-        pose = None
-        if args.pose:
-            name, _, values = args.pose.partition("=")
-            pose = (name, [float(v) for v in values.split(",") if v])
-        rules = perfect_knowledge(learner, args.fill, args.seed, args.experience, landmarks, pose)
+        pose = parse_pose(args.pose) if args.pose else None
+        plan_pose = [parse_pose(text) for text in args.plan_pose]
+        rules = perfect_knowledge(learner, args.fill, args.seed, args.experience, landmarks, pose, plan_pose)
     else:
         rules = babbled_knowledge(learner, args.fill, args.seed)
     print(

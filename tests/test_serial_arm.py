@@ -189,3 +189,30 @@ def test_the_tile_coder_takes_its_inputs_for_the_world_it_is_in():
     assert everything.state_variables == list(SERIAL_ARM.names)
     with pytest.raises(ValueError, match="no inputs given for world 'serial_arm'"):
         TileSarsa(context, state_variables={"arm_block": ["cx", "cy"]})
+
+
+def test_rung_zero_on_the_serial_arm_writes_torque_rules_that_its_strokes_make_reliable():
+    """benchmarks.ladder rung 0 in the serial arm's terms: each torque past 500 (where a joint's
+    turn is seen) turns its own joint, in every pose (no context), and the strokes toward the
+    block (both torques, through the inverse Jacobian) touch it, so the contact rules gather
+    activations; 6,000 timesteps (measured: 0.97-0.99; 0.48-0.60 with the landmarks at the
+    dead zone, 300, where a joint turns too slowly to be seen)."""
+    from hydra import compose, initialize_config_dir
+
+    from benchmarks.ladder import perfect_knowledge
+    from devlearn import config as project_config
+    from devlearn.config import CONF_DIR
+    from devlearn.registry import make_learner
+
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=["agent=autonomous", "env=serial_arm", "seed=100"])
+    learner = make_learner(cfg.agent, project_config.learner_context(cfg))
+    rules = perfect_knowledge(learner, 6_000, seed=100)
+    model = learner.abstraction
+    assert "<{} : tau1 -> (500, inf) => q1' -> (0, inf)>" in rules
+    assert "<{} : tau2 -> (-inf, -500) => q2' -> (-inf, 0)>" in rules
+    torque_rules = [r for r, text in enumerate(rules) if text.startswith("<{} : tau")]
+    assert len(torque_rules) == 4
+    assert all(float(model.rules.best_reliability[r]) >= 0.9 for r in torque_rules)
+    contact = [r for r, text in enumerate(rules) if ": d -> 0 =>" in text]
+    assert len(contact) == 4 and int(model.rules.activations[contact].sum()) > 0
