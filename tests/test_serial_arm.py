@@ -216,3 +216,18 @@ def test_rung_zero_on_the_serial_arm_writes_torque_rules_that_its_strokes_make_r
     assert all(float(model.rules.best_reliability[r]) >= 0.9 for r in torque_rules)
     contact = [r for r, text in enumerate(rules) if ": d -> 0 =>" in text]
     assert len(contact) == 4 and int(model.rules.activations[contact].sum()) > 0
+
+
+def test_the_serial_task_gym_env_passes_gymnasiums_checks_with_the_joint_angles_bounded():
+    import gymnasium
+    from gymnasium.utils.env_checker import check_env
+
+    import devlearn.gym_envs  # noqa: F401  (registers the ids)
+
+    env = gymnasium.make("devlearn/HitBlock-v0", world_config=SERIAL).unwrapped
+    check_env(env, skip_render_check=True)
+    names = env.env.task.observation.names
+    low, high = env.observation_space.low, env.observation_space.high
+    q1, q2 = names.index("q1"), names.index("q2")
+    assert (low[q1], high[q1]) == pytest.approx(ARM.shoulder_range) and (low[q2], high[q2]) == pytest.approx(ARM.elbow_range)
+    assert high[names.index("hx")] == pytest.approx(ARM.upper_arm + ARM.forearm)  # anywhere the arm reaches

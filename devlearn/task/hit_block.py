@@ -49,11 +49,12 @@ class TaskObservation:
 
 
 def hand_block_bounds(geometry: Geometry) -> tuple[dict[str, float], dict[str, float]]:
-    """Where the hand, the block, their relation and the changes of each can lie, by name."""
-    slack = geometry.hand_half  # the joint limits are soft: the hand can press a little past them
+    """Where the hand, the block, their relation, the joint angles (a serial arm's) and the
+    changes of each can lie, by name."""
     low, high = {}, {}
+    hand_low, hand_high = geometry.hand_box()
     for axis, (h, b) in enumerate((("hx", "bx"), ("hy", "by"))):
-        low[h], high[h] = geometry.reach_low[axis] - slack, geometry.reach_high[axis] + slack
+        low[h], high[h] = hand_low[axis], hand_high[axis]
         low[b], high[b] = (
             -geometry.tray_half[axis] - geometry.block_half,
             geometry.tray_half[axis] + geometry.block_half,
@@ -62,7 +63,9 @@ def hand_block_bounds(geometry: Geometry) -> tuple[dict[str, float], dict[str, f
         low[c], high[c] = low[h] - high[b], high[h] - low[b]
     low["d"], high["d"] = 0.0, float(torch.tensor([high["cx"] - low["cx"], high["cy"] - low["cy"]]).norm())
     low["ba"], high["ba"] = 0.0, 1.0
-    for name in ("hx", "hy", "bx", "by", "cx", "cy", "d"):
+    for name, (joint_low, joint_high) in geometry.joint_ranges.items():
+        low[name], high[name] = joint_low, joint_high
+    for name in ("hx", "hy", "bx", "by", "cx", "cy", "d", *geometry.joint_ranges):
         span = high[name] - low[name]
         low[f"{name}_dot"], high[f"{name}_dot"] = -span, span
     return low, high

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import ClassVar
 
 import mujoco
 import numpy as np
@@ -43,6 +44,17 @@ class Geometry:
     def contact_distance(self) -> float:
         """Centre-to-centre distance (per axis) at which hand and block touch: 2.0."""
         return self.hand_half + self.block_half
+
+    def hand_box(self) -> tuple[tuple[float, float], tuple[float, float]]:
+        """(low, high) of where the hand's centre can be: the reach box, and a little past it (the
+        joint limits are soft: the hand can press past them by about its half side)."""
+        slack = self.hand_half
+        return (
+            (self.reach_low[0] - slack, self.reach_low[1] - slack),
+            (self.reach_high[0] + slack, self.reach_high[1] + slack),
+        )
+
+    joint_ranges: ClassVar[dict[str, tuple[float, float]]] = {}  # no joint angles among its variables
 
     def within_reach(self, points: torch.Tensor) -> torch.Tensor:
         """[..., 2] hand positions -> [...] bool: inside the hand's reach box."""

@@ -90,6 +90,16 @@ class SerialGeometry:
             arm=SerialArm.from_model(model),
         )
 
+    def hand_box(self) -> tuple[tuple[float, float], tuple[float, float]]:
+        """(low, high) of where the hand's centre can be: the arm's full reach round the shoulder."""
+        reach, (x, y) = self.arm.upper_arm + self.arm.forearm, self.arm.shoulder
+        return (x - reach, y - reach), (x + reach, y + reach)
+
+    @property
+    def joint_ranges(self) -> dict[str, tuple[float, float]]:
+        """The joint angles' limits, by variable name."""
+        return {"q1": self.arm.shoulder_range, "q2": self.arm.elbow_range}
+
     def within_reach(self, points: torch.Tensor) -> torch.Tensor:
         """[..., 2] hand positions -> [...] bool: the arm can put its hand there."""
         return torch.from_numpy(np.asarray(self.arm.inverse(np.asarray(points, dtype=np.float64))[1]))
