@@ -41,6 +41,7 @@ This is a benchmark fixture: nothing in training can reach the knowledge built h
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import time
 
@@ -56,6 +57,7 @@ from devlearn.model.babble import babble
 from devlearn.registry import make_learner
 from devlearn.task.evaluator import evaluate
 from devlearn.world.declaration import WorldDeclaration
+from devlearn.world.serial_arm import SERIAL_ARM, SerialArmWorld
 from devlearn.world.world import WorldConfig
 
 # Rung 0's knowledge of what each motor moves whatever the pose: in the arm/block world each
@@ -64,6 +66,7 @@ from devlearn.world.world import WorldConfig
 MOTOR_MOTION = {
     "arm_block": {"ux": ("hx_dot", "cx_dot"), "uy": ("hy_dot", "cy_dot")},
     "serial_arm": {"tau1": ("q1_dot",), "tau2": ("q2_dot",)},
+    "hand_commanded": {"tau1": ("hx_dot", "cx_dot"), "tau2": ("hy_dot", "cy_dot")},  # HandCommandedSerialArm
 }
 # The motor value past which the motion it makes is seen (a direction of change beyond its
 # tolerance): the dead zone in the arm/block world; on the serial arm a joint turns 0.01 rad per
@@ -71,6 +74,40 @@ MOTOR_MOTION = {
 SEEN_MOTION = {"arm_block": 300.0, "serial_arm": 500.0}
 FACES = (-2.0, 0.0, 2.0)  # the block's faces in the hand's frame (squares of side 2.0), and its centre
 REST = 3  # steps at rest before each stroke
+
+
+class HandCommandedSerialArm(SerialArmWorld):
+    """A fixture, not a world the learners are given: the serial arm whose two motors command the
+    hand's motion along x and y as the arm/block world's forces do (speed (|u| - 300) / 70 a
+    second per axis), turned into torques each step through the inverse Jacobian (each joint
+    300 + 1000 x its speed, scaled down together within the motors' limit). What rung 0 scores
+    when a motor's effect no longer depends on the pose; the variables report the commands."""
+
+    HAND_DAMPING = 70.0  # the arm/block hand's: force past the dead zone per unit of speed
+
+    def step(self, motors: torch.Tensor) -> torch.Tensor:
+        geometry, arm = self.geometry, self.geometry.arm
+        commands = motors.to(torch.float64)
+        speed = torch.sign(commands) * (commands.abs() - geometry.dead_zone).clamp(min=0.0) / self.HAND_DAMPING
+        angles = self.variables[:, self.angle_columns]
+        jacobian = torch.from_numpy(arm.jacobian(angles.numpy()))
+        turn = torch.linalg.solve(jacobian, speed[:, :, None])[:, :, 0]  # rad/s per joint
+        room = (geometry.motor_high - geometry.dead_zone) / self.JOINT_DAMPING
+        turn = turn * (room / turn.abs().amax(dim=1, keepdim=True).clamp(min=room))
+        torques = torch.where(turn != 0, torch.sign(turn) * (geometry.dead_zone + self.JOINT_DAMPING * turn.abs()), turn)
+        variables = super().step(torques)
+        variables[:, self.motor_columns] = commands
+        return variables
+
+    JOINT_DAMPING = 1000.0  # devlearn/world/serial_arm.xml
+
+    @property
+    def angle_columns(self) -> list[int]:
+        return SERIAL_ARM.indices(["q1", "q2"])
+
+    @property
+    def motor_columns(self) -> list[int]:
+        return SERIAL_ARM.indices(["tau1", "tau2"])
 
 
 def perfect_knowledge(
@@ -81,6 +118,7 @@ def perfect_knowledge(
     relation_landmarks: dict[int, list[float]] | None = None,
     pose: tuple[str, list[float]] | None = None,
     plan_pose: list[tuple[str, list[float]]] | None = None,
+    hand_commanded: bool = False,
 ) -> list[str]:
     """Write rung 0's landmarks and rules into the learner's abstraction, count their CPTs from
     `fill_steps` timesteps of experience, freeze the abstraction; returns the rules.
@@ -94,7 +132,10 @@ def perfect_knowledge(
     model, world = learner.abstraction, learner.context.world
     model.learning = False
     spaces, seen = model.spaces, SEEN_MOTION[world.name]
-    motion = {world.index(m): world.indices(moved) for m, moved in MOTOR_MOTION[world.name].items()}
+    motion_of = MOTOR_MOTION["hand_commanded" if hand_commanded else world.name]
+    motion = {world.index(m): world.indices(moved) for m, moved in motion_of.items()}
+    if hand_commanded:
+        seen = learner.context.geometry.dead_zone
     CX, CY, D = world.indices(["cx", "cy", "d"])
     for motor in motion:
         for value in (-seen, seen):
@@ -136,7 +177,7 @@ def perfect_knowledge(
     for r, (_, _, context) in enumerate(rules):
         model.rules.context[r, : len(context)] = torch.tensor(context, dtype=torch.long)
     if experience == "strokes":
-        scripted_strokes(model, world, fill_steps, seed, learner.knowledge.absorb)
+        scripted_strokes(model, world, fill_steps, seed, learner.knowledge.absorb, hand_commanded)
     else:
         babble_with(learner, fill_steps, seed)
     learner.knowledge.refresh()
@@ -196,7 +237,9 @@ def babbled_knowledge(learner: AutonomousLearner, steps: int, seed: int) -> list
     return [model.describe_rule(r) for r in range(len(model.rules)) if model.names[int(model.rules.e1[r, 0])] == "d"]
 
 
-def scripted_strokes(model, world: WorldDeclaration, steps: int, seed: int, learned=lambda changes: None) -> None:
+def scripted_strokes(
+    model, world: WorldDeclaration, steps: int, seed: int, learned=lambda changes: None, hand_commanded: bool = False
+) -> None:
     """The world under straight strokes: the hand placed beside one of the block's four faces
     (0.2-6 beyond it, up to 3 off its axis), a few steps at rest, then held 10-40 steps: half
     the time a stroke toward the block (a touch from that side, or a miss when off its axis; on a
@@ -204,10 +247,13 @@ def scripted_strokes(model, world: WorldDeclaration, steps: int, seed: int, lear
     motor pushed past where its motion is seen (SEEN_MOTION), the other at rest, any way."""
     from baselines.scripted import torques_along
 
-    batched = world.training_world(WorldConfig(), seed + 211)
+    if hand_commanded:
+        batched = HandCommandedSerialArm(1, WorldConfig(world="serial_arm", block_resets=True), seed=seed + 211)
+    else:
+        batched = world.training_world(WorldConfig(), seed + 211)
     generator = torch.Generator().manual_seed(seed + 223)
     geometry = batched.geometry
-    arm = getattr(geometry, "arm", None)
+    arm = None if hand_commanded else getattr(geometry, "arm", None)
     angles = world.indices(["q1", "q2"]) if arm is not None else None
     low, high = torch.tensor(geometry.reach_low), torch.tensor(geometry.reach_high)
 
@@ -235,7 +281,7 @@ def scripted_strokes(model, world: WorldDeclaration, steps: int, seed: int, lear
             push = axis, -side
         else:
             push = int(torch.randint(2, (), generator=generator)), 1.0 if uniform(0, 1) < 0.5 else -1.0
-        strength = uniform(SEEN_MOTION[world.name], geometry.motor_high)  # the strongest motor past where its motion is seen
+        strength = uniform(geometry.dead_zone if hand_commanded else SEEN_MOTION[world.name], geometry.motor_high)  # the strongest motor past where its motion is seen
         if arm is not None and toward_block:
             toward = torch.zeros(1, 2, dtype=torch.float64)
             toward[0, axis] = -side
@@ -253,12 +299,14 @@ def scripted_strokes(model, world: WorldDeclaration, steps: int, seed: int, lear
     batched.close()
 
 
-def evaluation(learner, cfg) -> dict:
+def evaluation(learner, cfg, hand_commanded: bool = False) -> dict:
     row = {}
     for regime in ("hard", "uniform"):
-        summary = evaluate(
-            learner, project_config.trials(cfg, regime), project_config.world_config(cfg), project_config.task(cfg)
-        ).summary()
+        trials, world_config = project_config.trials(cfg, regime), project_config.world_config(cfg)
+        world = None
+        if hand_commanded:
+            world = HandCommandedSerialArm(len(trials), dataclasses.replace(world_config, block_resets=False), trials.seed)
+        summary = evaluate(learner, trials, world_config, project_config.task(cfg), world=world).summary()
         row[regime] = summary["success_rate"]
         row[f"{regime}_wrong"], row[f"{regime}_timeouts"] = summary["wrong_direction"], summary["timeouts"]
     return row
@@ -373,6 +421,11 @@ def main(argv=None) -> None:
         metavar="VARIABLE=V1,V2,...",
         help="rung 0: the contact rules' plans also hold this variable, with these landmarks (repeatable)",
     )
+    parser.add_argument(
+        "--hand-commanded",
+        action="store_true",
+        help="rung 0, serial arm, --practice 0: its motors command the hand's motion (HandCommandedSerialArm)",
+    )
     parser.add_argument("--practice", type=int, default=100_000, help="timesteps the agent explores, knowledge frozen")
     parser.add_argument("--every", type=int, default=20_000, help="evaluate every this many practice timesteps")
     parser.add_argument("--run-dir", default=None, help="rung 2: the run directory (default runs/ladder/seed_K)")
@@ -389,6 +442,8 @@ def main(argv=None) -> None:
     args = parser.parse_intermixed_args(argv)
     if args.rung == 2:
         return rescore(args) if args.rescore else full_run(args)
+    if args.hand_commanded and (args.rung != 0 or args.practice or "env=serial_arm" not in args.overrides):
+        raise SystemExit("--hand-commanded is for rung 0 on the serial arm (env=serial_arm) with --practice 0")
     if args.fill <= 0 or args.practice < 0 or args.every <= 0:
         raise SystemExit("need --fill > 0, --practice >= 0 and --every > 0")
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
@@ -400,7 +455,9 @@ def main(argv=None) -> None:
         landmarks = babbled_relation_landmarks(cfg, args.fill, args.seed) if args.babbled_landmarks else None
         pose = parse_pose(args.pose) if args.pose else None
         plan_pose = [parse_pose(text) for text in args.plan_pose]
-        rules = perfect_knowledge(learner, args.fill, args.seed, args.experience, landmarks, pose, plan_pose)
+        rules = perfect_knowledge(
+            learner, args.fill, args.seed, args.experience, landmarks, pose, plan_pose, args.hand_commanded
+        )
     else:
         rules = babbled_knowledge(learner, args.fill, args.seed)
     print(
@@ -412,7 +469,7 @@ def main(argv=None) -> None:
     session = AutonomousTraining(
         learner, TrainingSetup(project_config.world_config(cfg), project_config.task(cfg), args.seed)
     )
-    row = {"rung": args.rung, "seed": args.seed, "practice_steps": 0, **evaluation(learner, cfg)}
+    row = {"rung": args.rung, "seed": args.seed, "practice_steps": 0, **evaluation(learner, cfg, args.hand_commanded)}
     print(json.dumps(row), flush=True)
     bar = tqdm(total=args.practice, desc="practice", unit="step", mininterval=2.0)
     done = 0
@@ -422,7 +479,7 @@ def main(argv=None) -> None:
         session.end_episodes()
         done += chunk
         bar.update(chunk)
-        row = {"rung": args.rung, "seed": args.seed, "practice_steps": done, **evaluation(learner, cfg)}
+        row = {"rung": args.rung, "seed": args.seed, "practice_steps": done, **evaluation(learner, cfg, args.hand_commanded)}
         print(json.dumps(row), flush=True)
     bar.close()
     session.close()

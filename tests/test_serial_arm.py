@@ -231,3 +231,21 @@ def test_the_serial_task_gym_env_passes_gymnasiums_checks_with_the_joint_angles_
     q1, q2 = names.index("q1"), names.index("q2")
     assert (low[q1], high[q1]) == pytest.approx(ARM.shoulder_range) and (low[q2], high[q2]) == pytest.approx(ARM.elbow_range)
     assert high[names.index("hx")] == pytest.approx(ARM.upper_arm + ARM.forearm)  # anywhere the arm reaches
+
+
+def test_the_hand_commanded_fixture_moves_the_hand_along_its_command_in_every_pose():
+    """benchmarks.ladder's HandCommandedSerialArm: a command (800, 0) moves the hand along +x at
+    the arm/block hand's speed ((800 - 300) / 70 units a second) wherever it starts, and the
+    variables report the command, not the torques."""
+    from benchmarks.ladder import HandCommandedSerialArm
+
+    world = HandCommandedSerialArm(3, WorldConfig(world="serial_arm", block_resets=True), seed=1)
+    starts = torch.tensor([[0.0, 0.0], [8.0, -8.0], [-9.0, 5.0]], dtype=torch.float64)
+    world.reset(hand_xy=starts, block_xy=torch.tensor([[9.0, 9.0], [-9.0, 9.0], [9.0, 9.0]], dtype=torch.float64))
+    hands = SERIAL_ARM.indices(["hx", "hy"])
+    for _ in range(10):
+        variables = world.step(torch.tensor([[800.0, 0.0]] * 3, dtype=torch.float64))
+    moved = variables[:, hands] - starts
+    assert torch.allclose(moved[:, 0], torch.full((3,), 10 * 0.05 * 500 / 70, dtype=torch.float64), atol=0.2)
+    assert bool((moved[:, 1].abs() < 0.15).all())
+    assert variables[:, SERIAL_ARM.indices(["tau1", "tau2"])].tolist() == [[800.0, 0.0]] * 3
