@@ -92,14 +92,13 @@ class HandCommandedSerialArm(SerialArmWorld):
         angles = self.variables[:, self.angle_columns]
         jacobian = torch.from_numpy(arm.jacobian(angles.numpy()))
         turn = torch.linalg.solve(jacobian, speed[:, :, None])[:, :, 0]  # rad/s per joint
-        room = (geometry.motor_high - geometry.dead_zone) / self.JOINT_DAMPING
+        damping = float(self.physics.model.dof_damping[0])  # the joints' (the asset's), torque per rad/s
+        room = (geometry.motor_high - geometry.dead_zone) / damping
         turn = turn * (room / turn.abs().amax(dim=1, keepdim=True).clamp(min=room))
-        torques = torch.where(turn != 0, torch.sign(turn) * (geometry.dead_zone + self.JOINT_DAMPING * turn.abs()), turn)
+        torques = torch.where(turn != 0, torch.sign(turn) * (geometry.dead_zone + damping * turn.abs()), turn)
         variables = super().step(torques)
         variables[:, self.motor_columns] = commands
         return variables
-
-    JOINT_DAMPING = 1000.0  # devlearn/world/serial_arm.xml
 
     @property
     def angle_columns(self) -> list[int]:
