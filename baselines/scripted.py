@@ -22,7 +22,9 @@ def force_towards(error: torch.Tensor, dead_zone: float, gain: float, tolerance:
     return torch.where(error.abs() > tolerance, force, torch.zeros_like(force))
 
 
-def torques_along(arm, angles: torch.Tensor, direction: torch.Tensor, dead_zone: float, strength: float) -> torch.Tensor:
+def torques_along(
+    arm, angles: torch.Tensor, direction: torch.Tensor, dead_zone: float, strength: float
+) -> torch.Tensor:
     """[N, 2] joint angles, [N, 2] hand directions -> [N, 2] torques that move a serial arm's hand
     along each direction (inverse Jacobian): the joint that turns most at `dead_zone` +
     `strength`, the other past the dead zone in the ratio of the turns."""

@@ -147,7 +147,10 @@ class SarsaLambda:
 # tile widths of the continuous variables (paper silent): positions 4.0, the hand-block relation
 # 2.0, the squares' width (docs/interpretation.md)
 TILE_WIDTHS = {"hx": 4.0, "hy": 4.0, "bx": 4.0, "by": 4.0, "cx": 4.0, "cy": 4.0, "d": 2.0, "q1": 1.0, "q2": 1.0}
-DESIGNER_INPUTS = {"arm_block": ("cx", "cy"), "serial_arm": ("cx", "cy", "q1", "q2")}  # conf/agent/tile_sarsa.yaml says why
+DESIGNER_INPUTS = {
+    "arm_block": ("cx", "cy"),
+    "serial_arm": ("cx", "cy", "q1", "q2"),
+}  # conf/agent/tile_sarsa.yaml says why
 
 
 class TileSarsa(Learner):

@@ -280,11 +280,15 @@ def scripted_strokes(
             push = axis, -side
         else:
             push = int(torch.randint(2, (), generator=generator)), 1.0 if uniform(0, 1) < 0.5 else -1.0
-        strength = uniform(geometry.dead_zone if hand_commanded else SEEN_MOTION[world.name], geometry.motor_high)  # the strongest motor past where its motion is seen
+        strength = uniform(
+            geometry.dead_zone if hand_commanded else SEEN_MOTION[world.name], geometry.motor_high
+        )  # the strongest motor past where its motion is seen
         if arm is not None and toward_block:
             toward = torch.zeros(1, 2, dtype=torch.float64)
             toward[0, axis] = -side
-            command = torques_along(arm, variables[angles][None], toward, geometry.dead_zone, strength - geometry.dead_zone)[0]
+            command = torques_along(
+                arm, variables[angles][None], toward, geometry.dead_zone, strength - geometry.dead_zone
+            )[0]
         else:
             command[push[0]] = push[1] * strength
         hold = int(torch.randint(10, 41, (), generator=generator))
@@ -304,7 +308,9 @@ def evaluation(learner, cfg, hand_commanded: bool = False) -> dict:
         trials, world_config = project_config.trials(cfg, regime), project_config.world_config(cfg)
         world = None
         if hand_commanded:
-            world = HandCommandedSerialArm(len(trials), dataclasses.replace(world_config, block_resets=False), trials.seed)
+            world = HandCommandedSerialArm(
+                len(trials), dataclasses.replace(world_config, block_resets=False), trials.seed
+            )
         summary = evaluate(learner, trials, world_config, project_config.task(cfg), world=world).summary()
         row[regime] = summary["success_rate"]
         row[f"{regime}_wrong"], row[f"{regime}_timeouts"] = summary["wrong_direction"], summary["timeouts"]
@@ -372,7 +378,7 @@ def rescore(args) -> None:
 
 
 def parse_pose(text: str) -> tuple[str, list[float]]:
-    """"q1=0,0.5,1" -> ("q1", [0.0, 0.5, 1.0])."""
+    """ "q1=0,0.5,1" -> ("q1", [0.0, 0.5, 1.0])."""
     name, _, values = text.partition("=")
     try:
         return name, [float(v) for v in values.split(",") if v]
@@ -478,7 +484,12 @@ def main(argv=None) -> None:
         session.end_episodes()
         done += chunk
         bar.update(chunk)
-        row = {"rung": args.rung, "seed": args.seed, "practice_steps": done, **evaluation(learner, cfg, args.hand_commanded)}
+        row = {
+            "rung": args.rung,
+            "seed": args.seed,
+            "practice_steps": done,
+            **evaluation(learner, cfg, args.hand_commanded),
+        }
         print(json.dumps(row), flush=True)
     bar.close()
     session.close()

@@ -505,4 +505,3 @@ def test_a_move_is_judged_by_what_it_costs_the_rules_using_the_landmark_now():
     assert proposal("rules", 0.5, user=True) is None  # the rule using c would lose more
     assert proposal("strength", 0.06, user=True)[3] == 0  # the strength test does not see it
     assert proposal("rules", float("inf"), user=False) is None  # given landmarks stay
-

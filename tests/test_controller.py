@@ -530,4 +530,3 @@ def test_a_rule_whose_context_empties_under_an_rl_episode_ends_the_action_withou
     for _ in range(knowledge.explore.still_steps + 2):  # the hand stands still: the action ends
         controller.act(codes, values, None, explore=True)
     assert controller.mode is Mode.RL and controller.rl.taken >= 1
-

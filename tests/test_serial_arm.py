@@ -229,7 +229,9 @@ def test_the_serial_task_gym_env_passes_gymnasiums_checks_with_the_joint_angles_
     names = env.env.task.observation.names
     low, high = env.observation_space.low, env.observation_space.high
     q1, q2 = names.index("q1"), names.index("q2")
-    assert (low[q1], high[q1]) == pytest.approx(ARM.shoulder_range) and (low[q2], high[q2]) == pytest.approx(ARM.elbow_range)
+    assert (low[q1], high[q1]) == pytest.approx(ARM.shoulder_range) and (low[q2], high[q2]) == pytest.approx(
+        ARM.elbow_range
+    )
     assert high[names.index("hx")] == pytest.approx(ARM.upper_arm + ARM.forearm)  # anywhere the arm reaches
 
 

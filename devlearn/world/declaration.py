@@ -116,4 +116,6 @@ def world_with_names(names) -> WorldDeclaration:
         world = world_named(name)
         if world.names == names:
             return world
-    raise ValueError(f"no declared world has the variables {', '.join(names)}; the worlds are {', '.join(sorted(DECLARED))}")
+    raise ValueError(
+        f"no declared world has the variables {', '.join(names)}; the worlds are {', '.join(sorted(DECLARED))}"
+    )
