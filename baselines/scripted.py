@@ -22,16 +22,24 @@ def force_towards(error: torch.Tensor, dead_zone: float, gain: float, tolerance:
     return torch.where(error.abs() > tolerance, force, torch.zeros_like(force))
 
 
-def torques_along(
-    arm, angles: torch.Tensor, direction: torch.Tensor, dead_zone: float, strength: float
-) -> torch.Tensor:
-    """[N, 2] joint angles, [N, 2] hand directions -> [N, 2] torques that move a serial arm's hand
-    along each direction (inverse Jacobian): the joint that turns most at `dead_zone` +
-    `strength`, the other past the dead zone in the ratio of the turns."""
-    jacobian = torch.from_numpy(arm.jacobian(angles.numpy()))  # [N, 2 (x, y), 2 (joints)]
+def torques_along(jacobian: torch.Tensor, direction: torch.Tensor, dead_zone: float, strength: float) -> torch.Tensor:
+    """[N, 2, 2] a serial arm's Jacobians, [N, 2] hand directions -> [N, 2] torques that move
+    its hand along each direction: the joint that turns most at `dead_zone` + `strength`, the
+    other past the dead zone in the ratio of the turns."""
     way = torch.linalg.solve(jacobian, direction[:, :, None])[:, :, 0]
     most = way.abs().amax(dim=1, keepdim=True).clamp(min=1e-9)
     return torch.sign(way) * (dead_zone + strength * way.abs() / most)
+
+
+def torques_for_turns(
+    turn: torch.Tensor, gain: float, dead_zone: float, high: float, moving: torch.Tensor
+) -> torch.Tensor:
+    """[N, 2] joint turns -> torques: each `moving` joint past the dead zone by `gain` x its
+    turn, both scaled down together when one would pass `high`, so the hand keeps its direction."""
+    room = high - dead_zone
+    speed = gain * turn.abs()
+    speed = speed * (room / speed.amax(dim=1, keepdim=True).clamp(min=room))
+    return torch.where(moving, torch.sign(turn) * (dead_zone + speed), torch.zeros_like(turn))
 
 
 class ScriptedController(Learner):
@@ -109,15 +117,10 @@ class ScriptedController(Learner):
         full torque in the ratio that moves the hand along the goal."""
         geometry, arm = self.context.geometry, self.arm
         jacobian = torch.from_numpy(arm.jacobian(angles.numpy()))  # [N, 2 (x, y), 2 (joints)]
-        # the joints' speeds past the dead zone in the ratio of the turn, so the hand keeps its
-        # direction: both scaled down together when one would pass the motor's limit
         turn = torch.linalg.solve(jacobian, move[:, :, None])[:, :, 0]
-        room = geometry.motor_high - geometry.dead_zone
-        speed = self.joint_gain * turn.abs()
-        speed = speed * (room / speed.amax(dim=1, keepdim=True).clamp(min=room))
         moving = turn.abs() > self.tolerance / (arm.upper_arm + arm.forearm)
-        torques = torch.where(moving, torch.sign(turn) * (geometry.dead_zone + speed), torch.zeros_like(turn))
-        full = torques_along(arm, angles, g, geometry.dead_zone, room)
+        torques = torques_for_turns(turn, self.joint_gain, geometry.dead_zone, geometry.motor_high, moving)
+        full = torques_along(jacobian, g, geometry.dead_zone, geometry.motor_high - geometry.dead_zone)
         return torch.where(strike[:, None], full, torques)
 
 

@@ -49,6 +49,7 @@ import torch
 from hydra import compose, initialize_config_dir
 from tqdm import tqdm
 
+from baselines.scripted import torques_along, torques_for_turns
 from devlearn import config as project_config
 from devlearn.agent import AutonomousLearner, AutonomousTraining
 from devlearn.config import CONF_DIR
@@ -71,7 +72,7 @@ MOTOR_MOTION = {
 # The motor value past which the motion it makes is seen (a direction of change beyond its
 # tolerance): the dead zone in the arm/block world; on the serial arm a joint turns 0.01 rad per
 # step (q' tolerance) only at 300 (dry friction) + 1000 (damping) x 0.01 / 0.05 s = 500
-SEEN_MOTION = {"arm_block": 300.0, "serial_arm": 500.0}
+SEEN_MOTION = {"arm_block": 300.0, "serial_arm": 500.0, "hand_commanded": 300.0}
 FACES = (-2.0, 0.0, 2.0)  # the block's faces in the hand's frame (squares of side 2.0), and its centre
 REST = 3  # steps at rest before each stroke
 
@@ -89,13 +90,10 @@ class HandCommandedSerialArm(SerialArmWorld):
         geometry, arm = self.geometry, self.geometry.arm
         commands = motors.to(torch.float64)
         speed = torch.sign(commands) * (commands.abs() - geometry.dead_zone).clamp(min=0.0) / self.HAND_DAMPING
-        angles = self.variables[:, self.angle_columns]
-        jacobian = torch.from_numpy(arm.jacobian(angles.numpy()))
+        jacobian = torch.from_numpy(arm.jacobian(self.variables[:, self.angle_columns].numpy()))
         turn = torch.linalg.solve(jacobian, speed[:, :, None])[:, :, 0]  # rad/s per joint
         damping = float(self.physics.model.dof_damping[0])  # the joints' (the asset's), torque per rad/s
-        room = (geometry.motor_high - geometry.dead_zone) / damping
-        turn = turn * (room / turn.abs().amax(dim=1, keepdim=True).clamp(min=room))
-        torques = torch.where(turn != 0, torch.sign(turn) * (geometry.dead_zone + damping * turn.abs()), turn)
+        torques = torques_for_turns(turn, damping, geometry.dead_zone, geometry.motor_high, turn != 0)
         variables = super().step(torques)
         variables[:, self.motor_columns] = commands
         return variables
@@ -130,11 +128,9 @@ def perfect_knowledge(
     that the contact rules' plans hold beside the contexts (their Good stays over cx, cy)."""
     model, world = learner.abstraction, learner.context.world
     model.learning = False
-    spaces, seen = model.spaces, SEEN_MOTION[world.name]
-    motion_of = MOTOR_MOTION["hand_commanded" if hand_commanded else world.name]
-    motion = {world.index(m): world.indices(moved) for m, moved in motion_of.items()}
-    if hand_commanded:
-        seen = learner.context.geometry.dead_zone
+    kind = "hand_commanded" if hand_commanded else world.name
+    spaces, seen = model.spaces, SEEN_MOTION[kind]
+    motion = {world.index(m): world.indices(moved) for m, moved in MOTOR_MOTION[kind].items()}
     CX, CY, D = world.indices(["cx", "cy", "d"])
     for motor in motion:
         for value in (-seen, seen):
@@ -244,8 +240,6 @@ def scripted_strokes(
     the time a stroke toward the block (a touch from that side, or a miss when off its axis; on a
     serial arm both torques, in the ratio that moves the hand that way), the other half one
     motor pushed past where its motion is seen (SEEN_MOTION), the other at rest, any way."""
-    from baselines.scripted import torques_along
-
     if hand_commanded:
         batched = HandCommandedSerialArm(1, WorldConfig(world="serial_arm", block_resets=True), seed=seed + 211)
     else:
@@ -280,15 +274,13 @@ def scripted_strokes(
             push = axis, -side
         else:
             push = int(torch.randint(2, (), generator=generator)), 1.0 if uniform(0, 1) < 0.5 else -1.0
-        strength = uniform(
-            geometry.dead_zone if hand_commanded else SEEN_MOTION[world.name], geometry.motor_high
-        )  # the strongest motor past where its motion is seen
+        # the strongest motor past where its motion is seen
+        strength = uniform(SEEN_MOTION["hand_commanded" if hand_commanded else world.name], geometry.motor_high)
         if arm is not None and toward_block:
             toward = torch.zeros(1, 2, dtype=torch.float64)
             toward[0, axis] = -side
-            command = torques_along(
-                arm, variables[angles][None], toward, geometry.dead_zone, strength - geometry.dead_zone
-            )[0]
+            jacobian = torch.from_numpy(arm.jacobian(variables[angles][None].numpy()))
+            command = torques_along(jacobian, toward, geometry.dead_zone, strength - geometry.dead_zone)[0]
         else:
             command[push[0]] = push[1] * strength
         hold = int(torch.randint(10, 41, (), generator=generator))

@@ -203,9 +203,8 @@ class Abstraction:
         # False: the knowledge is frozen (no new landmark, context or rule); activations are
         # still recorded, so the CPTs keep counting (the ladder's rungs 0 and 1)
         self.learning = True
-        # contexts.within_plan: rule uid -> the variables of its
-        # plan, for the rules whose plans have ended an episode at E1 (set by the planner
-        # through `reached_plans`)
+        # contexts.within_plan: rule uid -> the variables of its plan, for the rules whose plans
+        # have ended an episode at E1 (set by the planner through `reached_plans`)
         self.plan_variables: dict[int, frozenset[int]] = {}
 
     # ------------------------------------------------------------------ the stream
