@@ -1,6 +1,6 @@
 """`python -m benchmarks.ladder --rung 0 --seed K [--fill N] [--practice N] [--every N] [overrides]`
 
-The autonomous agent's ladder (issues 14, 15): hand the agent's own control (goal -> rule ->
+The autonomous agent's ladder: hand the agent's own control (goal -> rule ->
 Good(CPT(r)) -> E1, devlearn/control/explore.py) knowledge of a known quality, let it learn
 its RL problems' policies with its own machinery, and score it on the shared evaluator.
 A failing rung says where the fault is.

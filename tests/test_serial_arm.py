@@ -21,6 +21,7 @@ GEOMETRY = SERIAL_ARM.geometry()
 def posed(angles, torques=(0.0, 0.0), seconds=0.0):
     data = mujoco.MjData(MODEL)
     data.qpos[:2] = angles
+    data.qpos[2] = -np.sum(angles)  # the wrist holding the hand level
     mujoco.mj_forward(MODEL, data)
     data.ctrl[:] = torques
     mujoco.mj_step(MODEL, data, nstep=int(round(seconds / MODEL.opt.timestep)))
@@ -76,27 +77,43 @@ def test_the_serial_world_perceives_its_21_variables_with_the_hand_where_its_ang
     assert torch.allclose(before[:, [index("hx"), index("hy")]], hand, atol=1e-9)
     angles = before[:, [index("q1"), index("q2")]].numpy()
     assert np.allclose(ARM.forward(angles), hand.numpy(), atol=1e-9)
-    assert before[0, index("d")] == pytest.approx(
-        2.0
-    )  # centres 4 apart: less the block's half-width and the disc's radius
+    assert before[0, index("d")] == pytest.approx(2.0)  # centres 4 apart, less the two half-sides
     after = world.step(torch.tensor([[600.0, 0.0], [0.0, -600.0]], dtype=torch.float64))
     for name in ("q1", "hx", "cx", "d"):
         assert torch.allclose(after[:, index(name + "_dot")], after[:, index(name)] - before[:, index(name)])
     assert torch.allclose(after[:, index("cx")], after[:, index("hx")] - after[:, index("bx")])
 
 
-def test_the_disc_touching_a_face_reads_d_zero_and_pushes_the_block():
+def test_the_hand_stays_level_in_every_pose_the_torques_turn_it_to():
+    """The linkage (a tendon equality on the wrist) keeps the square hand's edges along the
+    tray's axes however the shoulder and elbow turn, so it meets a face flat."""
+    for torques in ((800.0, 0.0), (0.0, -800.0), (-700.0, 900.0)):
+        data = posed((0.8, 1.4), torques, seconds=1.0)
+        assert np.abs(data.qpos[:2] - (0.8, 1.4)).max() > 0.2  # the arm turned
+        heading = np.arctan2(data.xmat[MODEL.body("hand").id][3], data.xmat[MODEL.body("hand").id][0])
+        assert abs(heading) < 2e-3, (torques, heading)
+
+
+def test_the_hand_touching_a_face_reads_d_zero_and_pushes_the_block_straight():
+    """Level with the block's corner (1.6 off its centre line, where a round hand meets the
+    corner and pushes the block aside as much as along), the level hand pushed along -x moves
+    the block along -x."""
+    from baselines.scripted import torques_along
+
     world = SerialArmWorld(1, SERIAL, seed=0)
-    world.reset(
-        hand_xy=torch.tensor([[2.5, 0.0]], dtype=torch.float64), block_xy=torch.zeros(1, 2, dtype=torch.float64)
+    start = world.reset(
+        hand_xy=torch.tensor([[2.5, -1.6]], dtype=torch.float64), block_xy=torch.zeros(1, 2, dtype=torch.float64)
     )
-    index, pushed = SERIAL_ARM.index, False
-    for _ in range(60):  # sweep the hand toward -x with the shoulder (it points the hand's motion round it)
-        values = world.step(torch.tensor([[800.0, 0.0]], dtype=torch.float64))[0]
-        pushed |= bool(values[index("bx_dot")] < -0.02)
-        if pushed:
-            break
-    assert pushed and float(values[index("d")]) < 0.05
+    index, touched = SERIAL_ARM.index, False
+    angles = SERIAL_ARM.indices(["q1", "q2"])
+    for _ in range(40):
+        jacobian = torch.from_numpy(ARM.jacobian(world.variables[:, angles].numpy()))
+        torques = torques_along(jacobian, torch.tensor([[-1.0, 0.0]], dtype=torch.float64), 300.0, 400.0)
+        values = world.step(torques)[0]
+        touched |= float(values[index("d")]) < 0.05
+    moved = values[[index("bx"), index("by")]] - start[0, [index("bx"), index("by")]]
+    assert touched and float(moved[0]) < -1.0, moved
+    assert abs(float(moved[1])) < 0.1 * abs(float(moved[0])), moved
 
 
 def test_serial_placement_and_trials_put_every_hand_where_the_arm_reaches():

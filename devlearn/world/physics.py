@@ -99,6 +99,7 @@ class BatchedPhysics:
     with another asset subclasses it: its `load_model`, `read_geometry` and hand placement."""
 
     load_model = staticmethod(load_model)
+    block_x = BLOCK_X  # the first of the block's slide joints (x, y, z) in qpos and qvel
 
     @staticmethod
     def read_geometry(model: mujoco.MjModel):
@@ -131,6 +132,7 @@ class BatchedPhysics:
 
     def _place_hand(self, data: mujoco.MjData, hand_xy: np.ndarray) -> None:
         data.qpos[HAND_X : HAND_Y + 1] = hand_xy
+        data.qvel[HAND_X : HAND_Y + 1] = 0.0  # the hand's two joints, the first two dofs
 
     def place(self, worlds, hand_xy: np.ndarray | None, block_xy: np.ndarray | None) -> None:
         """Teleport hand and/or block of the given worlds; their velocities are zeroed."""
@@ -138,11 +140,11 @@ class BatchedPhysics:
             data = self.datas[i]
             if hand_xy is not None:
                 self._place_hand(data, hand_xy[row])
-                data.qvel[HAND_X : HAND_Y + 1] = 0.0  # the hand's two joints, the first two dofs
             if block_xy is not None:
-                data.qpos[BLOCK_X : BLOCK_Y + 1] = block_xy[row]
-                data.qpos[BLOCK_Z] = 0.0  # the slide joint is measured from the resting height
-                data.qvel[BLOCK_X : BLOCK_Z + 1] = 0.0
+                x = self.block_x
+                data.qpos[x : x + 2] = block_xy[row]
+                data.qpos[x + 2] = 0.0  # the z slide joint is measured from the resting height
+                data.qvel[x : x + 3] = 0.0
             data.qacc_warmstart[:] = 0.0
             mujoco.mj_forward(self.model, data)
             self.qpos[i] = data.qpos

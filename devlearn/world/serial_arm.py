@@ -28,8 +28,8 @@ from devlearn.world.physics import BatchedPhysics
 from devlearn.world.serial_kinematics import SerialArm, load_model
 from devlearn.world.world import ArmBlockWorld
 
-# qpos layout fixed by the asset: shoulder, elbow, block_x, block_y, block_z
-SHOULDER, ELBOW, BLOCK_X, BLOCK_Y, BLOCK_Z = range(5)
+# qpos layout fixed by the asset: shoulder, elbow, wrist (held at -(shoulder + elbow)), the block's
+SHOULDER, ELBOW, WRIST, BLOCK_X, BLOCK_Y, BLOCK_Z = range(6)
 
 _SHARED = {v.name: v for v in ARM_BLOCK_VARIABLES}  # the hand's, the block's and the relation's, as there
 VARIABLES: tuple[Variable, ...] = (
@@ -39,7 +39,7 @@ VARIABLES: tuple[Variable, ...] = (
     Variable("q2", "q2", "magnitude", "elbow angle (0: the forearm straight on)"),
     *(_SHARED[name] for name in ("hx", "hy", "bx", "by", "ba", "cx", "cy")),
     # its landmark at 0 is touching, as in the arm/block world
-    Variable("d", "d", "magnitude", "distance between the hand's disc and the block's square, 0 when touching", (0.0,)),
+    Variable("d", "d", "magnitude", "distance between hand and block squares, 0 when touching", (0.0,)),
     Variable("q1_dot", "q1'", "direction", "per-step change of q1"),
     Variable("q2_dot", "q2'", "direction", "per-step change of q2"),
     *(_SHARED[f"{name}_dot"] for name in ("hx", "hy", "bx", "by", "cx", "cy", "d")),
@@ -58,7 +58,7 @@ class SerialGeometry:
     """Sizes of the serial arm world, read off the compiled model: what the placement, the
     trials and the learners use (the names of the arm/block world's `Geometry`), and the arm."""
 
-    hand_half: float  # the hand disc's radius: centre distance at touch is this plus block_half
+    hand_half: float  # half the side of the hand square (held level, so it meets a face flat)
     block_half: float
     reach_low: tuple[float, float]  # the box hands are drawn in (a hand outside the arm's reach is redrawn)
     reach_high: tuple[float, float]
@@ -71,7 +71,7 @@ class SerialGeometry:
 
     @property
     def contact_distance(self) -> float:
-        """Centre distance along a face's normal at which the hand's disc touches the block: 2.0."""
+        """Centre distance along a face's normal at which the hand touches the block: 2.0."""
         return self.hand_half + self.block_half
 
     @classmethod
@@ -122,6 +122,7 @@ class SerialPhysics(BatchedPhysics):
     """N serial arm worlds: the hand is placed through the arm's inverse kinematics."""
 
     load_model = staticmethod(load_model)
+    block_x = BLOCK_X
 
     @staticmethod
     def read_geometry(model: mujoco.MjModel) -> SerialGeometry:
@@ -135,6 +136,8 @@ class SerialPhysics(BatchedPhysics):
         if not bool(reachable):
             raise ValueError(f"the serial arm cannot put its hand at {tuple(np.round(hand_xy, 3))}")
         data.qpos[SHOULDER : ELBOW + 1] = angles
+        data.qpos[WRIST] = -angles.sum()  # the hand level, as the linkage holds it
+        data.qvel[SHOULDER : WRIST + 1] = 0.0
 
 
 def perceive(qpos: torch.Tensor, motors: torch.Tensor, previous: torch.Tensor | None, geometry) -> torch.Tensor:
@@ -147,9 +150,8 @@ def perceive(qpos: torch.Tensor, motors: torch.Tensor, previous: torch.Tensor | 
     out[:, 6], out[:, 7] = q[:, BLOCK_X], q[:, BLOCK_Y]
     out[:, 8] = q[:, BLOCK_Z] > -geometry.block_height  # out of view once it has dropped its height
     np.subtract(out[:, 4:6], out[:, 6:8], out=out[:, 9:11])  # cx, cy
-    # the disc's distance to the square: its centre's distance to the square less its radius
-    gaps = np.maximum(np.abs(out[:, 9:11]) - geometry.block_half, 0.0)
-    out[:, 11] = np.maximum(np.sqrt((gaps * gaps).sum(axis=1)) - geometry.hand_half, 0.0)
+    gaps = np.maximum(np.abs(out[:, 9:11]) - geometry.contact_distance, 0.0)  # two level squares
+    out[:, 11] = np.sqrt((gaps * gaps).sum(axis=1))
     if previous is None:
         out[:, 12:] = 0.0
     else:

@@ -2,7 +2,10 @@
 depends on other variables.
 
 A planar two-link arm on a base beside the tray (at the torso, 4 units in front of the tray's
-near edge) pushes the arm/block world's block on the same tray with a round hand at its end.
+near edge) pushes the arm/block world's block on the same tray with a square hand at its end,
+held level in every pose as a parallelogram linkage holds a SCARA's or a drafting machine's
+tool: a wrist hinge whose angle a tendon equality keeps at -(shoulder + elbow), so the hand
+meets a face of the block flat, as the arm/block world's hand does.
 Two hinge joints, shoulder and elbow, are driven by torque motors in [-1000, 1000]; each
 joint carries dry friction (frictionloss) of 300, so a torque below 300 moves nothing (the
 dead zone, as the arm/block world's motors have), and damping 1000, so a joint's terminal
@@ -14,7 +17,7 @@ in every pose: the hand's motion depends on both joint angles.
 Links of 14 and 14 with the elbow bending one way (0.1 to 2.9 rad) push from behind, for each
 of the three goals, every block centre in the arm/block world's placement box ([-9, 9]^2) and
 93% of those on the tray ([-11, 11]^2) for all three (`python -m benchmarks.serial_arm_reach`). The links float above the
-block and touch nothing; the hand (a disc of radius 1) touches the block only.
+block and touch nothing; the hand (a square of side 2, the arm/block hand's) touches the block only.
 -->
 <mujoco model="serial_arm">
   <compiler angle="radian"/>
@@ -40,9 +43,11 @@ block and touch nothing; the hand (a disc of radius 1) touches the block only.
         <joint name="elbow" type="hinge" axis="0 0 1" limited="true" range="0.1 2.9"
                damping="1000" frictionloss="300" armature="0" solreflimit="0.01 1"/>
         <geom name="forearm" type="capsule" fromto="0 0 1 14 0 1" size="0.3" mass="0.01" contype="0" conaffinity="0" rgba=".5 .5 .7 1"/>
-        <!-- Hand: a disc at the block's height; collides with the block only (bit 2). -->
+        <!-- Hand: a square at the block's height, held level (the tendon "level" below);
+             collides with the block only (bit 2). -->
         <body name="hand" pos="14 0 0">
-          <geom name="hand" type="cylinder" size="1 0.5" mass="0.02" contype="2" conaffinity="2" rgba=".9 .7 .6 1"/>
+          <joint name="wrist" type="hinge" axis="0 0 1" damping="1" armature="0.001"/>
+          <geom name="hand" type="box" size="1 1 0.5" mass="0.02" contype="2" conaffinity="2" rgba=".9 .7 .6 1"/>
           <site name="hand" pos="0 0 0" size="0.1"/>
         </body>
       </body>
@@ -61,4 +66,17 @@ block and touch nothing; the hand (a disc of radius 1) touches the block only.
     <motor name="tau1" joint="shoulder" ctrllimited="true" ctrlrange="-1000 1000"/>
     <motor name="tau2" joint="elbow" ctrllimited="true" ctrlrange="-1000 1000"/>
   </actuator>
+
+  <!-- The wrist turns back what the shoulder and elbow turn: the hand's angle in the plane,
+       shoulder + elbow + wrist, is held at 0. -->
+  <tendon>
+    <fixed name="level">
+      <joint joint="shoulder" coef="1"/>
+      <joint joint="elbow" coef="1"/>
+      <joint joint="wrist" coef="1"/>
+    </fixed>
+  </tendon>
+  <equality>
+    <tendon name="level" tendon1="level" polycoef="0 0 0 0 0" solref="0.005 1"/>
+  </equality>
 </mujoco>
