@@ -116,6 +116,7 @@ def perfect_knowledge(
     pose: tuple[str, list[float]] | None = None,
     plan_pose: list[tuple[str, list[float]]] | None = None,
     hand_commanded: bool = False,
+    motion_pose: list[tuple[str, list[float]]] | None = None,
 ) -> list[str]:
     """Write rung 0's landmarks and rules into the learner's abstraction, count their CPTs from
     `fill_steps` timesteps of experience, freeze the abstraction; returns the rules.
@@ -125,7 +126,11 @@ def perfect_knowledge(
     babbling run learned: rung 0's rules on rung 1's quantity spaces); pose: (variable, its
     landmarks), a third variable of the contact rules' contexts (a serial arm's joint angle, on
     which what a torque does to the hand depends); plan_pose: variables with their landmarks
-    that the contact rules' plans hold beside the contexts (their Good stays over cx, cy)."""
+    that the contact rules' plans hold beside the contexts (their Good stays over cx, cy);
+    motion_pose: variables with their landmarks, the context of added rules from each motor past
+    where its motion is seen to each way of cx' and cy' (`<{q1, q2} : tau1 -> (500, inf) => cx'
+    -> (0, inf)>`: which torque moves the hand which way in which pose, for plans whose actions
+    are motions, rl.actions motions)."""
     model, world = learner.abstraction, learner.context.world
     model.learning = False
     kind = "hand_commanded" if hand_commanded else world.name
@@ -168,6 +173,16 @@ def perfect_knowledge(
     for block_motion in world.indices(["bx_dot", "by_dot"]):
         for sign in (-1, 1):
             rules.append((touch, direction(block_motion, sign), contact_context))
+    if motion_pose:
+        pose_context = [world.index(name) for name, _ in motion_pose]
+        for variable, (_, values) in zip(pose_context, motion_pose):
+            for value in values:
+                model.insert_landmark(variable, value)
+        for motor in motion:
+            for sign in (-1, 1):
+                for moved in world.indices(["cx_dot", "cy_dot"]):
+                    for way in (-1, 1):
+                        rules.append((push(motor, sign), direction(moved, way), pose_context))
     model.rules.add(torch.tensor([r[0] for r in rules]), torch.tensor([r[1] for r in rules]), 0)
     for r, (_, _, context) in enumerate(rules):
         model.rules.context[r, : len(context)] = torch.tensor(context, dtype=torch.long)
@@ -419,6 +434,13 @@ def main(argv=None) -> None:
         help="rung 0: the contact rules' plans also hold this variable, with these landmarks (repeatable)",
     )
     parser.add_argument(
+        "--motion-rules",
+        action="append",
+        default=[],
+        metavar="VARIABLE=V1,V2,...",
+        help="rung 0: rules from each motor to each way of cx', cy' with this variable (repeatable) in their context",
+    )
+    parser.add_argument(
         "--hand-commanded",
         action="store_true",
         help="rung 0, serial arm, --practice 0: its motors command the hand's motion (HandCommandedSerialArm)",
@@ -452,8 +474,9 @@ def main(argv=None) -> None:
         landmarks = babbled_relation_landmarks(cfg, args.fill, args.seed) if args.babbled_landmarks else None
         pose = parse_pose(args.pose) if args.pose else None
         plan_pose = [parse_pose(text) for text in args.plan_pose]
+        motion_pose = [parse_pose(text) for text in args.motion_rules]
         rules = perfect_knowledge(
-            learner, args.fill, args.seed, args.experience, landmarks, pose, plan_pose, args.hand_commanded
+            learner, args.fill, args.seed, args.experience, landmarks, pose, plan_pose, args.hand_commanded, motion_pose
         )
     else:
         rules = babbled_knowledge(learner, args.fill, args.seed)

@@ -9,6 +9,7 @@ when its rule is dropped. Each test drives `Controller.act` itself, as the agent
 
 from types import SimpleNamespace
 
+import numpy as np
 import pytest
 import torch
 
@@ -530,3 +531,58 @@ def test_a_rule_whose_context_empties_under_an_rl_episode_ends_the_action_withou
     for _ in range(knowledge.explore.still_steps + 2):  # the hand stands still: the action ends
         controller.act(codes, values, None, explore=True)
     assert controller.mode is Mode.RL and controller.rl.taken >= 1
+
+
+def test_a_motion_action_moves_by_the_motor_whose_rule_succeeds_in_this_pose():
+    """rl.actions motions, planted: two rules bring about cx' -> (0, inf), `<{hy} : ux -> (300,
+    inf) => cx' ...>` succeeding where hy > 0 and `<{hy} : uy -> (300, inf) => cx' ...>` where
+    hy < 0 (what a motor does depends on the pose). The plan over (cx, cy) acts by (cx', cy');
+    its action "cx' up, cy' still" is carried out by ux above and by uy below, and anew when
+    the pose crosses over in the middle of the action."""
+    from devlearn.control.explore import _Step
+    from devlearn.control.rl_problem import RLProblem
+
+    HY, CX_DOT, CY_DOT = perception.indices(["hy", "cx_dot", "cy_dot"])
+    model = Abstraction(AbstractionConfig(variable_ranges=ARM_BLOCK.ranges(GEOMETRY)), ARM_BLOCK.variables)
+    for motor in (UX, UY):
+        for value in (-300.0, 300.0):
+            model.insert_landmark(motor, value)
+    model.insert_landmark(HY, 0.0)
+    spaces = model.spaces
+    push = 2 * spaces.values(UX).index(300.0) + 2  # (300, inf)
+    up = spaces.codes_with_sign(CX_DOT, 1)
+    model.rules.add(torch.tensor([[UX, push, push], [UY, push, push]]), torch.tensor([[CX_DOT, *up]] * 2), 0)
+    values = torch.zeros(200, perception.N_VARIABLES, dtype=torch.float64)
+    values[:, HY] = torch.tensor([1.0, -1.0]).repeat(100)
+    success = torch.stack([values[:, HY] > 0, values[:, HY] < 0], dim=1)
+    model.rules.record(torch.ones(200, 2, dtype=torch.bool), success, values)
+    model.rules.context[:, :1] = HY
+    settings = RLSettings(learner="model", reward="e2", actions="motions")
+    knowledge = Knowledge(
+        model, [UX, UY], (GEOMETRY.motor_low, GEOMETRY.motor_high), settings, ExploreSettings(babble_probability=0.0)
+    )
+    controller = Controller(knowledge, torch.Generator().manual_seed(0), 2)
+    problem = RLProblem(7, [CX, CY], [3, 3], [CX_DOT, CY_DOT], [3, 3], settings, by_motion=True)
+    right = 2 * 3 + 1  # cx' up, cy' still
+    assert problem.action_codes(right) == [2, 1]  # cx' in (0, inf), cy' at 0
+
+    def world_states(*hy):
+        rows = torch.zeros(len(hy), perception.N_VARIABLES, dtype=torch.float64)
+        rows[:, HY] = torch.tensor(hy, dtype=torch.float64)
+        return _Step(knowledge, spaces.code(rows), rows)
+
+    step = world_states(1.0, -1.0)
+    commands = [controller._motion_command(w, problem, right, step) for w in range(2)]
+    assert commands[0][0] > 300 and commands[0][1] == 0.0  # above: ux
+    assert commands[1][1] > 300 and commands[1][0] == 0.0  # below: uy
+    controller._take(0, problem, 0, right, 0, 0, step, explore=False)
+    controller._take(1, problem, 0, right, 0, 0, step, explore=False)
+    controller.mode[:], controller.rule[:] = Mode.RL, 0
+    before = controller.command.copy()
+    decide = {}
+    crossed = world_states(-1.0, -1.0)  # world 0's hand crosses below; world 1 stays
+    controller._rl_reads(np.arange(2), controller.rule, crossed, False, decide)
+    assert decide == {0: "move"}
+    controller._keep_moving(0, problem, crossed)
+    assert controller.command[0][1] > 300 and controller.command[0][0] == 0.0
+    assert (controller.command[1] == before[1]).all()

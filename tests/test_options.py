@@ -559,3 +559,51 @@ def test_a_rest_that_only_carries_the_last_commands_motion_is_worth_nothing_once
     rest, plus = 1 * 3 + 1, 2 * 3 + 1  # (motor 0 code, motor 1 code) -> action index
     assert values[0][rest] > 0.3 * values[0][plus]  # the carried motion made rest look useful
     assert values[1][rest] == 0.0 and values[1][plus] > 0.9  # settled: rest goes nowhere
+
+
+def test_a_plan_over_motions_knows_the_way_a_plan_over_a_pose_dependent_command_does_not():
+    """rl.actions motions, planted: on a line of cells the command "plus" moves the hand up in
+    one pose and down in the other (the pose flips with each stroke, unseen by the plan's
+    state), while the direction column records the way it went. Labelled by the command, the
+    model of "plus" says no more than "minus" does; labelled by the motion seen, "up" leads into Good and the plan
+    takes it."""
+    cells_on_line, good = 6, 5
+    generator = torch.Generator().manual_seed(4)
+    rows, cell, pose = [], 0, 1
+    for _ in range(600):  # a random command (0 = minus, 1 = rest, 2 = plus) held 6-12 steps
+        command = int(torch.randint(3, (), generator=generator))
+        pose = -pose
+        for _ in range(int(torch.randint(6, 13, (), generator=generator))):
+            moved = 0
+            if cell == good:  # seen in Good, then placed afresh
+                cell = int(torch.randint(good, (), generator=generator))
+            elif command != 1 and float(torch.rand((), generator=generator)) < 0.3:
+                after = min(max(cell + pose * (command - 1), 0), cells_on_line - 1)
+                moved, cell = after - cell, after
+            rows.append([cell, command, 1 + moved])  # the direction's code: 0 down, 1 still, 2 up
+    codes = torch.tensor(rows)
+    nothing = torch.zeros(len(codes) - 1, 1, dtype=torch.bool)
+    good_mask = torch.zeros(cells_on_line, dtype=torch.bool)
+    good_mask[good] = True
+    into_good = {}
+    for actions, by_motion in (([1], False), ([2], True)):
+        settings = RLSettings(learner="model", actions="motions" if by_motion else "motors")
+        problem = RLProblem(0, [0], [cells_on_line], actions, [3], settings, by_motion)
+        options.observe([problem], {0: 0}, torch.tensor([False]), codes, nothing, nothing, False)
+        states, taken, following = problem.model.decode(problem.n_states, problem.n_actions)
+        counts = problem.model.counts
+        for action in (0, 2):  # minus / down, plus / up, held in the cell below Good until it is left
+            leaving = (states == good - 1) & (taken == action) & (following != good - 1)
+            into_good[by_motion, action] = float(counts[leaving & (following == good)].sum() / counts[leaving].sum())
+        options.plan([problem], GoodCells(good_mask), {0: 0}, 0.98, 30, "good")
+        assert int(problem.values(good - 1).argmax()) == 2 or not by_motion
+    assert into_good[True, 2] == 1.0 and into_good[True, 0] == 0.0  # up leads into Good, down away
+    # either command: as likely one way as the other (the cell below Good is met more often on the way up)
+    assert abs(into_good[False, 2] - into_good[False, 0]) < 0.2 and max(into_good[False, 0], into_good[False, 2]) < 0.9
+
+
+def test_motion_actions_need_a_planned_policy_and_a_known_name():
+    with pytest.raises(ValueError, match="rl.actions"):
+        RLSettings(actions="torques")
+    with pytest.raises(ValueError, match="rl.learner=model"):
+        RLSettings(actions="motions")

@@ -64,6 +64,7 @@ rl:                            # the RL problem of each rule with |C| > 1 and Go
   inherit_splits: false        # off: a split cell's transitions are dropped; measured: docs/ablations.md#inherit-splits
   shelve_plans: false          # off: a plan given up for a new context is gone; measured: docs/ablations.md#judge-and-shelve
   keep_plan_variables: false   # off: a plan is posed again when its variables change; measured: docs/ablations.md#keep-plans
+  actions: motors              # a plan's actions: the motors' values (paper 3); motions: its variables' directions, backchained (docs/ladder.md)
 explore:                       # the activation loop (paper §4)
   babble_probability: 0.2      # a random motor babbling action with this probability; paper §4
   min_weight: 0.001            # w_r = max(epsilon, I_r P_r), epsilon = 0.001; paper §4

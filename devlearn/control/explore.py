@@ -94,7 +94,7 @@ class Knowledge:
         self.motors = motors
         self.bounds = bounds
         self.explore = explore
-        self.problems = RLProblems(motors, rl)
+        self.problems = RLProblems(motors, rl, abstraction.rates)
         self.backchainer = Backchainer(motors, bounds, depth=explore.backchain_depth, rates=abstraction.rates)
         # explore.competence_progress: each rule's last attempts in training (did E2 follow the
         # E1 the controller set out to bring about?), by rule uid, and CP_r from them
@@ -248,6 +248,9 @@ class Controller:
         self.rl_taken = np.zeros(n, dtype=np.int64)  # primitive actions completed this episode before this one
         self.rl_still = np.zeros(n, dtype=np.int64)  # steps the context's real values have not moved
         self.rl_previous: list[np.ndarray | None] = [None] * n  # the context's real values a step ago
+        self.rl_executed: list[np.ndarray | None] = [
+            None
+        ] * n  # rl.actions motions: the codes its command was chosen in
         # training attempts (competence progress): the rule uid under way (-1: none), whether E2
         # has followed its E1, and whether E2's variable was in E2's range at the last step after E1
         self.attempt = np.full(n, -1, dtype=np.int64)
@@ -317,6 +320,8 @@ class Controller:
                 self._fire(w, int(rule[w]), step)
             elif kind == "rl":
                 self._rl_next(w, int(rule[w]), step, explore)
+            elif kind == "move":
+                self._keep_moving(w, self.rl_problem[w], step)
             if self.mode[w] == IDLE:
                 self._choose(w, step, None if goals is None else goals[w], explore)
         self.age += 1
@@ -355,6 +360,11 @@ class Controller:
             for w, state in zip(worlds[~going], states[~going]):
                 step.new_state[int(w)] = int(state)
                 decide[int(w)] = "rl"
+            if problem.by_motion:  # a motion is carried out anew wherever the state has changed
+                for w in worlds[going]:
+                    executed = self.rl_executed[w]  # None: the action is not a motion (reach_unplanned's)
+                    if executed is not None and not np.array_equal(executed, step.codes_np[w]):
+                        decide[int(w)] = "move"
 
     def _fire_reads(self, firing: np.ndarray, rule: np.ndarray, step: "_Step", explore: bool) -> None:
         """The FIRE worlds: a training attempt succeeds when E2 enters after E1; E1 seen starts the
@@ -450,8 +460,12 @@ class Controller:
         spaces = knowledge.abstraction.spaces
         reach = problem.settings.reach_unplanned
         toward = self._toward_good(w, problem, state, rule, step, explore) if reach else None
+        self.rl_executed[w] = None
         if toward is not None:
             self.command[w] = toward.numpy()
+        elif problem.by_motion:
+            self.command[w] = self._motion_command(w, problem, action, step)
+            self.rl_executed[w] = step.codes_np[w].copy()
         else:
             motor_codes = zip(problem.motors, problem.action_codes(action))
             motor_values = [sample_motor(spaces, m, c, c, knowledge.bounds, self.generator) for m, c in motor_codes]
@@ -459,6 +473,38 @@ class Controller:
         self.age[w] = 0
         self.rl_problem[w], self.rl_state[w], self.rl_action[w], self.rl_taken[w] = problem, state, action, taken
         self.rl_still[w], self.rl_previous[w] = 0, None
+
+    def _motion_command(self, w: int, problem, action: int, step: "_Step") -> np.ndarray:
+        """rl.actions motions: the command that makes the action's motion here, each moving
+        direction (cx' -> (0, inf), ...) brought about by backchaining, through the rule most
+        likely to succeed in this state (so where a motor's effect depends on the pose, the
+        rules' pose contexts choose the motor); a direction at 0, or one no chain reaches, sets
+        no motor. The first direction to set a motor keeps it; the others rest."""
+        knowledge = self.knowledge
+        spaces = knowledge.abstraction.spaces
+        command = np.full(len(knowledge.motors), knowledge.backchainer.rest)
+        chosen = np.zeros(len(knowledge.motors), dtype=bool)
+        for variable, code in zip(problem.motors, problem.action_codes(action)):
+            if code == 2 * spaces.values(variable).index(0.0) + 1:
+                continue  # this direction stays at 0: nothing to bring about
+            moved = step.backchain((variable, code, code), w, self.generator)
+            if moved is None:
+                continue
+            setting = (moved.numpy() != knowledge.backchainer.rest) & ~chosen
+            command[setting] = moved.numpy()[setting]
+            chosen |= setting
+        return command
+
+    def _keep_moving(self, w: int, problem, step: "_Step") -> None:
+        """A motion under way, in a state other than the one its command was chosen in (the pose
+        may have moved on): chosen again, the command kept where each motor's qualitative value
+        is the same (its real value is not drawn anew)."""
+        self.rl_executed[w] = step.codes_np[w].copy()
+        command = self._motion_command(w, problem, int(self.rl_action[w]), step)
+        spaces, motors = self.knowledge.abstraction.spaces, self.knowledge.motors
+        for i, motor in enumerate(motors):
+            if spaces.code_value(motor, float(command[i])) != spaces.code_value(motor, float(self.command[w, i])):
+                self.command[w, i] = command[i]
 
     def _toward_good(self, w: int, problem, state: int, rule: int, step: "_Step", explore: bool) -> torch.Tensor | None:
         """rl.reach_unplanned: where the plan knows no way on (no action of this state has value),

@@ -190,7 +190,10 @@ def observe(
     codes [T + 1, V]: rows 0..T (the command issued at row t in its motor columns);
     activated, succeeded [T, R]: rule r's E1 seen at row t + 1, and whether E2 followed.
     Transition t goes from row t to row t + 1 under row t's command; with settle_steps k it
-    counts only once that command's qualitative action has been held k rows."""
+    counts only once that command's qualitative action has been held k rows. A problem whose
+    actions are motions (rl.actions motions) takes as transition t's action the motion row
+    t + 1 saw (its directions of change), every transition counted: what was seen is what
+    was done, so there is no command's aftermath to settle."""
     if len(codes) < 2:
         return
     keep = None
@@ -200,7 +203,8 @@ def observe(
             continue
         context = codes[:, problem.context]
         states = (context * cells.strides(torch.tensor(problem.state_sizes))).sum(1)
-        actions = (codes[:-1, problem.motors] * cells.strides(torch.tensor(problem.action_sizes))).sum(1)
+        acted = codes[1:, problem.motors] if problem.by_motion else codes[:-1, problem.motors]
+        actions = (acted * cells.strides(torch.tensor(problem.action_sizes))).sum(1)
         now, following = states[:-1], states[1:]
         if with_outcomes:
             fired = activated[:, rule]
@@ -209,8 +213,8 @@ def observe(
                 fired = torch.cat([torch.zeros(1, dtype=torch.bool), fired[:-1]])
                 outcome = torch.cat([torch.zeros(1, dtype=torch.long), outcome[:-1]])
             following = torch.where(fired, problem.n_states + outcome, following)
-        if settle_steps > 0:
-            if keep is None:  # every problem acts on the same motors
+        if settle_steps > 0 and not problem.by_motion:
+            if keep is None:  # every problem acting on the motors acts on the same motors
                 keep = settled(codes[:, problem.motors], settle_steps)
             now, actions, following = now[keep], actions[keep], following[keep]
         problem.model.add(now, actions, following, problem.n_states, problem.n_actions)

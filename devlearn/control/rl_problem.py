@@ -8,6 +8,11 @@ For a rule r = <C : E1 => E2> with |C| > 1 and Good(CPT(r)) non-empty the agent 
   actions  A = Q(ux) x Q(uy)            a qualitative value per motor; the motor takes a
                                         random real value inside it, held until the state
                                         changes or the context's real values stop changing
+           (rl.actions motions: A = Q(v1') x ... the directions of change of the state's
+           magnitudes, the motion each step saw, carried out by backchaining each moving
+           direction to a motor through the rules that predict it: where what a motor does
+           depends on other variables (a serial arm's pose), those rules' contexts say so,
+           and the plan's state need not)
   reward   1 on reaching Good(CPT(r)) (goal-reward representation), which ends the episode
   learner  tabular Sarsa(lambda), lambda = 0.9, gamma = 0.9, alpha = 1 / n(s, a),
            epsilon-greedy with epsilon = 0.25, episodes of at most 20 actions
@@ -52,6 +57,7 @@ class RLSettings:
     inherit_splits: bool = False  # model: a landmark's new cells take the transitions of the cell it split
     shelve_plans: bool = False  # a rule's plan given up for a new context is kept, and taken back if it returns
     keep_plan_variables: bool = False  # a rule's plan keeps its variables while the rule's context lies within them
+    actions: str = "motors"  # a plan's actions: "motors" (a qualitative value per motor, paper 3) or "motions" (below)
 
     @property
     def planned(self) -> bool:
@@ -69,6 +75,10 @@ class RLSettings:
             raise ValueError(f"rl.learner must be sarsa or model, got {self.learner!r}")
         if self.reward not in ("good", "e2"):
             raise ValueError(f"rl.reward must be good or e2, got {self.reward!r}")
+        if self.actions not in ("motors", "motions"):
+            raise ValueError(f"rl.actions must be motors or motions, got {self.actions!r}")
+        if self.actions == "motions" and not self.planned:
+            raise ValueError("rl.actions=motions needs rl.learner=model (its actions are the motions seen)")
         if self.goal_prior_failures < 0:
             raise ValueError(f"rl.goal_prior_failures must be >= 0, got {self.goal_prior_failures}")
 
@@ -148,12 +158,14 @@ class RLProblem(Policy):
         motors: list[int],
         action_sizes: list[int],
         settings: RLSettings,
+        by_motion: bool = False,
     ):
         self.rule_uid = rule_uid
         self.context = list(context)  # variable ids, most significant first (as CPT(r))
         self.state_sizes = list(state_sizes)
-        self.motors = list(motors)
+        self.motors = list(motors)  # the action's variables: the motors, or (by_motion) directions of change
         self.action_sizes = list(action_sizes)
+        self.by_motion = by_motion  # an action is the motion seen (rl.actions motions), not the command
         self.settings = settings
         self.row_of: dict[int, int] = {}  # state index -> row of the tables
         self.q = torch.zeros(0, self.n_actions, dtype=torch.float64)
@@ -185,7 +197,7 @@ class RLProblem(Policy):
         return self._strides
 
     def action_codes(self, action: int) -> list[int]:
-        """Action index -> one qualitative value per motor."""
+        """Action index -> one qualitative value per action variable (motor, or direction)."""
         return cells.cell_codes(action, self.action_sizes)
 
     @property
@@ -319,12 +331,19 @@ class RLProblem(Policy):
             "episodes": self.episodes,
             "reached": self.reached,
             "model": self.model.state_dict(),
+            **({"by_motion": True} if self.by_motion else {}),
         }
 
     @classmethod
     def from_state(cls, state: dict, settings: RLSettings) -> "RLProblem":
         problem = cls(
-            state["rule_uid"], state["context"], state["state_sizes"], state["motors"], state["action_sizes"], settings
+            state["rule_uid"],
+            state["context"],
+            state["state_sizes"],
+            state["motors"],
+            state["action_sizes"],
+            settings,
+            state.get("by_motion", False),
         )
         from devlearn.checkpoints import expect_shape
 
@@ -351,9 +370,10 @@ class RLProblems:
     its variables: contexts chosen on 200 activations flip on noise, {cx, cy} to {by, cy} and
     back, and each return otherwise starts the plan from nothing."""
 
-    def __init__(self, motors: list[int], settings: RLSettings):
+    def __init__(self, motors: list[int], settings: RLSettings, rates: dict[int, int] | None = None):
         self.motors = motors
         self.settings = settings
+        self.rates = rates or {}  # magnitude -> its direction of change (rl.actions motions)
         self.problems: dict[int, RLProblem] = {}
         self.shelf: dict[int, RLProblem] = {}  # rule uid -> the plan it gave up last (rl.shelve_plans)
         self.generated = 0
@@ -420,13 +440,15 @@ class RLProblems:
                     if self.shelf[uid] is shelved:
                         del self.shelf[uid]
                     continue
+                actions = self.action_variables(context)
                 alive[uid] = RLProblem(
                     uid,
                     context,
                     [int(sizes[v]) for v in context],
-                    self.motors,
-                    [int(sizes[m]) for m in self.motors],
+                    actions,
+                    [int(sizes[m]) for m in actions],
                     self.settings,
+                    actions != self.motors,
                 )
                 posed.append(alive[uid])
                 self.generated += 1
@@ -434,6 +456,16 @@ class RLProblems:
         living = set(rules.uid.tolist())
         self.shelf = {uid: problem for uid, problem in self.shelf.items() if uid in living}
         return posed
+
+    def action_variables(self, context: list[int]) -> list[int]:
+        """A plan's action variables: the motors, or with rl.actions motions the directions of
+        change of its state's magnitudes (a plan over cx, cy acts by cx', cy'); the motors where
+        its state has none."""
+        if self.settings.actions == "motions":
+            directions = [self.rates[v] for v in context if v in self.rates]
+            if directions:
+                return directions
+        return self.motors
 
     def remap(self, insertion: Insertion) -> None:
         for problem in [*self.problems.values(), *self.shelf.values()]:
