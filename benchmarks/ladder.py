@@ -117,6 +117,7 @@ def perfect_knowledge(
     plan_pose: list[tuple[str, list[float]]] | None = None,
     hand_commanded: bool = False,
     motion_pose: list[tuple[str, list[float]]] | None = None,
+    sign_strokes: bool = False,
 ) -> list[str]:
     """Write rung 0's landmarks and rules into the learner's abstraction, count their CPTs from
     `fill_steps` timesteps of experience, freeze the abstraction; returns the rules.
@@ -187,7 +188,7 @@ def perfect_knowledge(
     for r, (_, _, context) in enumerate(rules):
         model.rules.context[r, : len(context)] = torch.tensor(context, dtype=torch.long)
     if experience == "strokes":
-        scripted_strokes(model, world, fill_steps, seed, learner.knowledge.absorb, hand_commanded)
+        scripted_strokes(model, world, fill_steps, seed, learner.knowledge.absorb, hand_commanded, sign_strokes)
     else:
         babble_with(learner, fill_steps, seed)
     learner.knowledge.refresh()
@@ -248,7 +249,13 @@ def babbled_knowledge(learner: AutonomousLearner, steps: int, seed: int) -> list
 
 
 def scripted_strokes(
-    model, world: WorldDeclaration, steps: int, seed: int, learned=lambda changes: None, hand_commanded: bool = False
+    model,
+    world: WorldDeclaration,
+    steps: int,
+    seed: int,
+    learned=lambda changes: None,
+    hand_commanded: bool = False,
+    sign_strokes: bool = False,
 ) -> None:
     """The world under straight strokes: the hand placed beside one of the block's four faces
     (0.2-6 beyond it, up to 3 off its axis), a few steps at rest, then held 10-40 steps: half
@@ -296,6 +303,11 @@ def scripted_strokes(
             toward[0, axis] = -side
             jacobian = torch.from_numpy(arm.jacobian(variables[angles][None].numpy()))
             command = torques_along(jacobian, toward, geometry.dead_zone, strength - geometry.dead_zone)[0]
+            if sign_strokes:  # the torques' ways only, each at its own strength: what a rule can ask
+                strengths = torch.tensor(
+                    [uniform(SEEN_MOTION[world.name], geometry.motor_high) for _ in range(2)], dtype=torch.float64
+                )
+                command = torch.sign(command) * strengths
         else:
             command[push[0]] = push[1] * strength
         hold = int(torch.randint(10, 41, (), generator=generator))
@@ -307,6 +319,50 @@ def scripted_strokes(
             done += 1
     learned(model.restart_stream())
     batched.close()
+
+
+def motion_fidelity(learner, seed: int, hands: int = 300, steps: int = 3) -> dict:
+    """rl.actions motions: how the controller carries out each motion of a plan over (cx, cy).
+    From `hands` hand positions drawn over the placement box (the block out of the way), each
+    of the eight moving motions' command (`Controller._motion_command`, as a plan would issue
+    it) held `steps` steps: the share that moved the hand exactly that way (each direction of
+    the motion, and no other, past 0.03 a step on average), and the share whose moving
+    directions were right whatever the still one did. Keyed "cx' cy'" by sign (+, 0, -)."""
+    from devlearn.control.explore import Controller, _Step
+    from devlearn.control.rl_problem import RLProblem
+
+    knowledge, world = learner.knowledge, learner.context.world
+    spaces = knowledge.abstraction.spaces
+    directions, hand_columns = world.indices(["cx_dot", "cy_dot"]), world.indices(["hx", "hy"])
+    problem = RLProblem(-1, world.indices(["cx", "cy"]), [1, 1], directions, [3, 3], knowledge.problems.settings, True)
+    controller = Controller(knowledge, torch.Generator().manual_seed(seed + 5), 1)
+    batched = world.training_world(WorldConfig(), seed + 7)
+    generator = torch.Generator().manual_seed(seed + 11)
+    low, high = torch.tensor(batched.geometry.reach_low), torch.tensor(batched.geometry.reach_high)
+    exact, moving, tried = {}, {}, 0
+    while tried < hands:
+        hand = (low + (high - low) * torch.rand(2, generator=generator, dtype=torch.float64))[None]
+        if not bool(batched.geometry.within_reach(hand)):
+            continue
+        tried += 1
+        for action in range(9):
+            wanted = [c - 1 for c in problem.action_codes(action)]
+            if wanted == [0, 0]:
+                continue
+            before = batched.reset(hand_xy=hand, block_xy=hand + 8.0)  # the block far enough away
+            command = controller._motion_command(0, problem, action, _Step(knowledge, spaces.code(before), before))
+            after = before
+            for _ in range(steps):
+                after = batched.step(torch.from_numpy(command)[None])
+            moved = ((after - before)[0, hand_columns] / steps).numpy()
+            seen = [0 if abs(m) <= 0.03 else (1 if m > 0 else -1) for m in moved]
+            key = " ".join("+0-"[1 - w] for w in wanted)
+            exact[key] = exact.get(key, 0) + (seen == wanted)
+            moving[key] = moving.get(key, 0) + all(s_ == w for s_, w in zip(seen, wanted) if w)
+    batched.close()
+    return {
+        key: {"exact": round(exact[key] / tried, 2), "moving_right": round(moving[key] / tried, 2)} for key in exact
+    }
 
 
 def evaluation(learner, cfg, hand_commanded: bool = False) -> dict:
@@ -441,6 +497,16 @@ def main(argv=None) -> None:
         help="rung 0: rules from each motor to each way of cx', cy' with this variable (repeatable) in their context",
     )
     parser.add_argument(
+        "--motion-fidelity",
+        action="store_true",
+        help="rung 0 with rl.actions=motions: how often each motion's command moves the hand that way",
+    )
+    parser.add_argument(
+        "--sign-strokes",
+        action="store_true",
+        help="rung 0, serial arm: strokes toward the block take the torques' ways, each at its own strength",
+    )
+    parser.add_argument(
         "--hand-commanded",
         action="store_true",
         help="rung 0, serial arm, --practice 0: its motors command the hand's motion (HandCommandedSerialArm)",
@@ -476,7 +542,16 @@ def main(argv=None) -> None:
         plan_pose = [parse_pose(text) for text in args.plan_pose]
         motion_pose = [parse_pose(text) for text in args.motion_rules]
         rules = perfect_knowledge(
-            learner, args.fill, args.seed, args.experience, landmarks, pose, plan_pose, args.hand_commanded, motion_pose
+            learner,
+            args.fill,
+            args.seed,
+            args.experience,
+            landmarks,
+            pose,
+            plan_pose,
+            args.hand_commanded,
+            motion_pose,
+            args.sign_strokes,
         )
     else:
         rules = babbled_knowledge(learner, args.fill, args.seed)
@@ -486,6 +561,10 @@ def main(argv=None) -> None:
         ),
         flush=True,
     )
+    if args.motion_fidelity:
+        print(
+            json.dumps({"rung": args.rung, "seed": args.seed, "motion_fidelity": motion_fidelity(learner, args.seed)})
+        )
     session = AutonomousTraining(
         learner, TrainingSetup(project_config.world_config(cfg), project_config.task(cfg), args.seed)
     )

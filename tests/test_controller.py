@@ -586,3 +586,32 @@ def test_a_motion_action_moves_by_the_motor_whose_rule_succeeds_in_this_pose():
     controller._keep_moving(0, problem, crossed)
     assert controller.command[0][1] > 300 and controller.command[0][0] == 0.0
     assert (controller.command[1] == before[1]).all()
+
+
+@pytest.mark.parametrize("avoid", [False, True])
+def test_an_action_that_moved_nothing_is_not_taken_again_from_the_same_state_when_asked(avoid):
+    """explore.avoid_stuck, planted: the plan's best action from (cx < 0, cy < 0) is "down"
+    (Q 0.5), but here it moves nothing (the hand stands at a limit). Once it has stood still
+    for still_steps, the greedy plan takes it again without the switch (the trap), and with it
+    the next best ("right", Q 0.4), until the state changes."""
+    settings = RLSettings(learner="model", reward="e2")
+    explore = ExploreSettings(babble_probability=0.0, avoid_stuck=avoid)
+    model, knowledge = knowledge_with([CX, CY], explore, rl=settings)
+    problem = knowledge.problems.get(int(model.rules.uid[0]))
+    start = state(model, -1.0, -1.0)
+    down, right = 3 * problem.action_sizes[1] + 0, 6 * problem.action_sizes[1] + 3  # uy < -300; ux > 300
+    row = problem._row(problem.state(start[0]))
+    problem.q[row, down], problem.q[row, right] = 0.5, 0.4
+    controller = OneWorld(knowledge, torch.Generator().manual_seed(0))
+    controller.act(*start, goal(model), explore=False)
+    assert controller.mode is Mode.RL and controller.rl.action == down
+    for _ in range(explore.still_steps + 1):  # nothing moves: the action ends, still
+        controller.act(*start, goal(model), explore=False)
+    assert controller.mode is Mode.RL and controller.rl.taken == 1
+    assert controller.rl.action == (right if avoid else down)
+    if avoid:
+        for _ in range(explore.still_steps + 1):  # "right" moves nothing either: the third best, untried
+            controller.act(*start, goal(model), explore=False)
+        assert controller.rl.action not in (down, right)
+        controller.act(*state(model, 1.0, -1.0), goal(model), explore=False)  # the state changed: all again
+        assert controller.batched.rl_stuck[0] == frozenset()

@@ -52,6 +52,7 @@ class ExploreSettings:
     max_action_steps: int = 50
     competence_progress: bool = False  # w_r = max(epsilon, I_r P_r + CP_r): practice while competence changes
     competence_window: int = 10  # CP_r compares the success of the last this many attempts with the ones before
+    avoid_stuck: bool = False  # an RL action that moved nothing is not chosen again from that state this episode
 
     def __post_init__(self) -> None:
         if self.competence_window < 1:
@@ -248,9 +249,9 @@ class Controller:
         self.rl_taken = np.zeros(n, dtype=np.int64)  # primitive actions completed this episode before this one
         self.rl_still = np.zeros(n, dtype=np.int64)  # steps the context's real values have not moved
         self.rl_previous: list[np.ndarray | None] = [None] * n  # the context's real values a step ago
-        self.rl_executed: list[np.ndarray | None] = [
-            None
-        ] * n  # rl.actions motions: the codes its command was chosen in
+        # rl.actions motions: the codes each world's motion command was chosen in (None: not a motion)
+        self.rl_executed: list[np.ndarray | None] = [None] * n
+        self.rl_stuck: list[frozenset] = [frozenset()] * n  # explore.avoid_stuck: actions that moved nothing from here
         # training attempts (competence progress): the rule uid under way (-1: none), whether E2
         # has followed its E1, and whether E2's variable was in E2's range at the last step after E1
         self.attempt = np.full(n, -1, dtype=np.int64)
@@ -447,6 +448,7 @@ class Controller:
             return self._fire(w, rule, step)
         if explore:
             problem.start_episode()
+        self.rl_stuck[w] = frozenset()
         state = problem.state(step.codes[w])
         action = knowledge.policy(problem, not explore).choose(state, explore, self.generator)
         self.mode[w] = RL
@@ -538,7 +540,11 @@ class Controller:
             if explore:
                 problem.update(state, action, 1.0, None, None)
             return self._fire(w, rule, step)
-        next_action = knowledge.policy(problem, not explore).choose(new_state, explore, self.generator)
+        if knowledge.explore.avoid_stuck:  # an action that moved nothing here is not taken again from here
+            stuck = new_state == state and self.rl_still[w] >= knowledge.explore.still_steps
+            self.rl_stuck[w] = (self.rl_stuck[w] | {action}) if stuck else frozenset()
+        policy = knowledge.policy(problem, not explore)
+        next_action = policy.choose(new_state, explore, self.generator, self.rl_stuck[w])
         if explore:
             problem.update(state, action, 0.0, new_state, next_action)
         if taken >= problem.settings.max_actions:

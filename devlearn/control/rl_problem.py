@@ -119,14 +119,23 @@ class Policy:
         row = self.row_of.get(state)
         return row is not None and bool(self.q.numpy()[row].max() > 0)
 
-    def choose(self, state: int, explore: bool, generator: torch.Generator) -> int:
-        """epsilon-greedy (greedy when not exploring); ties broken at random."""
+    def choose(self, state: int, explore: bool, generator: torch.Generator, excluded: frozenset = frozenset()) -> int:
+        """epsilon-greedy (greedy when not exploring); ties broken at random. The greedy choice
+        passes over the `excluded` actions (explore.avoid_stuck) unless they are all there are."""
         if explore and float(torch.rand((), generator=generator)) < self.epsilon:
             return int(torch.randint(self.n_actions, (), generator=generator))
+        if len(excluded) >= self.n_actions:
+            excluded = frozenset()
         row = self.row_of.get(state)
         if row is None:  # never visited: every action ties at 0
-            return int(torch.randint(self.n_actions, (), generator=generator))
-        values = self.q.numpy()[row]
+            if not excluded:
+                return int(torch.randint(self.n_actions, (), generator=generator))
+            values = np.zeros(self.n_actions)
+        else:
+            values = self.q.numpy()[row]
+        if excluded:
+            values = values.copy()
+            values[list(excluded)] = -np.inf
         best = np.flatnonzero(values == values.max())  # numpy: read at every RL action, on one row
         return int(best[int(torch.randint(len(best), (), generator=generator))])
 
