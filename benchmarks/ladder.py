@@ -43,6 +43,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import math
 import time
 
 import torch
@@ -55,6 +56,7 @@ from devlearn.agent import AutonomousLearner, AutonomousTraining
 from devlearn.config import CONF_DIR
 from devlearn.learner import TrainingSetup
 from devlearn.model.babble import babble
+from devlearn.qualitative import cells
 from devlearn.registry import make_learner
 from devlearn.task.evaluator import evaluate
 from devlearn.world.declaration import WorldDeclaration
@@ -365,6 +367,86 @@ def motion_fidelity(learner, seed: int, hands: int = 300, steps: int = 3) -> dic
     }
 
 
+def diagonal_motions_only(learner) -> None:
+    """A fixture for rung 0 with rl.actions=motions: each motion plan's model forgets the steps
+    whose motion was straight (one direction still, the other not), so its plans move the hand
+    diagonally or not at all, the motions a pair of torque ways can make."""
+    for problem in learner.knowledge.problems.problems.values():
+        if not problem.by_motion:
+            continue
+        _, actions, _ = problem.model.decode(problem.n_states, problem.n_actions)
+        ways = torch.stack([actions // 3, actions % 3], dim=1)  # each direction's code: 0 down, 1 still, 2 up
+        straight = (ways == 1).sum(1) == 1
+        problem.model.keys, problem.model.counts = problem.model.keys[~straight], problem.model.counts[~straight]
+    learner.knowledge.refresh()
+
+
+class JointMotions:
+    """A fixture for rung 0 with rl.actions=motions: a motion's command chosen for all its
+    directions together, from counts of what each pair of torque ways did in each pose cell.
+    `steps` timesteps of the world under torque pairs (each torque still, or past where its
+    motion is seen either way, at its own strength; held 6-12 steps from reachable hands) count
+    n(pose cell, the torques' ways, the motion seen next: signs of cx', cy'); a motion is then
+    carried out by the pair of ways that made it most often in the pose cell it is asked in
+    (at least `min_count` tries), each torque at a random strength inside its way. What the
+    controller could do if its rules held both torques in their antecedent."""
+
+    def __init__(self, learner, pose: list[tuple[str, list[float]]], steps: int, seed: int, min_count: int = 5):
+        world, spaces = learner.context.world, learner.abstraction.spaces
+        self.pose = [world.index(name) for name, _ in pose]
+        self.torques = world.indices(["tau1", "tau2"])
+        self.directions = world.indices(["cx_dot", "cy_dot"])
+        self.spaces, self.min_count, self.seen = spaces, min_count, SEEN_MOTION[world.name]
+        self.sizes = [spaces.n_values(v) for v in self.pose]
+        self.counts = torch.zeros(math.prod(self.sizes), 9, 9)  # pose cell, ways (3 x 3), motion (3 x 3)
+        self.generator = torch.Generator().manual_seed(seed + 31)
+        batched = world.training_world(WorldConfig(), seed + 37)
+        geometry = batched.geometry
+        low, high = torch.tensor(geometry.reach_low), torch.tensor(geometry.reach_high)
+        done = 0
+        while done < steps:
+            hand = (low + (high - low) * torch.rand(2, generator=self.generator, dtype=torch.float64))[None]
+            if not bool(geometry.within_reach(hand)):
+                continue
+            variables = batched.reset(hand_xy=hand, block_xy=hand + 8.0)[0]
+            ways = torch.randint(3, (2,), generator=self.generator)
+            command = self.command_for(ways)
+            for _ in range(int(torch.randint(6, 13, (), generator=self.generator))):
+                cell = self.cell(spaces.code(variables))
+                variables = batched.step(command[None])[0]
+                moved = (spaces.code(variables)[self.directions] > 1).long() - (
+                    spaces.code(variables)[self.directions] < 1
+                ).long()
+                self.counts[cell, int(ways[0] * 3 + ways[1]), int((moved[0] + 1) * 3 + moved[1] + 1)] += 1
+                done += 1
+        batched.close()
+
+    def cell(self, codes) -> int:
+        return cells.cell_index([int(codes[v]) for v in self.pose], self.sizes)
+
+    def command_for(self, ways: torch.Tensor) -> torch.Tensor:
+        """Ways (0 back, 1 still, 2 forward) -> torques: still 0, else past where motion is seen."""
+        strength = self.seen + (1000.0 - self.seen) * torch.rand(2, generator=self.generator, dtype=torch.float64)
+        return (ways.to(torch.float64) - 1.0) * strength
+
+    def install(self) -> None:
+        """Every Controller in this process carries out motions this way (a fixture, not a setting)."""
+        from devlearn.control.explore import Controller
+
+        fixture = self
+
+        def _motion_command(controller, w, problem, action, step):
+            codes = [c - 1 for c in problem.action_codes(action)]
+            tried = fixture.counts[fixture.cell(step.codes_np[w])]  # [ways, motion]
+            totals = tried.sum(1)
+            share = tried[:, (codes[0] + 1) * 3 + codes[1] + 1] / totals.clamp(min=1)
+            share[totals < fixture.min_count] = -1.0
+            best = int(share.argmax())
+            return fixture.command_for(torch.tensor([best // 3, best % 3])).numpy()
+
+        Controller._motion_command = _motion_command
+
+
 def evaluation(learner, cfg, hand_commanded: bool = False) -> dict:
     row = {}
     for regime in ("hard", "uniform"):
@@ -497,6 +579,18 @@ def main(argv=None) -> None:
         help="rung 0: rules from each motor to each way of cx', cy' with this variable (repeatable) in their context",
     )
     parser.add_argument(
+        "--diagonal-motions",
+        action="store_true",
+        help="rung 0, rl.actions=motions: the plans forget straight motions (diagonal_motions_only)",
+    )
+    parser.add_argument(
+        "--joint-motions",
+        type=int,
+        default=0,
+        metavar="STEPS",
+        help="rung 0, rl.actions=motions: motions carried out by torque pairs counted over STEPS steps",
+    )
+    parser.add_argument(
         "--motion-fidelity",
         action="store_true",
         help="rung 0 with rl.actions=motions: how often each motion's command moves the hand that way",
@@ -561,6 +655,10 @@ def main(argv=None) -> None:
         ),
         flush=True,
     )
+    if args.diagonal_motions:
+        diagonal_motions_only(learner)
+    if args.joint_motions:
+        JointMotions(learner, motion_pose, args.joint_motions, args.seed).install()
     if args.motion_fidelity:
         print(
             json.dumps({"rung": args.rung, "seed": args.seed, "motion_fidelity": motion_fidelity(learner, args.seed)})
