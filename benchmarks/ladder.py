@@ -323,6 +323,15 @@ def scripted_strokes(
     batched.close()
 
 
+def reachable_hand(geometry, generator: torch.Generator) -> torch.Tensor:
+    """[1, 2] a hand position drawn uniformly over the placement box where the arm reaches."""
+    low, high = torch.tensor(geometry.reach_low), torch.tensor(geometry.reach_high)
+    while True:
+        hand = (low + (high - low) * torch.rand(2, generator=generator, dtype=torch.float64))[None]
+        if bool(geometry.within_reach(hand)):
+            return hand
+
+
 def motion_fidelity(learner, seed: int, hands: int = 300, steps: int = 3) -> dict:
     """rl.actions motions: how the controller carries out each motion of a plan over (cx, cy).
     From `hands` hand positions drawn over the placement box (the block out of the way), each
@@ -340,13 +349,9 @@ def motion_fidelity(learner, seed: int, hands: int = 300, steps: int = 3) -> dic
     controller = Controller(knowledge, torch.Generator().manual_seed(seed + 5), 1)
     batched = world.training_world(WorldConfig(), seed + 7)
     generator = torch.Generator().manual_seed(seed + 11)
-    low, high = torch.tensor(batched.geometry.reach_low), torch.tensor(batched.geometry.reach_high)
-    exact, moving, tried = {}, {}, 0
-    while tried < hands:
-        hand = (low + (high - low) * torch.rand(2, generator=generator, dtype=torch.float64))[None]
-        if not bool(batched.geometry.within_reach(hand)):
-            continue
-        tried += 1
+    exact, moving = {}, {}
+    for _ in range(hands):
+        hand = reachable_hand(batched.geometry, generator)
         for action in range(9):
             wanted = [c - 1 for c in problem.action_codes(action)]
             if wanted == [0, 0]:
@@ -363,7 +368,7 @@ def motion_fidelity(learner, seed: int, hands: int = 300, steps: int = 3) -> dic
             moving[key] = moving.get(key, 0) + all(s_ == w for s_, w in zip(seen, wanted) if w)
     batched.close()
     return {
-        key: {"exact": round(exact[key] / tried, 2), "moving_right": round(moving[key] / tried, 2)} for key in exact
+        key: {"exact": round(exact[key] / hands, 2), "moving_right": round(moving[key] / hands, 2)} for key in exact
     }
 
 
@@ -394,29 +399,24 @@ class JointMotions:
     def __init__(self, learner, pose: list[tuple[str, list[float]]], steps: int, seed: int, min_count: int = 5):
         world, spaces = learner.context.world, learner.abstraction.spaces
         self.pose = [world.index(name) for name, _ in pose]
-        self.torques = world.indices(["tau1", "tau2"])
         self.directions = world.indices(["cx_dot", "cy_dot"])
         self.spaces, self.min_count, self.seen = spaces, min_count, SEEN_MOTION[world.name]
         self.sizes = [spaces.n_values(v) for v in self.pose]
         self.counts = torch.zeros(math.prod(self.sizes), 9, 9)  # pose cell, ways (3 x 3), motion (3 x 3)
         self.generator = torch.Generator().manual_seed(seed + 31)
         batched = world.training_world(WorldConfig(), seed + 37)
-        geometry = batched.geometry
-        low, high = torch.tensor(geometry.reach_low), torch.tensor(geometry.reach_high)
+        self.high = batched.geometry.motor_high
         done = 0
         while done < steps:
-            hand = (low + (high - low) * torch.rand(2, generator=self.generator, dtype=torch.float64))[None]
-            if not bool(geometry.within_reach(hand)):
-                continue
+            hand = reachable_hand(batched.geometry, self.generator)
             variables = batched.reset(hand_xy=hand, block_xy=hand + 8.0)[0]
             ways = torch.randint(3, (2,), generator=self.generator)
             command = self.command_for(ways)
+            codes = spaces.code(variables)
             for _ in range(int(torch.randint(6, 13, (), generator=self.generator))):
-                cell = self.cell(spaces.code(variables))
-                variables = batched.step(command[None])[0]
-                moved = (spaces.code(variables)[self.directions] > 1).long() - (
-                    spaces.code(variables)[self.directions] < 1
-                ).long()
+                cell = self.cell(codes)
+                codes = spaces.code(batched.step(command[None])[0])
+                moved = torch.sign(codes[self.directions] - 1)  # a direction's codes: 0, 1 (still), 2
                 self.counts[cell, int(ways[0] * 3 + ways[1]), int((moved[0] + 1) * 3 + moved[1] + 1)] += 1
                 done += 1
         batched.close()
@@ -426,7 +426,7 @@ class JointMotions:
 
     def command_for(self, ways: torch.Tensor) -> torch.Tensor:
         """Ways (0 back, 1 still, 2 forward) -> torques: still 0, else past where motion is seen."""
-        strength = self.seen + (1000.0 - self.seen) * torch.rand(2, generator=self.generator, dtype=torch.float64)
+        strength = self.seen + (self.high - self.seen) * torch.rand(2, generator=self.generator, dtype=torch.float64)
         return (ways.to(torch.float64) - 1.0) * strength
 
     def install(self) -> None:

@@ -487,13 +487,14 @@ class Controller:
         command = np.full(len(knowledge.motors), knowledge.backchainer.rest)
         chosen = np.zeros(len(knowledge.motors), dtype=bool)
         for variable, code in zip(problem.motors, problem.action_codes(action)):
-            if code == 2 * spaces.values(variable).index(0.0) + 1:
+            if code == spaces.code_value(variable, 0.0):
                 continue  # this direction stays at 0: nothing to bring about
             moved = step.backchain((variable, code, code), w, self.generator)
             if moved is None:
                 continue
-            setting = (moved.numpy() != knowledge.backchainer.rest) & ~chosen
-            command[setting] = moved.numpy()[setting]
+            moved = moved.numpy()
+            setting = (moved != knowledge.backchainer.rest) & ~chosen
+            command[setting] = moved[setting]
             chosen |= setting
         return command
 

@@ -127,12 +127,9 @@ class Policy:
         if len(excluded) >= self.n_actions:
             excluded = frozenset()
         row = self.row_of.get(state)
-        if row is None:  # never visited: every action ties at 0
-            if not excluded:
-                return int(torch.randint(self.n_actions, (), generator=generator))
-            values = np.zeros(self.n_actions)
-        else:
-            values = self.q.numpy()[row]
+        if row is None and not excluded:  # never visited: every action ties at 0
+            return int(torch.randint(self.n_actions, (), generator=generator))
+        values = np.zeros(self.n_actions) if row is None else self.q.numpy()[row]
         if excluded:
             values = values.copy()
             values[list(excluded)] = -np.inf
