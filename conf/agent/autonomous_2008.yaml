@@ -64,7 +64,7 @@ rl:                            # the RL problem of each rule with |C| > 1 and Go
   inherit_splits: false        # off: a split cell's transitions are dropped; measured: docs/ablations.md#inherit-splits
   shelve_plans: false          # off: a plan given up for a new context is gone; measured: docs/ablations.md#judge-and-shelve
   keep_plan_variables: false   # off: a plan is posed again when its variables change; measured: docs/ablations.md#keep-plans
-  actions: motors              # a plan's actions: the motors' values (paper 3); motions: its variables' directions, backchained (docs/ladder.md)
+  actions: motors              # a plan's actions: the motors' values (paper 3); motions: its variables' directions, our choice; measured: docs/ladder.md
 explore:                       # the activation loop (paper §4)
   babble_probability: 0.2      # a random motor babbling action with this probability; paper §4
   min_weight: 0.001            # w_r = max(epsilon, I_r P_r), epsilon = 0.001; paper §4
@@ -78,4 +78,4 @@ explore:                       # the activation loop (paper §4)
   max_action_steps: 50         # ... or after this many steps (2.5 s); our choice
   competence_progress: false   # off: w_r = max(epsilon, I_r P_r) (paper §4); measured: docs/ablations.md#competence-progress
   competence_window: 10        # training attempts per window of the competence progress CP_r; our choice
-  avoid_stuck: false           # off: a plan may take again, from the same state, the action that just moved nothing; docs/ladder.md
+  avoid_stuck: false           # off: a plan may retake, from the same state, the action that just moved nothing; our choice; measured: docs/ladder.md
