@@ -456,9 +456,14 @@ def evaluation(learner, cfg, hand_commanded: bool = False) -> dict:
             world = HandCommandedSerialArm(
                 len(trials), dataclasses.replace(world_config, block_resets=False), trials.seed
             )
-        summary = evaluate(learner, trials, world_config, project_config.task(cfg), world=world).summary()
+        arm = getattr(learner.context.geometry, "arm", None)
+        result = evaluate(learner, trials, world_config, project_config.task(cfg), world=world, record=arm is not None)
+        summary = result.summary()
         row[regime] = summary["success_rate"]
         row[f"{regime}_wrong"], row[f"{regime}_timeouts"] = summary["wrong_direction"], summary["timeouts"]
+        if arm is not None:  # where the serial arm's time-outs end: a joint against its limit, or not
+            angles, _ = arm.inverse(result.path[-1, :, :2].numpy())
+            row[f"{regime}_timeouts_at_limit"] = int((arm.at_limit(angles) & (result.outcome == 0).numpy()).sum())
     return row
 
 

@@ -39,6 +39,22 @@ def test_forward_kinematics_match_the_physics_and_inverse_kinematics_undo_them()
     assert not reachable.any()
 
 
+def test_a_pose_at_a_joint_limit_is_told_from_one_inside_them():
+    shoulder, elbow = ARM.shoulder_range, ARM.elbow_range
+    poses = np.array(
+        [
+            [shoulder[0], 1.0],
+            [0.5, elbow[1]],
+            [shoulder[1] - 0.01, 1.0],
+            [0.5, 1.0],
+            [shoulder[0] + 0.2, elbow[1] - 0.2],
+        ]
+    )
+    assert ARM.at_limit(poses).tolist() == [True, True, True, False, False]
+    back, _ = ARM.inverse(ARM.forward(poses[:2]))  # read back from the hand's place, as the ladder reads a trial's end
+    assert ARM.at_limit(back).all()
+
+
 @pytest.mark.parametrize("joint", [0, 1])
 def test_a_torque_inside_the_dead_zone_moves_no_joint_and_one_past_it_does(joint):
     start = np.array([0.8, 1.4])

@@ -64,6 +64,14 @@ class SerialArm:
             axis=-2,
         )
 
+    def at_limit(self, angles: np.ndarray, margin: float = 0.05) -> np.ndarray:
+        """[..., 2] joint angles -> [...] bool: a joint within `margin` rad of (or past) one of
+        its limits, where a torque pushing that way turns nothing."""
+        angles = np.asarray(angles, dtype=np.float64)
+        low = np.array([self.shoulder_range[0], self.elbow_range[0]])
+        high = np.array([self.shoulder_range[1], self.elbow_range[1]])
+        return ((angles <= low + margin) | (angles >= high - margin)).any(axis=-1)
+
     def inverse(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """[..., 2] hand positions -> ([..., 2] joint angles, [...] reachable): the elbow bends
         the one way its limits allow; a point out of reach, or past a joint limit, is not
