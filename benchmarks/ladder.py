@@ -30,8 +30,9 @@ A failing rung says where the fault is.
           a row for such a setting costs evaluations, not runs.
 
 Prints one JSON line per evaluation (timestep 0 = before any practice) with `rung`, `seed`,
-`practice_steps`, `hard`, `uniform` and their wrong-direction and time-out counts, and a
-last line with the final rates. Overrides are Hydra's (e.g. agent.rl.epsilon=0.1), on the
+`practice_steps`, `hard`, `uniform` and their wrong-direction and time-out counts (on the
+serial arm also the time-outs that end with a joint at its limit), and a last line with the
+final rates. Overrides are Hydra's (e.g. agent.rl.epsilon=0.1), on the
 paper's configuration (`--agent autonomous_2008`, which the tables' rows name their switches
 against) unless `--agent autonomous` (the default agent, its measured switches on).
 
@@ -120,6 +121,7 @@ def perfect_knowledge(
     hand_commanded: bool = False,
     motion_pose: list[tuple[str, list[float]]] | None = None,
     sign_strokes: bool = False,
+    stroke_reach: tuple[float, float] = (6.0, 3.0),
 ) -> list[str]:
     """Write rung 0's landmarks and rules into the learner's abstraction, count their CPTs from
     `fill_steps` timesteps of experience, freeze the abstraction; returns the rules.
@@ -133,7 +135,8 @@ def perfect_knowledge(
     motion_pose: variables with their landmarks, the context of added rules from each motor past
     where its motion is seen to each way of cx' and cy' (`<{q1, q2} : tau1 -> (500, inf) => cx'
     -> (0, inf)>`: which torque moves the hand which way in which pose, for plans whose actions
-    are motions, rl.actions motions)."""
+    are motions, rl.actions motions); stroke_reach: how far from the block the strokes start
+    (scripted_strokes' reach)."""
     model, world = learner.abstraction, learner.context.world
     model.learning = False
     kind = "hand_commanded" if hand_commanded else world.name
@@ -190,7 +193,9 @@ def perfect_knowledge(
     for r, (_, _, context) in enumerate(rules):
         model.rules.context[r, : len(context)] = torch.tensor(context, dtype=torch.long)
     if experience == "strokes":
-        scripted_strokes(model, world, fill_steps, seed, learner.knowledge.absorb, hand_commanded, sign_strokes)
+        scripted_strokes(
+            model, world, fill_steps, seed, learner.knowledge.absorb, hand_commanded, sign_strokes, stroke_reach
+        )
     else:
         babble_with(learner, fill_steps, seed)
     learner.knowledge.refresh()
@@ -258,12 +263,14 @@ def scripted_strokes(
     learned=lambda changes: None,
     hand_commanded: bool = False,
     sign_strokes: bool = False,
+    reach: tuple[float, float] = (6.0, 3.0),
 ) -> None:
     """The world under straight strokes: the hand placed beside one of the block's four faces
-    (0.2-6 beyond it, up to 3 off its axis), a few steps at rest, then held 10-40 steps: half
-    the time a stroke toward the block (a touch from that side, or a miss when off its axis; on a
-    serial arm both torques, in the ratio that moves the hand that way), the other half one
-    motor pushed past where its motion is seen (SEEN_MOTION), the other at rest, any way."""
+    (0.2 to reach[0] beyond it, up to reach[1] off its axis; 6 and 3 unless asked), a few steps
+    at rest, then held 10-40 steps: half the time a stroke toward the block (a touch from that
+    side, or a miss when off its axis; on a serial arm both torques, in the ratio that moves the
+    hand that way), the other half one motor pushed past where its motion is seen (SEEN_MOTION),
+    the other at rest, any way."""
     if hand_commanded:
         batched = HandCommandedSerialArm(1, WorldConfig(world="serial_arm", block_resets=True), seed=seed + 211)
     else:
@@ -283,8 +290,8 @@ def scripted_strokes(
         block = low + 1.0 + (high - low - 2.0) * torch.rand(2, generator=generator, dtype=torch.float64)
         axis, side = int(torch.randint(2, (), generator=generator)), 1.0 if uniform(0, 1) < 0.5 else -1.0
         offset = torch.zeros(2, dtype=torch.float64)
-        offset[axis] = side * (geometry.contact_distance + uniform(0.2, 6.0))
-        offset[1 - axis] = uniform(-3.0, 3.0)
+        offset[axis] = side * (geometry.contact_distance + uniform(0.2, reach[0]))
+        offset[1 - axis] = uniform(-reach[1], reach[1])
         hand = (block + offset).clamp(low, high)
         if bool(((hand - block).abs() < geometry.contact_distance + 0.2).all()):
             continue  # the reach clipped the hand onto the block
@@ -606,6 +613,20 @@ def main(argv=None) -> None:
         help="rung 0, serial arm: strokes toward the block take the torques' ways, each at its own strength",
     )
     parser.add_argument(
+        "--stroke-reach",
+        type=float,
+        nargs=2,
+        default=(6.0, 3.0),
+        metavar=("BEYOND", "OFF"),
+        help="rung 0: strokes start up to BEYOND past a face and up to OFF off its axis",
+    )
+    parser.add_argument(
+        "--relation-landmarks",
+        default=None,
+        metavar="V1,V2,...",
+        help="rung 0: more landmarks on cx and cy, beside the faces' (e.g. -6,6)",
+    )
+    parser.add_argument(
         "--hand-commanded",
         action="store_true",
         help="rung 0, serial arm, --practice 0: its motors command the hand's motion (HandCommandedSerialArm)",
@@ -637,6 +658,9 @@ def main(argv=None) -> None:
     start = time.perf_counter()
     if args.rung == 0:
         landmarks = babbled_relation_landmarks(cfg, args.fill, args.seed) if args.babbled_landmarks else None
+        if args.relation_landmarks:
+            values = [float(v) for v in args.relation_landmarks.split(",")]
+            landmarks = {**(landmarks or {}), **{r: values for r in learner.context.world.indices(["cx", "cy"])}}
         pose = parse_pose(args.pose) if args.pose else None
         plan_pose = [parse_pose(text) for text in args.plan_pose]
         motion_pose = [parse_pose(text) for text in args.motion_rules]
@@ -651,6 +675,7 @@ def main(argv=None) -> None:
             args.hand_commanded,
             motion_pose,
             args.sign_strokes,
+            tuple(args.stroke_reach),
         )
     else:
         rules = babbled_knowledge(learner, args.fill, args.seed)

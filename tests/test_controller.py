@@ -615,3 +615,25 @@ def test_an_action_that_moved_nothing_is_not_taken_again_from_the_same_state_whe
         assert controller.rl.action not in (down, right)
         controller.act(*state(model, 1.0, -1.0), goal(model), explore=False)  # the state changed: all again
         assert controller.batched.rl_stuck[0] == frozenset()
+
+
+@pytest.mark.parametrize("avoid", [False, True])
+def test_an_action_that_ran_its_time_out_in_the_same_state_is_not_taken_again_when_asked(avoid):
+    """explore.avoid_stuck, planted: the best action from (cx < 0, cy < 0), "down" (Q 0.5),
+    moves the hand every step but never out of the cell (a serial arm folding toward its base).
+    After max_action_steps the action ends in the state it began in: without the switch the
+    greedy plan takes it again, with it the next best ("right", Q 0.4)."""
+    settings = RLSettings(learner="model", reward="e2")
+    explore = ExploreSettings(babble_probability=0.0, avoid_stuck=avoid, max_action_steps=6)
+    model, knowledge = knowledge_with([CX, CY], explore, rl=settings)
+    problem = knowledge.problems.get(int(model.rules.uid[0]))
+    down, right = 3 * problem.action_sizes[1] + 0, 6 * problem.action_sizes[1] + 3  # uy < -300; ux > 300
+    row = problem._row(problem.state(state(model, -1.0, -1.0)[0]))
+    problem.q[row, down], problem.q[row, right] = 0.5, 0.4
+    controller = OneWorld(knowledge, torch.Generator().manual_seed(0))
+    controller.act(*state(model, -1.0, -1.0), goal(model), explore=False)
+    assert controller.mode is Mode.RL and controller.rl.action == down
+    for t in range(1, explore.max_action_steps + 1):  # the hand moves on down, in the same cell
+        controller.act(*state(model, -1.0, -1.0 - t), goal(model), explore=False)
+    assert controller.mode is Mode.RL and controller.rl.taken == 1
+    assert controller.rl.action == (right if avoid else down)

@@ -52,7 +52,7 @@ class ExploreSettings:
     max_action_steps: int = 50
     competence_progress: bool = False  # w_r = max(epsilon, I_r P_r + CP_r): practice while competence changes
     competence_window: int = 10  # CP_r compares the success of the last this many attempts with the ones before
-    avoid_stuck: bool = False  # an RL action that moved nothing is not chosen again from that state this episode
+    avoid_stuck: bool = False  # an RL action that ended in its own state is not chosen again from it this episode
 
     def __post_init__(self) -> None:
         if self.competence_window < 1:
@@ -251,7 +251,7 @@ class Controller:
         self.rl_previous: list[np.ndarray | None] = [None] * n  # the context's real values a step ago
         # rl.actions motions: the codes each world's motion command was chosen in (None: not a motion)
         self.rl_executed: list[np.ndarray | None] = [None] * n
-        self.rl_stuck: list[frozenset] = [frozenset()] * n  # explore.avoid_stuck: actions that moved nothing from here
+        self.rl_stuck: list[frozenset] = [frozenset()] * n  # explore.avoid_stuck: actions that ended where they began
         # training attempts (competence progress): the rule uid under way (-1: none), whether E2
         # has followed its E1, and whether E2's variable was in E2's range at the last step after E1
         self.attempt = np.full(n, -1, dtype=np.int64)
@@ -541,8 +541,11 @@ class Controller:
             if explore:
                 problem.update(state, action, 1.0, None, None)
             return self._fire(w, rule, step)
-        if knowledge.explore.avoid_stuck:  # an action that moved nothing here is not taken again from here
-            stuck = new_state == state and self.rl_still[w] >= knowledge.explore.still_steps
+        if knowledge.explore.avoid_stuck:  # an action that ended where it began is not taken again from here
+            settings = knowledge.explore
+            stuck = new_state == state and (
+                self.rl_still[w] >= settings.still_steps or self.age[w] >= settings.max_action_steps
+            )
             self.rl_stuck[w] = (self.rl_stuck[w] | {action}) if stuck else frozenset()
         policy = knowledge.policy(problem, not explore)
         next_action = policy.choose(new_state, explore, self.generator, self.rl_stuck[w])
