@@ -78,6 +78,7 @@ MOTOR_MOTION = {
 SEEN_MOTION = {"arm_block": 300.0, "serial_arm": 500.0, "hand_commanded": 300.0}
 FACES = (-2.0, 0.0, 2.0)  # the block's faces in the hand's frame (squares of side 2.0), and its centre
 REST = 3  # steps at rest before each stroke
+STROKE_REACH = (6.0, 3.0)  # strokes start up to this far past a face and this far off its axis
 
 
 class HandCommandedSerialArm(SerialArmWorld):
@@ -121,7 +122,7 @@ def perfect_knowledge(
     hand_commanded: bool = False,
     motion_pose: list[tuple[str, list[float]]] | None = None,
     sign_strokes: bool = False,
-    stroke_reach: tuple[float, float] = (6.0, 3.0),
+    stroke_reach: tuple[float, float] = STROKE_REACH,
 ) -> list[str]:
     """Write rung 0's landmarks and rules into the learner's abstraction, count their CPTs from
     `fill_steps` timesteps of experience, freeze the abstraction; returns the rules.
@@ -263,10 +264,10 @@ def scripted_strokes(
     learned=lambda changes: None,
     hand_commanded: bool = False,
     sign_strokes: bool = False,
-    reach: tuple[float, float] = (6.0, 3.0),
+    reach: tuple[float, float] = STROKE_REACH,
 ) -> None:
     """The world under straight strokes: the hand placed beside one of the block's four faces
-    (0.2 to reach[0] beyond it, up to reach[1] off its axis; 6 and 3 unless asked), a few steps
+    (0.2 to reach[0] beyond it, up to reach[1] off its axis: STROKE_REACH unless asked), a few steps
     at rest, then held 10-40 steps: half the time a stroke toward the block (a touch from that
     side, or a miss when off its axis; on a serial arm both torques, in the ratio that moves the
     hand that way), the other half one motor pushed past where its motion is seen (SEEN_MOTION),
@@ -456,6 +457,7 @@ class JointMotions:
 
 def evaluation(learner, cfg, hand_commanded: bool = False) -> dict:
     row = {}
+    arm = getattr(learner.context.geometry, "arm", None)  # a serial arm: where its time-outs end
     for regime in ("hard", "uniform"):
         trials, world_config = project_config.trials(cfg, regime), project_config.world_config(cfg)
         world = None
@@ -463,12 +465,11 @@ def evaluation(learner, cfg, hand_commanded: bool = False) -> dict:
             world = HandCommandedSerialArm(
                 len(trials), dataclasses.replace(world_config, block_resets=False), trials.seed
             )
-        arm = getattr(learner.context.geometry, "arm", None)
         result = evaluate(learner, trials, world_config, project_config.task(cfg), world=world, record=arm is not None)
         summary = result.summary()
         row[regime] = summary["success_rate"]
         row[f"{regime}_wrong"], row[f"{regime}_timeouts"] = summary["wrong_direction"], summary["timeouts"]
-        if arm is not None:  # where the serial arm's time-outs end: a joint against its limit, or not
+        if arm is not None:  # a joint against its limit, or not
             angles, _ = arm.inverse(result.path[-1, :, :2].numpy())
             row[f"{regime}_timeouts_at_limit"] = int((arm.at_limit(angles) & (result.outcome == 0).numpy()).sum())
     return row
@@ -616,7 +617,7 @@ def main(argv=None) -> None:
         "--stroke-reach",
         type=float,
         nargs=2,
-        default=(6.0, 3.0),
+        default=STROKE_REACH,
         metavar=("BEYOND", "OFF"),
         help="rung 0: strokes start up to BEYOND past a face and up to OFF off its axis",
     )
