@@ -101,7 +101,7 @@ def main() -> None:
 
 def time_evaluation(learner, cfg, seconds: dict) -> None:
     """One evaluation of the learner on the shared evaluator, hard trials, timed whole and in
-    its physics (which steps every world, finished or not, until the last trial ends)."""
+    its physics (which steps each world until its trial's outcome)."""
     from devlearn.task.evaluator import evaluate
     from devlearn.world import physics
 

@@ -90,7 +90,7 @@ class HandCommandedSerialArm(SerialArmWorld):
 
     HAND_DAMPING = 70.0  # the arm/block hand's: force past the dead zone per unit of speed
 
-    def step(self, motors: torch.Tensor) -> torch.Tensor:
+    def step(self, motors: torch.Tensor, live: torch.Tensor | None = None) -> torch.Tensor:
         geometry, arm = self.geometry, self.geometry.arm
         commands = motors.to(torch.float64)
         speed = torch.sign(commands) * (commands.abs() - geometry.dead_zone).clamp(min=0.0) / self.HAND_DAMPING
@@ -98,7 +98,9 @@ class HandCommandedSerialArm(SerialArmWorld):
         turn = torch.linalg.solve(jacobian, speed[:, :, None])[:, :, 0]  # rad/s per joint
         damping = float(self.physics.model.dof_damping[0])  # the joints' (the asset's), torque per rad/s
         torques = torques_for_turns(turn, damping, geometry.dead_zone, geometry.motor_high, turn != 0)
-        variables = super().step(torques)
+        variables = super().step(torques, live)
+        if live is not None:  # a world standing still keeps the commands it last saw
+            commands = torch.where(live[:, None], commands, variables[:, self.motor_columns])
         variables[:, self.motor_columns] = commands
         return variables
 

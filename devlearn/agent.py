@@ -75,6 +75,10 @@ class AutonomousLearner(Learner):
             self.controller = Controller(self.knowledge, self.evaluation_generator, len(worlds))
         self.controller.idle(worlds.nonzero().reshape(-1).numpy())
 
+    def end_trials(self, worlds: torch.Tensor) -> None:
+        if self.controller is not None:
+            self.controller.stop(worlds.nonzero().reshape(-1).numpy())
+
     def act(self, variables: torch.Tensor, goals: torch.Tensor, explore: bool = False) -> torch.Tensor:
         if self.controller is None or self.controller.n_worlds != len(variables):
             self.reset(torch.ones(len(variables), dtype=torch.bool))

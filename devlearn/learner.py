@@ -109,6 +109,11 @@ class Learner(abc.ABC):
     def reset(self, worlds: torch.Tensor) -> None:
         """Episodes (or trials) begin anew in the worlds where `worlds` [N] bool is True."""
 
+    def end_trials(self, worlds: torch.Tensor) -> None:
+        """The trials in the worlds where `worlds` [N] bool is True are over: those worlds no
+        longer move, and what the learner commands there is ignored until they are reset. A
+        learner that decides world by world may stop deciding there."""
+
     @abc.abstractmethod
     def act(self, variables: torch.Tensor, goals: torch.Tensor, explore: bool = False) -> torch.Tensor:
         """[N, 17] variables and [N] goal indices -> [N, 2] motor forces."""

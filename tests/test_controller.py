@@ -449,6 +449,36 @@ def test_n_worlds_acted_together_are_n_one_world_controllers_in_world_order():
     assert {Mode.RL, Mode.FIRE} <= modes  # the walk took the worlds through plans and firing
 
 
+def test_a_stopped_world_rests_and_draws_nothing_until_it_is_idled_again():
+    """Worlds whose trials are over (`stop`, the evaluator's finished trials) command rest and
+    decide nothing: the worlds still going make the decisions, and draw the numbers, of
+    one-world controllers that never had the stopped ones beside them after the stop."""
+    model, knowledge = knowledge_with([CX, CY], movable=True, rl=RLSettings(reach_unplanned=True))
+    batched = Controller(knowledge, torch.Generator().manual_seed(5), 4)
+    shared = torch.Generator().manual_seed(5)
+    singles = [Controller(knowledge, shared, 1) for _ in range(4)]
+    walk = torch.Generator().manual_seed(1)
+    positions = torch.tensor([[-1.0, -1.0], [1.0, 1.0], [-1.0, 1.0], [0.5, -2.0]], dtype=torch.float64)
+    going = [0, 1, 2, 3]
+    for t in range(60):
+        if t == 20:
+            batched.stop([1, 3])
+            going = [0, 2]
+        positions += (torch.rand(4, 2, generator=walk, dtype=torch.float64) - 0.5) * 0.8
+        rows = [state(model, float(x), float(y)) for x, y in positions]
+        codes, values = torch.stack([r[0] for r in rows]), torch.stack([r[1] for r in rows])
+        together = batched.act(codes, values, [goal(model)] * 4, explore=False)
+        for w in going:
+            alone = singles[w].act(codes[w : w + 1], values[w : w + 1], [goal(model)], explore=False)[0]
+            assert torch.equal(together[w], alone)
+        if t >= 20:
+            assert batched.mode[[1, 3]].tolist() == [Mode.DONE, Mode.DONE]
+            assert not together[[1, 3]].any()
+    batched.idle([1])
+    batched.act(codes, values, [goal(model)] * 4, explore=False)
+    assert batched.mode[1] != Mode.DONE and batched.mode[3] == Mode.DONE
+
+
 def test_a_plan_keeps_its_variables_while_its_rules_context_lies_within_them_when_asked():
     """rl.keep_plan_variables (rl.plan_variables = 2): the one-variable rule {cx} gets a plan over
     [cx, cy] from its sibling's context {cy, cx}; the sibling's context becomes {hx, cx}. With

@@ -137,6 +137,24 @@ def test_same_seed_same_numbers():
     assert not torch.equal(run(5), run(6))
 
 
+def test_only_the_live_worlds_move_the_others_stand_as_they_were():
+    """`step(motors, live)`: the live worlds move exactly as in a full step, the rest keep
+    their variables (the evaluator's finished trials are not stepped)."""
+    generator = torch.Generator().manual_seed(3)
+    motors = [(torch.rand(4, 2, generator=generator, dtype=torch.float64) * 2 - 1) * 1000 for _ in range(30)]
+    full, masked = (ArmBlockWorld(4, WorldConfig(), seed=2) for _ in range(2))
+    full.reset(), masked.reset()
+    live = torch.tensor([True, False, True, False])
+    for t, command in enumerate(motors):
+        moving = live if t >= 10 else torch.ones(4, dtype=torch.bool)
+        before = masked.variables.clone()
+        expected = full.step(command).clone()
+        got = masked.step(command, moving)
+        assert torch.equal(got[moving], expected[moving])
+        assert torch.equal(got[~moving], before[~moving])
+    assert not torch.equal(masked.variables[~live], full.variables[~live])  # the stopped ones did stop
+
+
 def run_until_reset(world, motors, steps):
     """Steps under fixed motors; each world's trace of (bx, by, ba) and its first reset (step, cause)."""
     traces, first = [[] for _ in range(world.n_worlds)], [None] * world.n_worlds

@@ -209,9 +209,10 @@ class Mode(IntEnum):
     REACH = 2  # backchaining into a one-variable Good set
     RL = 3  # the rule's RL policy on the way into Good(CPT(r))
     FIRE = 4  # bringing about E1, then holding on so E2 can follow
+    DONE = 5  # the world's trial is over (evaluation): nothing to decide until it is reset
 
 
-IDLE, BABBLE, REACH, RL, FIRE = (int(mode) for mode in Mode)  # as plain ints: compared every step
+IDLE, BABBLE, REACH, RL, FIRE, DONE = (int(mode) for mode in Mode)  # as plain ints: compared every step
 NONE = np.zeros(0, dtype=np.int64)  # no world
 
 
@@ -277,6 +278,14 @@ class Controller:
         self.fired_at[w] = -1
         self.rl_problem[w] = None
 
+    def stop(self, worlds) -> None:
+        """These worlds' trials are over: they rest and decide nothing (draw nothing) until
+        `idle` starts them again."""
+        for w in np.asarray(worlds, dtype=np.int64).reshape(-1):
+            self._idle(int(w))
+            self.mode[w] = DONE
+            self.command[w] = 0.0
+
     def after_learning(self, learned: LearningPass) -> None:
         """A learning pass changed the knowledge: each world's rule is found again among the
         rules (a world whose rule was dropped is idle), and a new landmark voids every RL
@@ -284,7 +293,7 @@ class Controller:
         if not (learned.learned or learned.insertions):
             return
         self.rule = self.knowledge.rule_indices(self.rule_uid)
-        for w in np.nonzero((self.mode >= REACH) & (self.rule < 0))[0]:
+        for w in np.nonzero(np.isin(self.mode, (REACH, RL, FIRE)) & (self.rule < 0))[0]:
             self._idle(int(w))  # the rule was dropped under us
         if learned.insertions:
             for w in np.nonzero(self.mode == RL)[0]:

@@ -3,7 +3,8 @@
 A trial gives the learner `task.steps` (300) timesteps. It succeeds when the block first
 moves in the goal's direction; it fails when the block first moves in a wrong direction, or
 when time runs out. All trials of a checkpoint run side by side in one batched world; the
-learner acts greedily.
+learner acts greedily. A trial's world stops at its outcome: it is no longer stepped, and the
+learner is told (`Learner.end_trials`), so an evaluation costs what its live trials do.
 """
 
 from __future__ import annotations
@@ -93,13 +94,15 @@ def evaluate(
     for t in range(1, steps + 1):
         motors = learner.act(variables.clone(), trials.goal, explore=False)
         motors = torch.where(done[:, None], torch.zeros_like(motors), motors)
-        variables = world.step(motors)
-        now = block_outcomes(variables, trials.goal, events, motion_threshold)
-        fresh = (~done) & (now != 0)
-        outcome[fresh], when[fresh] = now[fresh], t
         live = ~done
+        variables = world.step(motors, live)  # a finished trial's world stands still
+        now = block_outcomes(variables, trials.goal, events, motion_threshold)
+        fresh = live & (now != 0)
+        outcome[fresh], when[fresh] = now[fresh], t
         block_motion[live] = variables[live][:, block_columns] - block_start[live]
         done |= fresh
+        if fresh.any():
+            learner.end_trials(fresh)
         if record:
             path.append(variables[:, positions].clone())
         if done.all():

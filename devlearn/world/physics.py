@@ -149,9 +149,11 @@ class BatchedPhysics:
             mujoco.mj_forward(self.model, data)
             self.qpos[i] = data.qpos
 
-    def step(self, motors: np.ndarray) -> None:
-        """Hold the motor forces [N, 2] for one control timestep in every world."""
-        for i, data in enumerate(self.datas):
+    def step(self, motors: np.ndarray, worlds=None) -> None:
+        """Hold the motor forces [N, 2] for one control timestep in every world (or only in
+        `worlds`, their indices: the others stand still, unstepped)."""
+        for i in range(self.n_worlds) if worlds is None else worlds:
+            data = self.datas[i]
             data.ctrl[:] = motors[i]
             mujoco.mj_step(self.model, data, nstep=self.substeps)
             self.qpos[i] = data.qpos

@@ -131,12 +131,19 @@ class ArmBlockWorld:
         self.variables[worlds] = self.perceive(qpos, motors, None)
 
     # ----------------------------------------------------------------- stepping
-    def step(self, motors: torch.Tensor) -> torch.Tensor:
-        """Apply [N, 2] motor forces for one control timestep; returns the [N, 17] variables."""
+    def step(self, motors: torch.Tensor, live: torch.Tensor | None = None) -> torch.Tensor:
+        """Apply [N, 2] motor forces for one control timestep; returns the [N, 17] variables.
+        With `live` ([N] bool) only those worlds move: the others keep their variables as they
+        were, unstepped (the evaluator's finished trials)."""
         motors = clip_motors(motors, self.geometry, self.n_worlds)
-        self.physics.step(motors.numpy())
+        stepped = None if live is None else np.flatnonzero(live.numpy())
+        self.physics.step(motors.numpy(), stepped)
         qpos = torch.from_numpy(self.physics.qpos.copy())
-        self.variables = self.perceive(qpos, motors, self.variables)
+        previous = self.variables
+        self.variables = self.perceive(qpos, motors, previous)
+        if stepped is not None and len(stepped) < self.n_worlds:
+            still = ~live.numpy()
+            self.variables.numpy()[still] = previous.numpy()[still]
         # bookkeeping on numpy views of the tensors: per-step torch ops on a few numbers cost
         # more than the arithmetic
         moved = np.abs(self.variables.numpy()[:, self._block_change]).max(axis=1) > self.config.idle_motion
