@@ -153,6 +153,10 @@ def test_only_the_live_worlds_move_the_others_stand_as_they_were():
         assert torch.equal(got[moving], expected[moving])
         assert torch.equal(got[~moving], before[~moving])
     assert not torch.equal(masked.variables[~live], full.variables[~live])  # the stopped ones did stop
+    resetting = ArmBlockWorld(4, WorldConfig(block_resets=True), seed=2)
+    resetting.reset()
+    with pytest.raises(ValueError, match="block resets"):
+        resetting.step(motors[0], live)
 
 
 def run_until_reset(world, motors, steps):

@@ -134,7 +134,10 @@ class ArmBlockWorld:
     def step(self, motors: torch.Tensor, live: torch.Tensor | None = None) -> torch.Tensor:
         """Apply [N, 2] motor forces for one control timestep; returns the [N, 17] variables.
         With `live` ([N] bool) only those worlds move: the others keep their variables as they
-        were, unstepped (the evaluator's finished trials)."""
+        were, unstepped (the evaluator's finished trials; not with block resets, whose draws
+        would then depend on which worlds stand)."""
+        if live is not None and self.config.block_resets:
+            raise ValueError("a world with block resets steps all its worlds: live must be None")
         motors = clip_motors(motors, self.geometry, self.n_worlds)
         stepped = None if live is None else np.flatnonzero(live.numpy())
         self.physics.step(motors.numpy(), stepped)
