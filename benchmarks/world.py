@@ -84,7 +84,7 @@ def batched_evaluator(n_trials: int) -> tuple[float, float]:
     start = time.perf_counter()
     result = evaluate(ScriptedController(LearnerContext(geometry, goals)), trials, config)
     seconds = time.perf_counter() - start
-    steps = int(result.steps.max()) * n_trials  # the batch runs until its last trial ends
+    steps = int(result.steps.sum())  # each trial's world is stepped until its outcome
     return steps / seconds, seconds
 
 

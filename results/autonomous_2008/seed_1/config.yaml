@@ -1,4 +1,5 @@
 env:
+  world: arm_block
   control_timestep: 0.05
   placement_margin: 1.0
   start_gap: 1.0
@@ -110,6 +111,7 @@ agent:
       min_count: 20
       max_variables: 3
       positions_only: false
+      within_plan: false
     rules:
       memory: 200
       search_every: 20
@@ -139,6 +141,8 @@ agent:
     settle_steps: 0
     inherit_splits: false
     shelve_plans: false
+    keep_plan_variables: false
+    actions: motors
   explore:
     babble_probability: 0.2
     min_weight: 0.001
@@ -152,6 +156,7 @@ agent:
     max_action_steps: 50
     competence_progress: false
     competence_window: 10
+    avoid_stuck: false
 seed: 1
 checkpoint: null
 experiment_name: paper
