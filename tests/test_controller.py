@@ -423,22 +423,33 @@ def test_competence_progress_weights_the_rule_whose_success_is_changing():
     assert plain[0] == plain[1] and torch.allclose(practised, torch.tensor([1.05, 0.05], dtype=torch.float64))
 
 
+def four_worlds_and_four_one_world_controllers():
+    """Planted knowledge with a plan over (cx, cy); one controller of four worlds, and four
+    one-world controllers drawing in turn from one generator of the same seed."""
+    model, knowledge = knowledge_with([CX, CY], movable=True, rl=RLSettings(reach_unplanned=True))
+    batched = Controller(knowledge, torch.Generator().manual_seed(5), 4)
+    shared = torch.Generator().manual_seed(5)
+    return model, batched, [Controller(knowledge, shared, 1) for _ in range(4)]
+
+
+def wandering(model, steps: int):
+    """Four worlds wandering the (cx, cy) plane: each step's [4, V] codes and values."""
+    walk = torch.Generator().manual_seed(1)
+    positions = torch.tensor([[-1.0, -1.0], [1.0, 1.0], [-1.0, 1.0], [0.5, -2.0]], dtype=torch.float64)
+    for _ in range(steps):
+        positions += (torch.rand(4, 2, generator=walk, dtype=torch.float64) - 0.5) * 0.8
+        rows = [state(model, float(x), float(y)) for x, y in positions]
+        yield torch.stack([r[0] for r in rows]), torch.stack([r[1] for r in rows])
+
+
 def test_n_worlds_acted_together_are_n_one_world_controllers_in_world_order():
     """The batched controller reads every world at once and makes the decisions in world order
     from one generator: over 60 steps of four worlds wandering the (cx, cy) plane, every command
     and mode equals that of four one-world controllers acting one after another on the same
     generator (the agent's evaluation before it was batched)."""
-    model, knowledge = knowledge_with([CX, CY], movable=True, rl=RLSettings(reach_unplanned=True))
-    batched = Controller(knowledge, torch.Generator().manual_seed(5), 4)
-    shared = torch.Generator().manual_seed(5)
-    singles = [Controller(knowledge, shared, 1) for _ in range(4)]
-    walk = torch.Generator().manual_seed(1)
-    positions = torch.tensor([[-1.0, -1.0], [1.0, 1.0], [-1.0, 1.0], [0.5, -2.0]], dtype=torch.float64)
+    model, batched, singles = four_worlds_and_four_one_world_controllers()
     modes = set()
-    for _ in range(60):
-        positions += (torch.rand(4, 2, generator=walk, dtype=torch.float64) - 0.5) * 0.8
-        rows = [state(model, float(x), float(y)) for x, y in positions]
-        codes, values = torch.stack([r[0] for r in rows]), torch.stack([r[1] for r in rows])
+    for codes, values in wandering(model, 60):
         together = batched.act(codes, values, [goal(model)] * 4, explore=False)
         apart = torch.stack(
             [c.act(codes[w : w + 1], values[w : w + 1], [goal(model)], explore=False)[0] for w, c in enumerate(singles)]
@@ -453,20 +464,12 @@ def test_a_stopped_world_rests_and_draws_nothing_until_it_is_idled_again():
     """Worlds whose trials are over (`stop`, the evaluator's finished trials) command rest and
     decide nothing: the worlds still going make the decisions, and draw the numbers, of
     one-world controllers that never had the stopped ones beside them after the stop."""
-    model, knowledge = knowledge_with([CX, CY], movable=True, rl=RLSettings(reach_unplanned=True))
-    batched = Controller(knowledge, torch.Generator().manual_seed(5), 4)
-    shared = torch.Generator().manual_seed(5)
-    singles = [Controller(knowledge, shared, 1) for _ in range(4)]
-    walk = torch.Generator().manual_seed(1)
-    positions = torch.tensor([[-1.0, -1.0], [1.0, 1.0], [-1.0, 1.0], [0.5, -2.0]], dtype=torch.float64)
+    model, batched, singles = four_worlds_and_four_one_world_controllers()
     going = [0, 1, 2, 3]
-    for t in range(60):
+    for t, (codes, values) in enumerate(wandering(model, 60)):
         if t == 20:
             batched.stop([1, 3])
             going = [0, 2]
-        positions += (torch.rand(4, 2, generator=walk, dtype=torch.float64) - 0.5) * 0.8
-        rows = [state(model, float(x), float(y)) for x, y in positions]
-        codes, values = torch.stack([r[0] for r in rows]), torch.stack([r[1] for r in rows])
         together = batched.act(codes, values, [goal(model)] * 4, explore=False)
         for w in going:
             alone = singles[w].act(codes[w : w + 1], values[w : w + 1], [goal(model)], explore=False)[0]
