@@ -10,6 +10,7 @@ from devlearn.checkpoints import read_checkpoint
 from devlearn.config import CONF_DIR
 from devlearn.control.backchain import Backchainer
 from devlearn.control.explore import exploration_weights
+from devlearn.control.planner import Sarsa, ValueIteration, make_planner
 from devlearn.control.rl_problem import RLProblem, RLSettings
 from devlearn.model.abstraction import Abstraction, AbstractionConfig
 from devlearn.model.context import ContextSettings, ContextTables, reliability_estimate
@@ -121,11 +122,11 @@ def _run_episode(problem, generator, start, goal, explore, learn=True):
         new = cells.cell_index(state, problem.state_sizes)
         if tuple(state) == goal:
             if learn:
-                problem.update(index, action, 1.0, None, None)
+                Sarsa(problem.settings).update(problem, index, action, 1.0, None, None)
             return True
         next_action = problem.choose(new, explore, generator)
         if learn:
-            problem.update(index, action, 0.0, new, next_action)
+            Sarsa(problem.settings).update(problem, index, action, 0.0, new, next_action)
         index, action = new, next_action
     return False
 
@@ -568,3 +569,20 @@ def test_the_default_agent_learns_to_hit_the_block_from_scratch(tmp_path):
     learned = run(cfg)["final_success_rate"]["hard"]
     chance = evaluate_cli.run(random_cfg)["success_rate"]
     assert learned >= chance + 0.3, (learned, chance)
+
+
+def test_the_planner_rl_learner_names_learns_q_on_line_or_leaves_it_to_the_plan():
+    """Sarsa moves Q as an action ends; value iteration leaves Q to the plan written after a
+    learning pass. Both count an episode that reached Good."""
+    for learner, kind in (("sarsa", Sarsa), ("model", ValueIteration)):
+        problem = RLProblem(0, [0, 1], [3, 3], [2, 3], [3, 3], RLSettings(learner=learner))
+        planner = make_planner(problem.settings)
+        assert type(planner) is kind
+        problem.start_episode()
+        planner.update(problem, 4, 2, 0.0, 5, 0)
+        planner.update(problem, 5, 0, 1.0, None, None)
+        assert problem.reached == 1
+        moved = bool(problem.q.abs().sum() > 0)
+        assert moved == (learner == "sarsa")
+    assert make_planner(RLSettings(learner="model", reward="e2")).aims_at_e2
+    assert not make_planner(RLSettings(learner="sarsa", reward="e2")).aims_at_e2

@@ -126,7 +126,7 @@ def test_a_misshapen_rl_problem_is_refused_by_name():
     from devlearn.control.rl_problem import RLProblem, RLSettings
 
     problem = RLProblem(0, [0, 1], [3, 3], [2, 3], [3, 3], RLSettings())
-    problem._row(4)
+    problem.row(4)
     state = problem.state_dict()
     state["q"] = state["q"][:, :2]
     with pytest.raises(ValueError, match=r"RL problem's q has shape \[1, 2\], expected \[1, 9\]"):

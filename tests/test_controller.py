@@ -199,7 +199,7 @@ def test_where_the_plan_knows_no_way_on_the_controller_backchains_toward_good():
         assert float(command[0]) > 300 and float(command[1]) == 0.0
     spaces = model.spaces
     down = 3 * problem.action_sizes[1] + 0  # ux = 0 (at rest), uy -> (-inf, -300)
-    row = problem._row(problem.state(start[0]))
+    row = problem.row(problem.state(start[0]))
     problem.q[row, down], problem.visits[row, down] = 0.5, 1
     command = OneWorld(knowledge, torch.Generator().manual_seed(0)).act(*start, goal(model), explore=False)
     assert float(command[0]) == 0.0 and float(command[1]) < -300
@@ -312,7 +312,7 @@ def test_figure_3_arrows_point_the_way_the_chosen_action_moves_the_hand(tmp_path
     rest = 3 * problem.action_sizes[1] + 3  # ux = 0, uy = 0
     left_low, right_low = problem.state(state(model, -1.0, -1.0)[0]), problem.state(state(model, 1.0, -1.0)[0])
     for s, a in ((left_low, push_right), (right_low, rest)):
-        row = problem._row(s)
+        row = problem.row(s)
         problem.q[row, a] = 1.0
         problem.visits[row, a] = 1
     arrows = {arrow.codes: arrow for arrow in policy_arrows(model, problem, GEOMETRY)[0]}
@@ -633,7 +633,7 @@ def test_an_action_that_moved_nothing_is_not_taken_again_from_the_same_state_whe
     problem = knowledge.problems.get(int(model.rules.uid[0]))
     start = state(model, -1.0, -1.0)
     down, right = 3 * problem.action_sizes[1] + 0, 6 * problem.action_sizes[1] + 3  # uy < -300; ux > 300
-    row = problem._row(problem.state(start[0]))
+    row = problem.row(problem.state(start[0]))
     problem.q[row, down], problem.q[row, right] = 0.5, 0.4
     controller = OneWorld(knowledge, torch.Generator().manual_seed(0))
     controller.act(*start, goal(model), explore=False)
@@ -661,7 +661,7 @@ def test_an_action_that_ran_its_time_out_in_the_same_state_is_not_taken_again_wh
     model, knowledge = knowledge_with([CX, CY], explore, rl=settings)
     problem = knowledge.problems.get(int(model.rules.uid[0]))
     down, right = 3 * problem.action_sizes[1] + 0, 6 * problem.action_sizes[1] + 3  # uy < -300; ux > 300
-    row = problem._row(problem.state(state(model, -1.0, -1.0)[0]))
+    row = problem.row(problem.state(state(model, -1.0, -1.0)[0]))
     problem.q[row, down], problem.q[row, right] = 0.5, 0.4
     controller = OneWorld(knowledge, torch.Generator().manual_seed(0))
     controller.act(*state(model, -1.0, -1.0), goal(model), explore=False)

@@ -30,8 +30,8 @@ from enum import IntEnum
 import numpy as np
 import torch
 
-from devlearn.control import options
 from devlearn.control.backchain import Backchainer, sample_motor
+from devlearn.control.planner import make_planner
 from devlearn.control.rl_problem import GoalPlan, Policy, RLProblem, RLProblems, RLSettings
 from devlearn.model.abstraction import Abstraction, LearningPass
 
@@ -96,6 +96,7 @@ class Knowledge:
         self.bounds = bounds
         self.explore = explore
         self.problems = RLProblems(motors, rl, abstraction.rates)
+        self.planner = make_planner(rl)  # how the problems' plans learn Q (rl.learner, rl.reward)
         self.backchainer = Backchainer(motors, bounds, depth=explore.backchain_depth, rates=abstraction.rates)
         # explore.competence_progress: each rule's last attempts in training (did E2 follow the
         # E1 the controller set out to bring about?), by rule uid, and CP_r from them
@@ -111,19 +112,8 @@ class Knowledge:
         every problem's transition model (rl.learner = model: every timestep lived), each new
         landmark splits the problems' axes over its variable, and after the pass every table
         is read again."""
-        settings = self.problems.settings
-        stream = learned.stream
-        if stream is not None and settings.planned:
-            options.observe(
-                self.problems.problems.values(),
-                self.index_of,  # the rules the stream's columns are: those of the last pass
-                stream.motor_e1,
-                stream.codes,
-                stream.activated,
-                stream.succeeded,
-                with_outcomes=settings.aims_at_e2,
-                settle_steps=settings.settle_steps,
-            )
+        if learned.stream is not None:
+            self.planner.observe(self.problems.problems.values(), self.index_of, learned.stream)
         for insertion in learned.insertions:
             self.problems.remap(insertion)
         if learned.learned:
@@ -149,8 +139,7 @@ class Knowledge:
     def plans_to_e2(self, problem) -> bool:
         """A problem whose plan aims at E2 itself (rl.learner = model, rl.reward = e2): its policy
         brings E1 about too, so reaching Good does not hand over to backchaining."""
-        settings = self.problems.settings
-        return problem is not None and settings.aims_at_e2
+        return problem is not None and self.planner.aims_at_e2
 
     def refresh(self) -> None:
         model = self.abstraction
@@ -164,40 +153,16 @@ class Knowledge:
         self.e1, self.e2 = model.rules.e1.numpy(), model.rules.e2.numpy()  # each rule's events, read every step
         self.improvement = model.rules.improvement()
         self.goal_plans = None
-        if self.problems.settings.planned:
-            self.plan()
-
-    def plan(self) -> None:
-        """rl.learner = model: every problem's exploring plan from its model at once (value
-        iteration, no prior), written into the problems."""
-        for problem, states, actions, values, counts in self._solve(0.0):
-            problem.set_plan(states, actions, values, counts)
-
-    def _solve(self, prior_failures: float) -> list[tuple]:
-        settings = self.problems.settings
-        return options.solve(
-            self.problems.problems.values(),
-            self.tables,
-            self.index_of,
-            settings.step_gamma,
-            settings.iterations,
-            settings.reward,
-            prior_failures,
-        )
+        self.planner.replan(self.problems.problems.values(), self.tables, self.index_of)
 
     def policy(self, problem: RLProblem, for_goals: bool) -> Policy:
-        """The plan to act on: the problem's own, or acting greedily for a goal with
-        rl.goal_prior_failures, its goal plan. Exploration should try the way a lucky
-        transition suggests (it is how the model learns it was luck); a goal should take the
-        way tried often."""
-        settings = self.problems.settings
-        if not for_goals or not settings.planned or settings.goal_prior_failures == 0.0:
+        """The plan to act on: the problem's own, or acting greedily for a goal, its goal plan
+        where the planner makes one (rl.goal_prior_failures), planned when first asked for
+        after a learning pass."""
+        if not for_goals:
             return problem
         if self.goal_plans is None:
-            self.goal_plans = {
-                id(planned): GoalPlan(planned, states, actions, values)
-                for planned, states, actions, values, _ in self._solve(settings.goal_prior_failures)
-            }
+            self.goal_plans = self.planner.goal_plans(self.problems.problems.values(), self.tables, self.index_of)
         return self.goal_plans.get(id(problem), problem)  # a problem without data: its own
 
 
@@ -342,13 +307,15 @@ class Controller:
         action continues until the context's state changes, its real values stand still
         `still_steps` steps, or `max_action_steps`."""
         knowledge, settings = self.knowledge, self.knowledge.explore
-        if knowledge.problems.settings.aims_at_e2:
+        if knowledge.planner.aims_at_e2:
             e1 = knowledge.e1[rule[planning]]
             now = step.codes_np[planning, e1[:, 0]]
             fired = (e1[:, 1] <= now) & (now <= e1[:, 2])  # the plan brought E1 about
             for w in planning[fired]:
                 if explore:
-                    self.rl_problem[w].update(int(self.rl_state[w]), int(self.rl_action[w]), 1.0, None, None)
+                    knowledge.planner.update(
+                        self.rl_problem[w], int(self.rl_state[w]), int(self.rl_action[w]), 1.0, None, None
+                    )
                 self.mode[w], self.fired_at[w], self.limit[w] = FIRE, self.age[w], settings.backchain_limit
             planning = planning[~fired]
         tolerances = knowledge.abstraction.spaces.tolerances.numpy()
@@ -548,7 +515,7 @@ class Controller:
         taken = int(self.rl_taken[w]) + 1
         if not knowledge.plans_to_e2(problem) and bool(step.in_good[w, rule]):
             if explore:
-                problem.update(state, action, 1.0, None, None)
+                knowledge.planner.update(problem, state, action, 1.0, None, None)
             return self._fire(w, rule, step)
         if knowledge.explore.avoid_stuck:  # an action that ended where it began is not taken again from here
             settings = knowledge.explore
@@ -559,7 +526,7 @@ class Controller:
         policy = knowledge.policy(problem, not explore)
         next_action = policy.choose(new_state, explore, self.generator, self.rl_stuck[w])
         if explore:
-            problem.update(state, action, 0.0, new_state, next_action)
+            knowledge.planner.update(problem, state, action, 0.0, new_state, next_action)
         if taken >= problem.settings.max_actions:
             return self._idle(w)  # the episode ends without reaching Good
         self._take(w, problem, new_state, next_action, taken, rule, step, explore)

@@ -15,7 +15,8 @@ For a rule r = <C : E1 => E2> with |C| > 1 and Good(CPT(r)) non-empty the agent 
            and the plan's state need not)
   reward   1 on reaching Good(CPT(r)) (goal-reward representation), which ends the episode
   learner  tabular Sarsa(lambda), lambda = 0.9, gamma = 0.9, alpha = 1 / n(s, a),
-           epsilon-greedy with epsilon = 0.25, episodes of at most 20 actions
+           epsilon-greedy with epsilon = 0.25, episodes of at most 20 actions (or planned
+           from a model: rl.learner; devlearn/control/planner.py updates the tables)
 
 Q-values, visit counts n(s, a) and eligibility traces are tensors (a row per visited
 state). A new landmark on a context or motor variable splits one axis: the split cell's
@@ -60,15 +61,9 @@ class RLSettings:
     actions: str = "motors"  # a plan's actions: "motors" (a qualitative value per motor, paper 3) or "motions" (below)
 
     @property
-    def planned(self) -> bool:
-        """The policy is planned from a transition model of all experience by value iteration
-        (rl.learner model), not learned on line by Sarsa(lambda) (paper 3)."""
-        return self.learner == "model"
-
-    @property
     def aims_at_e2(self) -> bool:
         """A planned policy whose reward is the rule's outcome, E2 (rl.reward e2), not entering Good."""
-        return self.planned and self.reward == "e2"
+        return self.learner == "model" and self.reward == "e2"
 
     def __post_init__(self) -> None:
         if self.learner not in ("sarsa", "model"):
@@ -77,7 +72,7 @@ class RLSettings:
             raise ValueError(f"rl.reward must be good or e2, got {self.reward!r}")
         if self.actions not in ("motors", "motions"):
             raise ValueError(f"rl.actions must be motors or motions, got {self.actions!r}")
-        if self.actions == "motions" and not self.planned:
+        if self.actions == "motions" and self.learner != "model":
             raise ValueError("rl.actions=motions needs rl.learner=model (its actions are the motions seen)")
         if self.goal_prior_failures < 0:
             raise ValueError(f"rl.goal_prior_failures must be >= 0, got {self.goal_prior_failures}")
@@ -210,7 +205,8 @@ class RLProblem(Policy):
     def epsilon(self) -> float:
         return self.settings.epsilon
 
-    def _row(self, state: int) -> int:
+    def row(self, state: int) -> int:
+        """The state's row of the tables, a new zero row if it was never visited."""
         row = self.row_of.get(state)
         if row is None:
             row = self.row_of[state] = len(self.q)
@@ -219,37 +215,11 @@ class RLProblem(Policy):
                 setattr(self, name, torch.cat([table, torch.zeros(1, self.n_actions, dtype=table.dtype)]))
         return row
 
-    # ------------------------------------------------------------------ Sarsa(lambda)
+    # ------------------------------------------------------------------ episodes and plans
     def start_episode(self) -> None:
         self.trace.zero_()
         self.traced = []
         self.episodes += 1
-
-    def update(self, state: int, action: int, reward: float, next_state: int | None, next_action: int | None) -> None:
-        """One Sarsa(lambda) step after (s, a) -> r, s' (then a'); next_state None = terminal.
-
-        delta = r + gamma Q(s', a') - Q(s, a); e(s, a) = 1 (replacing traces); every traced
-        cell moves by alpha(s, a) delta e(s, a) with alpha = 1 / n(s, a); traces decay by
-        gamma lambda. With rl.learner = model the plan holds Q: only the episode is counted."""
-        settings = self.settings
-        if settings.planned:
-            self.reached += next_state is None
-            return
-        row = self._row(state)
-        self.visits[row, action] += 1
-        future = 0.0 if next_state is None else settings.gamma * float(self.values(next_state)[next_action])
-        delta = reward + future - float(self.q[row, action])
-        self.trace[row, action] = 1.0
-        # only the cells visited this episode carry a trace: update those, not the whole table
-        cell = row * self.n_actions + action
-        if cell not in self.traced:
-            self.traced.append(cell)
-        traced = torch.tensor(self.traced)
-        q, trace, visits = self.q.view(-1), self.trace.view(-1), self.visits.view(-1)
-        q[traced] += delta * trace[traced] / visits[traced].to(torch.float64)
-        trace[traced] *= settings.gamma * settings.lam
-        if next_state is None:
-            self.reached += 1
 
     def set_plan(self, states: torch.Tensor, actions: torch.Tensor, values: torch.Tensor, counts: torch.Tensor) -> None:
         """rl.learner = model: Q(s, a) and n(s, a) from the plan, for the pairs the model has seen
