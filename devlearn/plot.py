@@ -22,7 +22,10 @@ def plot_run(curve_path: str | Path, out_path: str | Path, title: str = "") -> P
     axes.set_ylabel("success rate")
     axes.set_ylim(0, 1)
     axes.set_title(title)
-    axes.legend()
+    if rows:
+        axes.legend()
+    else:  # train.regimes empty: trained, never evaluated
+        axes.text(0.5, 0.5, "not evaluated (train.regimes is empty)", ha="center", transform=axes.transAxes)
     axes.grid(alpha=0.3)
     figure.tight_layout()
     out_path = Path(out_path)

@@ -429,6 +429,27 @@ def test_the_autonomous_agent_learns_the_same_whatever_goals_it_is_evaluated_on(
     assert (tmp_path / "left" / "knowledge.jsonl").read_text() == (tmp_path / "others" / "knowledge.jsonl").read_text()
 
 
+@pytest.mark.parametrize("agent", ["autonomous", "autonomous_2008"])
+def test_the_autonomous_agent_learns_the_same_with_and_without_evaluations(tmp_path, agent):
+    """Evaluation is read-only: 3,000 steps evaluated under both regimes at every 1,000, and the
+    same 3,000 steps never evaluated (train.regimes empty), end with the same knowledge, tensor
+    for tensor, and the same stream of rules and landmarks."""
+    from benchmarks.same_knowledge import differences
+
+    learned = {}
+    for name, regimes in {"evaluated": "train.regimes=[hard,uniform]", "never": "train.regimes=[]"}.items():
+        cfg = autonomous_config(
+            tmp_path / name, "eval.trials=6", "train.steps=3000", "train.checkpoint_every=1000", regimes, agent=agent
+        )
+        run(cfg)
+        learned[name] = read_checkpoint(tmp_path / name / "checkpoints" / "step_0003000.pt")["learner"]
+    assert read_curve(tmp_path / "evaluated" / "curve.csv") and not read_curve(tmp_path / "never" / "curve.csv")
+    assert len(learned["never"]["abstraction"]["rules"]["uid"]) > 0  # it learned something
+    assert differences(learned["evaluated"], learned["never"]) == []
+    streams = [(tmp_path / name / "knowledge.jsonl").read_text() for name in learned]
+    assert streams[0] == streams[1]
+
+
 def test_same_knowledge_reads_a_nan_in_both_as_the_same_number_and_a_changed_one_as_a_difference():
     """A DQN's loss before its first update is NaN in both runs: the same; NaN against a
     number, or a changed tensor element, differs."""
