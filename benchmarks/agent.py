@@ -79,7 +79,8 @@ def main() -> None:
     knowledge.absorb = timed(
         seconds, "plans and CPT tables after a pass (model counts, sync, planning)", knowledge.absorb
     )
-    knowledge.plan = timed(seconds, "plans: value iteration (inside the above)", knowledge.plan)
+    planner = knowledge.planner
+    planner.replan = timed(seconds, "plans: replanned after a pass (inside the above)", planner.replan)
     print(f"{'timestep':>9s} {'rules':>6s} {'landmarks':>10s} {'RL problems':>12s} {'steps/s':>8s}")
     start, done = time.perf_counter(), 0
     while done < args.steps:
@@ -96,7 +97,7 @@ def main() -> None:
     print(f"\n{args.steps / total:.0f} timesteps/s over {args.steps} steps ({total:.1f} s); where the time goes:")
     for name, value in sorted(seconds.items(), key=lambda item: -item[1]):
         print(f"  {value / total:6.1%}  {value:7.1f} s  {name}")
-    print("  (coding is also counted inside the parts that call it, value iteration inside the plans' part)")
+    print("  (coding is also counted inside the parts that call it, the replanning inside the plans' part)")
 
 
 def time_evaluation(learner, cfg, seconds: dict) -> None:

@@ -467,6 +467,48 @@ def test_a_cut_near_another_rules_landmark_moves_it_when_asked():
     assert restored.values(0) == [0.0, 1.4, 2.0] and restored.strengths[0, :3].tolist() == [float("inf"), 0.3, 0.2]
 
 
+def test_a_cut_by_another_rules_good_bound_goes_in_beside_it_when_asked():
+    """landmarks.beside_good_fraction: a push's face cut at c = -2.0 would move the landmark at
+    -1.65 (strength 0.06, so the move's gain beats it). A second rule whose context is c
+    succeeds exactly above -1.65: its Good cell is (-1.65, inf), bounded by that landmark. With
+    the knob the landmark stays and the cut is inserted beside it, 0.35 away (0.176 allowed on a
+    range of 44); the other rule's Good cell is still (-1.65, inf) afterwards. Allowed only
+    0.44 off, the cut is refused; with no such rule the landmark moves as before."""
+    from devlearn.model.abstraction import LandmarkSettings
+
+    relation = Variable("c", "c", "magnitude", "the hand in the block's frame")
+
+    def proposal(beside: float, user: bool):
+        landmarks = LandmarkSettings(move_nearby=True, beside_good_fraction=beside)
+        built = Abstraction(
+            AbstractionConfig(landmarks=landmarks, variable_ranges={"m": 2000.0, "c": 44.0}), [MOTOR, relation]
+        )
+        built.insert_landmark(1, -1.65, strength=0.06)
+        c = torch.linspace(-6.0, 4.0, 200, dtype=torch.float64)
+        built.rules.add(torch.tensor([[0, 0, 0]]), torch.tensor([[1, 0, 0]]), 0)
+        built.rules.record(torch.ones(200, 1, dtype=torch.bool), (c < -2.0)[:, None], torch.stack([c * 0, c], 1))
+        if user:
+            near = torch.linspace(-2.5, -1.0, 200, dtype=torch.float64)
+            built.rules.add(torch.tensor([[0, 2, 2]]), torch.tensor([[1, 2, 2]]), 0)
+            activated = torch.zeros(200, 2, dtype=torch.bool)
+            activated[:, 1] = True
+            built.rules.record(activated, activated & (near > -1.65)[:, None], torch.stack([near * 0, near], 1))
+            built.rules.context[1, 0] = 1
+            assert built.context_tables([1]).good(0) == [[2]]  # Good: (-1.65, inf)
+        return built, built._landmark_for(0, built.rules.cutpoints([0], [1])[0])
+
+    with pytest.raises(ValueError, match="beside_good_fraction"):
+        LandmarkSettings(move_nearby=False, beside_good_fraction=0.004)
+    assert proposal(0.0, user=True)[1][3] == 0  # moved under the other rule's Good
+    built, (variable, value, gain, index) = proposal(0.004, user=True)
+    assert (variable, index) == (1, None) and abs(value + 2.0) < 0.05 and gain > 0.05
+    built.insert_landmark(variable, value, 0, gain)
+    assert built.spaces.values(1)[1] == -1.65 and len(built.spaces.values(1)) == 2
+    assert built.context_tables([1]).good(0) == [[4]]  # still (-1.65, inf), beyond the new landmark too
+    assert proposal(0.01, user=True)[1] is None  # too near to go in beside it
+    assert proposal(0.004, user=False)[1][3] == 0  # no Good cell it bounds: it moves
+
+
 def test_a_move_is_judged_by_what_it_costs_the_rules_using_the_landmark_now():
     """move_cost "rules": a landmark at c = -1.65 drawn long ago for a large gain (its strength,
     0.5) blocks a push's face cut at -2.0 under move_cost "strength", though no rule uses it

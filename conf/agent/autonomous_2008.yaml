@@ -26,6 +26,7 @@ abstraction:                   # the learned abstraction (devlearn/model), one s
     max_per_variable: 16         # landmarks per variable (bounds every table); our choice
     move_nearby: false           # off: a cut too near another rule's landmark is refused; measured: docs/ablations.md#move-nearby
     move_cost: strength          # a move must beat the gain the landmark gave its drawing rule (move_nearby only); measured: docs/ablations.md#move-cost
+    beside_good_fraction: 0.0    # off: a cut near another rule's Good bound moves it; > 0: inserted beside it, this fraction of the range off; measured: docs/ablations.md#beside-good
   contexts:                    # contexts, CPTs and Good (devlearn/model/context.py)
     theta_sr: 0.6                # Good(CPT(r)) = {q : Pr(succeeds(r) | q) > theta_sr}; paper §3, eq. 1
     min_activations: 30          # a rule's activations before its context search; design §5

@@ -92,10 +92,18 @@ class LandmarkSettings:
     max_per_variable: int = 16
     move_nearby: bool = False  # a cut too near another rule's landmark may move it
     move_cost: str = "strength"  # move_nearby: a move's cost, the landmark's strength or the rules' loss now
+    beside_good_fraction: float = 0.0  # move_nearby: a cut by another rule's Good bound goes in beside it (0: moves it)
 
     def __post_init__(self) -> None:
         if self.move_cost not in ("strength", "rules"):
             raise ValueError(f"landmarks.move_cost must be 'strength' or 'rules', got {self.move_cost!r}")
+        if not 0.0 <= self.beside_good_fraction < self.separation_fraction or (
+            self.beside_good_fraction > 0 and not self.move_nearby
+        ):
+            raise ValueError(
+                "landmarks.beside_good_fraction must be >= 0, below separation_fraction, and needs move_nearby;"
+                f" got {self.beside_good_fraction}"
+            )
 
 
 @dataclass
@@ -180,6 +188,7 @@ class Abstraction:
             if kind == "direction":  # "0 with a small dead band" (design §5)
                 tolerances[i] = stream.direction_dead_band
         self.separation = ranges * landmarks.separation_fraction
+        self.beside_good = ranges * landmarks.beside_good_fraction  # landmarks.beside_good_fraction
         self.spaces = QuantitySpaces(n, tolerances, landmarks.max_per_variable)
         for i, variable in enumerate(self.variables):  # initial landmarks (docs/interpretation.md)
             for value in variable.initial_landmarks:
@@ -383,6 +392,17 @@ class Abstraction:
                 index = self.spaces.movable(variable, value)
                 if index is None or abs(self.spaces.values(variable)[index] - value) > separation:
                     continue
+                beside = float(self.beside_good[variable])
+                if beside > 0 and self._bounds_good(variable, index, rule):
+                    # landmarks.beside_good_fraction: the landmark stays where another rule's Good
+                    # cell needs it (a face at cx = 1.95, moved to 1.55 for a corner's cut, took the
+                    # block's side into push left's Good cell); the cut goes in beside it
+                    if self.spaces.can_insert(variable, value, beside):
+                        after = column + (values[:, variable] > value).long() * 2
+                        passes, gain = self._gain(column, after, success)
+                        if passes:
+                            return variable, value, gain, None
+                    continue
                 moved = self.spaces.codes_if_moved(variable, values[:, variable], index, value)
                 passes, gain = self._gain(column, moved, success)
                 if passes and gain > self._move_cost(rule, variable, index, value):
@@ -411,6 +431,22 @@ class Abstraction:
             loss = best_cell_reliability(before, success, min_count) - best_cell_reliability(after, success, min_count)
             cost += max(loss, 0.0)
         return cost
+
+    def _bounds_good(self, variable: int, index: int, rule: int) -> bool:
+        """Whether landmark `index` of `variable` bounds (or is) a Good cell of a rule other than
+        `rule`: moved, that rule's plans would aim at another place."""
+        users = (self.rules.context == variable).any(1)
+        users[rule] = False
+        others = users.nonzero().reshape(-1).tolist()
+        if not others:
+            return False
+        tables = self.context_tables(others)
+        bounding = (2 * index, 2 * index + 1, 2 * index + 2)  # the landmark's code and the intervals beside it
+        for table, other in enumerate(others):
+            column = self.rules.context_of(other).index(variable)
+            if any(cell[column] in bounding for cell in tables.good(table)):
+                return True
+        return False
 
     def reached_plans(self, plan_variables: Mapping[int, frozenset[int]]) -> None:
         """The rules (uids) whose plans have brought their E1 about, with their plans' variables,
