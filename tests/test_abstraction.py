@@ -467,6 +467,27 @@ def test_a_cut_near_another_rules_landmark_moves_it_when_asked():
     assert restored.values(0) == [0.0, 1.4, 2.0] and restored.strengths[0, :3].tolist() == [float("inf"), 0.3, 0.2]
 
 
+def face_cut_by_a_landmark(landmarks, strength: float, user: bool) -> Abstraction:
+    """A push whose face cut at c = -2.0 lies 0.35 from a landmark at -1.65 (of this strength);
+    with `user`, a second rule whose context is c succeeds exactly above -1.65."""
+    relation = Variable("c", "c", "magnitude", "the hand in the block's frame")
+    built = Abstraction(
+        AbstractionConfig(landmarks=landmarks, variable_ranges={"m": 2000.0, "c": 44.0}), [MOTOR, relation]
+    )
+    built.insert_landmark(1, -1.65, strength=strength)
+    c = torch.linspace(-6.0, 4.0, 200, dtype=torch.float64)
+    built.rules.add(torch.tensor([[0, 0, 0]]), torch.tensor([[1, 0, 0]]), 0)
+    built.rules.record(torch.ones(200, 1, dtype=torch.bool), (c < -2.0)[:, None], torch.stack([c * 0, c], 1))
+    if user:
+        near = torch.linspace(-2.5, -1.0, 200, dtype=torch.float64)
+        built.rules.add(torch.tensor([[0, 2, 2]]), torch.tensor([[1, 2, 2]]), 0)
+        activated = torch.zeros(200, 2, dtype=torch.bool)
+        activated[:, 1] = True
+        built.rules.record(activated, activated & (near > -1.65)[:, None], torch.stack([near * 0, near], 1))
+        built.rules.context[1, 0] = 1
+    return built
+
+
 def test_a_cut_by_another_rules_good_bound_goes_in_beside_it_when_asked():
     """landmarks.beside_good_fraction: a push's face cut at c = -2.0 would move the landmark at
     -1.65 (strength 0.06, so the move's gain beats it). A second rule whose context is c
@@ -476,24 +497,9 @@ def test_a_cut_by_another_rules_good_bound_goes_in_beside_it_when_asked():
     0.44 off, the cut is refused; with no such rule the landmark moves as before."""
     from devlearn.model.abstraction import LandmarkSettings
 
-    relation = Variable("c", "c", "magnitude", "the hand in the block's frame")
-
     def proposal(beside: float, user: bool):
-        landmarks = LandmarkSettings(move_nearby=True, beside_good_fraction=beside)
-        built = Abstraction(
-            AbstractionConfig(landmarks=landmarks, variable_ranges={"m": 2000.0, "c": 44.0}), [MOTOR, relation]
-        )
-        built.insert_landmark(1, -1.65, strength=0.06)
-        c = torch.linspace(-6.0, 4.0, 200, dtype=torch.float64)
-        built.rules.add(torch.tensor([[0, 0, 0]]), torch.tensor([[1, 0, 0]]), 0)
-        built.rules.record(torch.ones(200, 1, dtype=torch.bool), (c < -2.0)[:, None], torch.stack([c * 0, c], 1))
+        built = face_cut_by_a_landmark(LandmarkSettings(move_nearby=True, beside_good_fraction=beside), 0.06, user)
         if user:
-            near = torch.linspace(-2.5, -1.0, 200, dtype=torch.float64)
-            built.rules.add(torch.tensor([[0, 2, 2]]), torch.tensor([[1, 2, 2]]), 0)
-            activated = torch.zeros(200, 2, dtype=torch.bool)
-            activated[:, 1] = True
-            built.rules.record(activated, activated & (near > -1.65)[:, None], torch.stack([near * 0, near], 1))
-            built.rules.context[1, 0] = 1
             assert built.context_tables([1]).good(0) == [[2]]  # Good: (-1.65, inf)
         return built, built._landmark_for(0, built.rules.cutpoints([0], [1])[0])
 
@@ -517,26 +523,8 @@ def test_a_move_is_judged_by_what_it_costs_the_rules_using_the_landmark_now():
     then the move is refused under "rules" (and made under "strength", blind to it)."""
     from devlearn.model.abstraction import LandmarkSettings
 
-    relation = Variable("c", "c", "magnitude", "the hand in the block's frame")
-
     def proposal(cost: str, strength: float, user: bool):
-        config = AbstractionConfig(
-            landmarks=LandmarkSettings(move_nearby=True, move_cost=cost), variable_ranges={"m": 2000.0, "c": 44.0}
-        )
-        built = Abstraction(config, [MOTOR, relation])
-        built.insert_landmark(1, -1.65, strength=strength)
-        c = torch.linspace(-6.0, 4.0, 200, dtype=torch.float64)
-        built.rules.add(torch.tensor([[0, 0, 0]]), torch.tensor([[1, 0, 0]]), 0)
-        built.rules.record(torch.ones(200, 1, dtype=torch.bool), (c < -2.0)[:, None], torch.stack([c * 0, c], 1))
-        if user:
-            near = torch.linspace(-2.5, -1.0, 200, dtype=torch.float64)
-            built.rules.add(torch.tensor([[0, 2, 2]]), torch.tensor([[1, 2, 2]]), 0)
-            activated = torch.zeros(200, 2, dtype=torch.bool)
-            activated[:, 1] = True
-            succeeded = torch.zeros(200, 2, dtype=torch.bool)
-            succeeded[:, 1] = near > -1.65
-            built.rules.record(activated, succeeded, torch.stack([near * 0, near], 1))
-            built.rules.context[1, 0] = 1
+        built = face_cut_by_a_landmark(LandmarkSettings(move_nearby=True, move_cost=cost), strength, user)
         return built._landmark_for(0, built.rules.cutpoints([0], [1])[0])
 
     with pytest.raises(ValueError, match="move_cost"):
