@@ -586,3 +586,21 @@ def test_the_planner_rl_learner_names_learns_q_on_line_or_leaves_it_to_the_plan(
         assert moved == (learner == "sarsa")
     assert make_planner(RLSettings(learner="model", reward="e2")).aims_at_e2
     assert not make_planner(RLSettings(learner="sarsa", reward="e2")).aims_at_e2
+
+
+def test_the_agent_benchmark_runs_and_says_where_the_time_goes():
+    """`python -m benchmarks.agent`: a short run of the default agent prints its table and the
+    share of each timed part, the planner's replanning among them (the benchmark wraps the
+    agent's own methods, so a renamed one fails here, not silently on the next measurement)."""
+    import subprocess
+    import sys
+
+    done = subprocess.run(
+        [sys.executable, "-m", "benchmarks.agent", "--steps", "2000", "--report-every", "1000"],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert "timesteps/s over 2000 steps" in done.stdout
+    for part in ("world (physics + perception)", "activation loop", "learning pass", "plans: replanned after a pass"):
+        assert part in done.stdout, done.stdout
