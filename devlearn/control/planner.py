@@ -91,26 +91,26 @@ class ValueIteration(Planner):
 
     def replan(self, problems, tables, rule_of: dict[int, int]) -> None:
         """Every problem's exploring plan from its model at once (no prior), written into it."""
-        for problem, states, actions, values, counts in self._solve(problems, tables, rule_of, 0.0):
-            problem.set_plan(states, actions, values, counts)
+        settings = self.settings
+        options.plan(problems, tables, rule_of, settings.step_gamma, settings.iterations, settings.reward)
 
     def goal_plans(self, problems, tables, rule_of: dict[int, int]) -> dict[int, GoalPlan]:
         """With rl.goal_prior_failures, each problem's plan again with the prior: exploration
         should try the way a lucky transition suggests (it is how the model learns it was luck);
         a goal should take the way tried often."""
-        prior = self.settings.goal_prior_failures
-        if prior == 0.0:
-            return {}
-        return {
-            id(problem): GoalPlan(problem, states, actions, values)
-            for problem, states, actions, values, _ in self._solve(problems, tables, rule_of, prior)
-        }
-
-    def _solve(self, problems, tables, rule_of: dict[int, int], prior_failures: float) -> list[tuple]:
         settings = self.settings
-        return options.solve(
-            problems, tables, rule_of, settings.step_gamma, settings.iterations, settings.reward, prior_failures
+        if settings.goal_prior_failures == 0.0:
+            return {}
+        plans = options.solve(
+            problems,
+            tables,
+            rule_of,
+            settings.step_gamma,
+            settings.iterations,
+            settings.reward,
+            settings.goal_prior_failures,
         )
+        return {id(plan[0]): GoalPlan(*plan[:4]) for plan in plans}  # (problem, states, actions, Q, n)
 
 
 def make_planner(settings: RLSettings) -> Planner:

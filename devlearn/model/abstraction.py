@@ -188,7 +188,7 @@ class Abstraction:
             if kind == "direction":  # "0 with a small dead band" (design §5)
                 tolerances[i] = stream.direction_dead_band
         self.separation = ranges * landmarks.separation_fraction
-        self.beside_good = ranges * landmarks.beside_good_fraction  # landmarks.beside_good_fraction
+        self.beside_good = ranges * landmarks.beside_good_fraction  # in each variable's own units
         self.spaces = QuantitySpaces(n, tolerances, landmarks.max_per_variable)
         for i, variable in enumerate(self.variables):  # initial landmarks (docs/interpretation.md)
             for value in variable.initial_landmarks:
@@ -380,8 +380,7 @@ class Abstraction:
             if self.spaces.can_insert(variable, value, separation):
                 # ... and it must make the rule more predictable on its own: the best reliability
                 # of a CPT over this variable rises by landmark_min_gain with the new landmark
-                after = column + (values[:, variable] > value).long() * 2
-                passes, gain = self._gain(column, after, success)
+                passes, gain = self._insertion_gain(column, values[:, variable], value, success)
                 if passes:
                     return variable, value, gain, None
             elif self.config.landmarks.move_nearby and not self.motor[variable]:
@@ -398,8 +397,7 @@ class Abstraction:
                     # cell needs it (a face at cx = 1.95, moved to 1.55 for a corner's cut, took the
                     # block's side into push left's Good cell); the cut goes in beside it
                     if self.spaces.can_insert(variable, value, beside):
-                        after = column + (values[:, variable] > value).long() * 2
-                        passes, gain = self._gain(column, after, success)
+                        passes, gain = self._insertion_gain(column, values[:, variable], value, success)
                         if passes:
                             return variable, value, gain, None
                     continue
@@ -461,6 +459,11 @@ class Abstraction:
         best_before = best_cell_reliability(before, success, min_count)
         best_after = best_cell_reliability(after, success, min_count)
         return best_after >= best_before + self.config.landmarks.min_gain, best_after - best_before
+
+    def _insertion_gain(self, column: torch.Tensor, values: torch.Tensor, value: float, success: torch.Tensor):
+        """The gain test (`_gain`) of a new landmark at `value`: the codes of one variable's
+        activations before it, and with it (the interval it splits becomes three codes)."""
+        return self._gain(column, column + (values > value).long() * 2, success)
 
     def _joint_codes(self, values: torch.Tensor, variables: list[int], moved=None) -> torch.Tensor:
         """[n, V] values -> [n] one code per joint qualitative value of these variables (the
