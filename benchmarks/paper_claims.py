@@ -113,8 +113,8 @@ def measure_seed(abstraction: Abstraction, geometry) -> dict:
 
 
 def developmental_order(run_dir: Path) -> dict:
-    rows, history = timeline.load_run(run_dir)
-    return timeline.summarise(timeline.appearances(history), timeline.exploration_shares(rows))
+    rows, history, world = timeline.load_run(run_dir)
+    return timeline.summarise(timeline.appearances(history, world), timeline.exploration_shares(rows, world), world)
 
 
 def evaluate_on_toward(run_dir: Path, trials: int, agent: str = "autonomous") -> dict[str, float]:

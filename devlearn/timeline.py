@@ -20,38 +20,34 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from devlearn.world import perception
+from devlearn.world.arm_block import ARM_BLOCK
+from devlearn.world.declaration import WorldDeclaration, world_with_names
 
-# Groups in their distance from the motors: what a motor moves first, then how the hand
-# stands to the block, then the block, then whether the block is there at all.
-GROUPS: dict[str, tuple[str, ...]] = {
-    "motor": ("ux", "uy"),
-    "hand motion": ("hx", "hy", "hx_dot", "hy_dot"),
-    "hand-block relation": ("cx", "cy", "d", "cx_dot", "cy_dot", "d_dot"),
-    "block motion": ("bx", "by", "bx_dot", "by_dot"),
-    "block in view": ("ba",),
-}
+# The arm/block world's groups (the default world's): the timeline of another world takes its
+# declaration's (`WorldDeclaration.groups`)
+GROUPS: dict[str, tuple[str, ...]] = ARM_BLOCK.variable_groups
 GROUP_OF = {name: group for group, names in GROUPS.items() for name in names}
-_BY_SYMBOL = {v.symbol: v.name for v in perception.VARIABLES}
 
 
-def consequent_variable(rule: str) -> str:
+def consequent_variable(rule: str, world: WorldDeclaration = ARM_BLOCK) -> str:
     """The variable of a rule's E2, from its description `<C : E1 => E2>`."""
+    by_symbol = {v.symbol: v.name for v in world.variables}
     try:
         consequent = rule.split(" => ", 1)[1]
-        return _BY_SYMBOL[consequent.split(" -> ", 1)[0].strip()]
+        return by_symbol[consequent.split(" -> ", 1)[0].strip()]
     except (IndexError, KeyError):
-        raise ValueError(f"not a rule description: {rule!r}") from None
+        raise ValueError(f"not a rule description in world {world.name!r}: {rule!r}") from None
 
 
-def appearances(history: list[dict]) -> list[dict]:
+def appearances(history: list[dict], world: WorldDeclaration = ARM_BLOCK) -> list[dict]:
     """Each landmark and rule of the history as {timestep, kind, variable, group, what}."""
+    group_of = {name: group for group, names in world.variable_groups.items() for name in names}
     found = []
     for entry in history:
         if entry["kind"] == "landmark":
             variable, what = entry["variable"], f"{entry['variable']} = {entry['value']:.3g}"
         elif entry["kind"] == "rule":
-            variable, what = consequent_variable(entry["rule"]), entry["rule"]
+            variable, what = consequent_variable(entry["rule"], world), entry["rule"]
         else:
             continue  # a rule replaced: its successor's own entry says what came
         found.append(
@@ -59,24 +55,26 @@ def appearances(history: list[dict]) -> list[dict]:
                 "timestep": int(entry["timestep"]),
                 "kind": entry["kind"],
                 "variable": variable,
-                "group": GROUP_OF[variable],
+                "group": group_of[variable],
                 "what": what,
             }
         )
     return found
 
 
-def exploration_shares(rows: list[dict]) -> list[dict]:
+def exploration_shares(rows: list[dict], world: WorldDeclaration = ARM_BLOCK) -> list[dict]:
     """Per checkpoint interval (rows of knowledge.jsonl): the rules the agent set out to
     activate in it, and each group's share of them."""
+    groups = world.variable_groups
+    group_of = {name: group for group, names in groups.items() for name in names}
     shares, before = [], {}
     for row in rows:
         explored = row.get("training", {}).get("explored")
         if explored is None:
             continue
-        counts = {group: 0 for group in GROUPS}
+        counts = {group: 0 for group in groups}
         for variable, total in explored.items():
-            counts[GROUP_OF[variable]] += total - before.get(variable, 0)
+            counts[group_of[variable]] += total - before.get(variable, 0)
         before = explored
         total = sum(counts.values())
         if total:
@@ -84,17 +82,17 @@ def exploration_shares(rows: list[dict]) -> list[dict]:
                 {
                     "timestep": row["timestep"],
                     "activations": total,
-                    "share": {g: counts[g] / total for g in GROUPS},
+                    "share": {g: counts[g] / total for g in groups},
                 }
             )
     return shares
 
 
-def summarise(found: list[dict], shares: list[dict]) -> dict:
+def summarise(found: list[dict], shares: list[dict], world: WorldDeclaration = ARM_BLOCK) -> dict:
     """Per group: the first rule and the first landmark, rules made in all; exploration's
     share in the first and the last interval."""
     groups = {}
-    for group in GROUPS:
+    for group in world.variable_groups:
         rules = [a["timestep"] for a in found if a["group"] == group and a["kind"] == "rule"]
         landmarks = [a["timestep"] for a in found if a["group"] == group and a["kind"] == "landmark"]
         groups[group] = {
@@ -107,15 +105,16 @@ def summarise(found: list[dict], shares: list[dict]) -> dict:
     return {"groups": groups, "intervals": len(shares)}
 
 
-def load_run(path: str | Path) -> tuple[list[dict], list[dict]]:
-    """knowledge.jsonl's rows and the last checkpoint's history of a training run; or, for a
-    checkpoint file (e.g. `benchmarks.abstraction --out`'s babbled knowledge), its history
-    alone (no rows: babbling sets out to activate nothing)."""
+def load_run(path: str | Path) -> tuple[list[dict], list[dict], WorldDeclaration]:
+    """knowledge.jsonl's rows, the last checkpoint's history and the world of a training run;
+    or, for a checkpoint file (e.g. `benchmarks.abstraction --out`'s babbled knowledge), its
+    history and world alone (no rows: babbling sets out to activate nothing)."""
     from devlearn.inspect import load_knowledge
 
     path = Path(path)
     if path.is_file():
-        return [], load_knowledge(path)[0].history
+        abstraction = load_knowledge(path)[0]
+        return [], abstraction.history, world_with_names(abstraction.names)
     rows_path = path / "knowledge.jsonl"
     latest = path / "checkpoints" / "latest.json"
     if not rows_path.exists() or not latest.exists():
@@ -124,10 +123,12 @@ def load_run(path: str | Path) -> tuple[list[dict], list[dict]]:
         )
     rows = [json.loads(line) for line in rows_path.read_text().splitlines() if line.strip()]
     abstraction, _ = load_knowledge(path / "checkpoints" / json.loads(latest.read_text())["file"])
-    return rows, abstraction.history
+    return rows, abstraction.history, world_with_names(abstraction.names)
 
 
-def draw_timeline(found: list[dict], shares: list[dict], path: str | Path, title: str = "") -> Path:
+def draw_timeline(
+    found: list[dict], shares: list[dict], path: str | Path, title: str = "", world: WorldDeclaration = ARM_BLOCK
+) -> Path:
     """Top: each rule (dot) and landmark (bar) at the timestep it appeared, one row per group.
     Bottom: each group's share of the rules set out to be activated, per interval."""
     import matplotlib
@@ -137,7 +138,7 @@ def draw_timeline(found: list[dict], shares: list[dict], path: str | Path, title
 
     from devlearn.pictures import save_figure
 
-    groups = list(GROUPS)
+    groups = list(world.variable_groups)
     colours = plt.get_cmap("viridis")(range(0, 256, 256 // len(groups)))
     figure, (top, bottom) = plt.subplots(2, 1, figsize=(7.5, 5.6), sharex=True)
     for row, group in enumerate(groups):
@@ -173,15 +174,15 @@ def main(argv=None) -> None:
     parser.add_argument("--out", default=None, help="where timeline.png goes (default: the run directory)")
     args = parser.parse_args(argv)
     try:
-        rows, history = load_run(args.run_dir)
+        rows, history, world = load_run(args.run_dir)
     except (FileNotFoundError, ValueError) as error:
         raise SystemExit(f"error: {error}") from None
-    found, shares = appearances(history), exploration_shares(rows)
+    found, shares = appearances(history, world), exploration_shares(rows, world)
     source = Path(args.run_dir)
     out = Path(args.out) if args.out else (source.parent if source.is_file() else source)
     title = f"{'/'.join(source.resolve().parts[-2:])}: when each rule (o) and landmark (|) appeared"
-    figure = draw_timeline(found, shares, out / "timeline.png", title=title)
-    print(json.dumps({**summarise(found, shares), "figure": str(figure)}))
+    figure = draw_timeline(found, shares, out / "timeline.png", title=title, world=world)
+    print(json.dumps({**summarise(found, shares, world), "figure": str(figure)}))
 
 
 if __name__ == "__main__":

@@ -47,6 +47,12 @@ def test_a_declared_world_other_than_the_arm_block_drives_the_abstraction_by_its
     assert model.spaces.values(1) == [0.5]
     with pytest.raises(KeyError, match="unknown variable 'hx' in world 'hinge'; its variables are tau, q, q_dot"):
         world.index("hx")
+    # no groups declared: one per kind, in the kinds' order; declared groups must hold every variable once
+    assert world.variable_groups == {"motor": ("tau",), "magnitude": ("q",), "direction": ("q_dot",)}
+    grouped = WorldDeclaration("hinge", variables, None, None, None, {"motor": ("tau",), "joint": ("q", "q_dot")})
+    assert list(grouped.variable_groups) == ["motor", "joint"]
+    with pytest.raises(ValueError, match="its groups must hold each of its variables once"):
+        WorldDeclaration("hinge", variables, None, None, None, {"motor": ("tau",), "joint": ("q",)})
 
 
 def test_an_unknown_kind_world_or_env_world_is_refused_in_one_line():

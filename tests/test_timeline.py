@@ -60,6 +60,26 @@ def test_a_planted_history_is_laid_out_where_it_was_planted():
     assert summary["hand motion"]["share_first"] == pytest.approx(0.9)
 
 
+def test_a_serial_arm_history_is_grouped_by_its_own_declaration():
+    """The serial arm's rules read in its own symbols: a torque turning its joint is the arm's
+    pose, the hand's motion under a torque the hand's; the arm/block world knows no q1'."""
+    from devlearn.world.serial_arm import SERIAL_ARM
+
+    history = [
+        {"timestep": 500, "kind": "rule", "rule": "<{} : tau1 -> (500, inf) => q1' -> (0, inf)>"},
+        {"timestep": 700, "kind": "landmark", "variable": "q2", "value": 2.85, "from_rule": "..."},
+        {"timestep": 8000, "kind": "rule", "rule": "<{q1, q2} : tau2 -> (-inf, -500) => hy' -> (0, inf)>"},
+    ]
+    found = appearances(history, SERIAL_ARM)
+    assert [(a["timestep"], a["group"]) for a in found] == [(500, "arm pose"), (700, "arm pose"), (8000, "hand motion")]
+    shares = exploration_shares([{"timestep": 20000, "training": {"explored": {"q1_dot": 3, "hy_dot": 1}}}], SERIAL_ARM)
+    assert shares[0]["share"]["arm pose"] == pytest.approx(0.75) and shares[0]["share"]["hand motion"] == 0.25
+    summary = summarise(found, shares, SERIAL_ARM)["groups"]
+    assert list(summary)[:3] == ["motor", "arm pose", "hand motion"] and summary["arm pose"]["first_rule"] == 500
+    with pytest.raises(ValueError, match="not a rule description in world 'arm_block'"):
+        consequent_variable(history[0]["rule"])
+
+
 def test_a_training_run_records_what_the_agent_set_out_to_do_and_draws_its_timeline(tmp_path):
     from devlearn.train import run
 

@@ -37,4 +37,13 @@ def geometry() -> Geometry:
     return Geometry.from_model(load_model())
 
 
-ARM_BLOCK = WorldDeclaration("arm_block", VARIABLES, spans, ArmBlockWorld, geometry)
+# what a motor moves first, then how the hand stands to the block, then the block, then whether
+# the block is there at all
+GROUPS = {
+    "motor": ("ux", "uy"),
+    "hand motion": ("hx", "hy", "hx_dot", "hy_dot"),
+    "hand-block relation": ("cx", "cy", "d", "cx_dot", "cy_dot", "d_dot"),
+    "block motion": ("bx", "by", "bx_dot", "by_dot"),
+    "block in view": ("ba",),
+}
+ARM_BLOCK = WorldDeclaration("arm_block", VARIABLES, spans, ArmBlockWorld, geometry, GROUPS)

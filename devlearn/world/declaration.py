@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
-from dataclasses import dataclass
-from typing import Any, Callable
+from dataclasses import dataclass, field
+from typing import Any, Callable, Mapping
 
 KINDS = ("motor", "magnitude", "boolean", "direction")
 # the declared worlds: name -> module:attribute of its declaration (imported when asked for)
@@ -61,6 +61,21 @@ class WorldDeclaration:
     spans: Callable[[Any], dict[str, float]]  # geometry -> span of each motor, magnitude and boolean
     make: Callable[..., Any]  # (n_worlds, world config, seed) -> the batched world
     geometry: Callable[[], Any]  # its sizes, read off its asset
+    # its variables grouped by their distance from the motors, nearest first (the developmental
+    # timeline's rows, devlearn/timeline.py); empty: one group per kind
+    groups: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        grouped = sorted(name for names in self.groups.values() for name in names)
+        if self.groups and grouped != sorted(self.names):
+            raise ValueError(f"world {self.name!r}: its groups must hold each of its variables once")
+
+    @property
+    def variable_groups(self) -> dict[str, tuple[str, ...]]:
+        """The declared groups, or one group per kind of variable when none are declared."""
+        if self.groups:
+            return dict(self.groups)
+        return {kind: names for kind in KINDS if (names := tuple(v.name for v in self.variables if v.kind == kind))}
 
     @property
     def names(self) -> tuple[str, ...]:

@@ -186,4 +186,13 @@ def geometry() -> SerialGeometry:
     return SerialGeometry.from_model(load_model())
 
 
-SERIAL_ARM = WorldDeclaration("serial_arm", VARIABLES, spans, SerialArmWorld, geometry)
+# the arm/block world's groups, with the joints between the motors and the hand
+GROUPS = {
+    "motor": ("tau1", "tau2"),
+    "arm pose": ("q1", "q2", "q1_dot", "q2_dot"),
+    "hand motion": ("hx", "hy", "hx_dot", "hy_dot"),
+    "hand-block relation": ("cx", "cy", "d", "cx_dot", "cy_dot", "d_dot"),
+    "block motion": ("bx", "by", "bx_dot", "by_dot"),
+    "block in view": ("ba",),
+}
+SERIAL_ARM = WorldDeclaration("serial_arm", VARIABLES, spans, SerialArmWorld, geometry, GROUPS)
