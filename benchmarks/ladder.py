@@ -630,6 +630,13 @@ def main(argv=None) -> None:
         help="rung 0: more landmarks on cx and cy, beside the faces' (e.g. -6,6)",
     )
     parser.add_argument(
+        "--landmarks",
+        action="append",
+        default=[],
+        metavar="VARIABLE=V1,V2,...",
+        help="rung 0: more landmarks on this variable before the strokes (repeatable; e.g. tau1=-800,-650,650,800)",
+    )
+    parser.add_argument(
         "--hand-commanded",
         action="store_true",
         help="rung 0, serial arm, --practice 0: its motors command the hand's motion (HandCommandedSerialArm)",
@@ -664,6 +671,8 @@ def main(argv=None) -> None:
         if args.relation_landmarks:
             values = [float(v) for v in args.relation_landmarks.split(",")]
             landmarks = {**(landmarks or {}), **{r: values for r in learner.context.world.indices(["cx", "cy"])}}
+        for name, values in map(parse_pose, args.landmarks):
+            landmarks = {**(landmarks or {}), learner.context.world.index(name): values}
         pose = parse_pose(args.pose) if args.pose else None
         plan_pose = [parse_pose(text) for text in args.plan_pose]
         motion_pose = [parse_pose(text) for text in args.motion_rules]
