@@ -80,4 +80,3 @@ explore:                       # the activation loop (paper §4)
   competence_progress: false   # off: w_r = max(epsilon, I_r P_r) (paper §4); measured: docs/ablations.md#competence-progress
   competence_window: 10        # training attempts per window of the competence progress CP_r; our choice
   avoid_stuck: false           # off: a plan may retake, from the same state, an action that ended there (moved nothing or ran out its time); our choice; measured: docs/ladder.md, docs/ablations.md#avoid-stuck-tray
-  plan_motor_value: random     # an RL action's motor takes a random real value inside its qualitative value (paper 2, as backchaining's); middle: the middle of it; measured: docs/ladder.md

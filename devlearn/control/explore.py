@@ -30,7 +30,7 @@ from enum import IntEnum
 import numpy as np
 import torch
 
-from devlearn.control.backchain import Backchainer, motor_range, sample_motor
+from devlearn.control.backchain import Backchainer, sample_motor
 from devlearn.control.planner import make_planner
 from devlearn.control.rl_problem import GoalPlan, Policy, RLProblem, RLProblems, RLSettings
 from devlearn.model.abstraction import Abstraction, LearningPass
@@ -53,11 +53,8 @@ class ExploreSettings:
     competence_progress: bool = False  # w_r = max(epsilon, I_r P_r + CP_r): practice while competence changes
     competence_window: int = 10  # CP_r compares the success of the last this many attempts with the ones before
     avoid_stuck: bool = False  # an RL action that ended in its own state is not chosen again from it this episode
-    plan_motor_value: str = "random"  # an RL action's motor value: random inside its qualitative value, or its middle
 
     def __post_init__(self) -> None:
-        if self.plan_motor_value not in ("random", "middle"):
-            raise ValueError(f"explore.plan_motor_value must be random or middle, got {self.plan_motor_value!r}")
         if self.competence_window < 1:
             raise ValueError(f"explore.competence_window must be >= 1, got {self.competence_window}")
 
@@ -449,10 +446,7 @@ class Controller:
             self.rl_executed[w] = step.codes_np[w].copy()
         else:
             motor_codes = zip(problem.motors, problem.action_codes(action))
-            if knowledge.explore.plan_motor_value == "middle":  # one command per action: its effect in a pose is one
-                motor_values = [sum(motor_range(spaces, m, c, knowledge.bounds)) / 2 for m, c in motor_codes]
-            else:
-                motor_values = [sample_motor(spaces, m, c, c, knowledge.bounds, self.generator) for m, c in motor_codes]
+            motor_values = [sample_motor(spaces, m, c, c, knowledge.bounds, self.generator) for m, c in motor_codes]
             self.command[w] = motor_values
         self.age[w] = 0
         self.rl_problem[w], self.rl_state[w], self.rl_action[w], self.rl_taken[w] = problem, state, action, taken
