@@ -8,8 +8,8 @@ checkpoint at timestep N (default: its last):
   the latter hold a joint angle (q1, q2) or the hand's place (hx, hy) in their context: where
   the same torque moves the hand another way, a rule needs the pose to be reliable;
 * the landmarks on the torques and the joint angles;
-* the contact rules (`d -> 0 => bx' / by' -> ...`: a touch moves the block): reliability, activations and Good set, and their RL
-  problems' size and practice.
+* the contact rules (`d -> 0 => bx' / by' -> ...`: a touch moves the block): reliability,
+  activations and Good set, and their RL problems' size and practice.
 
 One JSON line per run; `--markdown` prints the tables docs/serial_arm.md shows instead.
 """
@@ -93,10 +93,8 @@ def rounded(values: list[float], digits: int) -> str:
 
 
 def markdown(rows: list[dict]) -> str:
-    lines = [
-        "| run | rules | torque → joint | torque → hand (with q1/q2; hx/hy; none) | the most reliable torque → hand rule |",
-        "|---|---:|---:|---|---|",
-    ]
+    header = "| run | rules | torque → joint | torque → hand (with q1/q2; hx/hy; none) | its most reliable |"
+    lines = [header, "|---|---:|---:|---|---|"]
     for row in rows:
         best = row["best_torque_hand_rule"]
         told = f"`{best['rule']}` ({best['best_reliability']:.2f}, {best['activations']:,})" if best else "none"

@@ -38,13 +38,26 @@ def plot_run(curve_path: str | Path, out_path: str | Path, title: str = "") -> P
 FIGURES = {"hard": "figure5_hard", "uniform": "figure6_uniform"}
 
 
-def collect(sweep_dir: str | Path, finished_only: bool = True) -> dict[str, dict[int, list[dict]]]:
-    """{agent: {seed: curve rows}} for every run directory (one with curve.csv) under sweep_dir.
-    A run without summary.json is unfinished and left out, unless `finished_only` is false: then
-    it is named by its directories, `<agent>/seed_K` (curves kept without their summaries)."""
+def run_world(run_dir: Path) -> str | None:
+    """The world a run was trained in: its config.yaml's env.world (arm_block in a config from
+    before worlds were declared); None without a config."""
+    from omegaconf import OmegaConf
+
+    config_path = run_dir / "config.yaml"
+    if not config_path.exists():
+        return None
+    return OmegaConf.select(OmegaConf.load(config_path), "env.world", default="arm_block")
+
+
+def sweep_runs(sweep_dir: str | Path, finished_only: bool = True) -> list[tuple[Path, str, int]]:
+    """(run directory, agent, seed) of every run (a directory with curve.csv) under sweep_dir
+    in the sweep's world. A run without summary.json is unfinished and left out, unless
+    `finished_only` is false: then it is named by its directories, `<agent>/seed_K`. A sweep
+    compares learners on one world, that of its runs nearest its top: a sweep of another world
+    inside it (results/serial_arm inside results) is left out; a run without a config is kept."""
     import json
 
-    runs: dict[str, dict[int, list[dict]]] = {}
+    found = []
     for curve_path in sorted(Path(sweep_dir).rglob("curve.csv")):
         run_dir = curve_path.parent
         summary_path = run_dir / "summary.json"
@@ -55,7 +68,22 @@ def collect(sweep_dir: str | Path, finished_only: bool = True) -> dict[str, dict
             agent, seed = run_dir.parent.name, int(run_dir.name.removeprefix("seed_"))
         else:
             continue  # unfinished run
-        runs.setdefault(agent, {})[seed] = read_curve(curve_path)
+        found.append((run_dir, agent, seed, run_world(run_dir), len(run_dir.relative_to(sweep_dir).parts)))
+    if not found:
+        return []
+    top = min(depth for *_, depth in found)
+    worlds = {world for *_, world, depth in found if depth == top and world is not None}
+    if len(worlds) > 1:
+        named = ", ".join(sorted(str(w) for w in worlds))
+        raise ValueError(f"{sweep_dir} holds runs of several worlds side by side ({named}): plot each apart")
+    return [(run_dir, agent, seed) for run_dir, agent, seed, w, _ in found if w is None or w in worlds]
+
+
+def collect(sweep_dir: str | Path, finished_only: bool = True) -> dict[str, dict[int, list[dict]]]:
+    """{agent: {seed: curve rows}} for every run of the sweep (`sweep_runs`)."""
+    runs: dict[str, dict[int, list[dict]]] = {}
+    for run_dir, agent, seed in sweep_runs(sweep_dir, finished_only):
+        runs.setdefault(agent, {})[seed] = read_curve(run_dir / "curve.csv")
     return runs
 
 
@@ -117,9 +145,9 @@ def reference_levels(sweep_dir: str | Path) -> dict[str, dict[str, list[float]]]
     from devlearn.task.evaluator import evaluate
 
     configs = {}
-    for config_path in sorted(Path(sweep_dir).rglob("config.yaml")):
-        if (config_path.parent / "summary.json").exists():
-            run_config = OmegaConf.load(config_path)
+    for run_dir, _, _ in sweep_runs(sweep_dir):
+        if (run_dir / "config.yaml").exists():
+            run_config = OmegaConf.load(run_dir / "config.yaml")
             configs.setdefault(int(run_config.seed), run_config)
     agents = {}
     with initialize_config_dir(config_dir=str(project_config.CONF_DIR), version_base="1.3"):
@@ -237,9 +265,13 @@ def plot_sweep(sweep_dir: str | Path, out_dir: str | Path | None = None, referen
     return written
 
 
-# the README's results table sits between these two lines; `python -m devlearn.plot results
-# --readme README.md` rewrites what is between them, and a test checks it against results/
-TABLE_START, TABLE_END = "<!-- results table: python -m devlearn.plot results --readme README.md -->", "<!-- end -->"
+# a README's results table of a sweep sits between these two lines; `python -m devlearn.plot
+# SWEEP --readme README.md` rewrites what is between them, and a test checks each against results/
+def table_start(sweep_dir: str | Path) -> str:
+    return f"<!-- results table: python -m devlearn.plot {Path(sweep_dir).as_posix()} --readme README.md -->"
+
+
+TABLE_END = "<!-- end -->"
 
 
 def readme_table(sweep_dir: str | Path) -> str:
@@ -275,10 +307,10 @@ def readme_table(sweep_dir: str | Path) -> str:
 
 
 def write_readme_table(sweep_dir: str | Path, readme: str | Path) -> Path:
-    """Replace the table between TABLE_START and TABLE_END in `readme` by readme_table(sweep_dir)."""
+    """Replace the table between table_start(sweep_dir) and TABLE_END in `readme` by readme_table(sweep_dir)."""
     from devlearn.results import write_block
 
-    return write_block(readme, TABLE_START, TABLE_END, readme_table(sweep_dir))
+    return write_block(readme, table_start(sweep_dir), TABLE_END, readme_table(sweep_dir))
 
 
 def main() -> None:

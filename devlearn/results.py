@@ -94,19 +94,30 @@ RUNS_START, RUNS_END = (
 
 def runs_table(results_dir: str | Path) -> str:
     """Every finished run directly under results_dir (<agent>/seed_<k>/), grouped by learner,
-    commit and MuJoCo version (from its provenance.json), with the command that makes it."""
+    commit and MuJoCo version (from its provenance.json), with the command that makes it (the
+    experiment its config.yaml names)."""
     import json
 
-    groups: dict[tuple[str, str, str], list[int]] = {}
+    from omegaconf import OmegaConf
+
+    groups: dict[tuple[str, str, str, str], list[int]] = {}
     for summary_path in sorted(Path(results_dir).glob("*/seed_*/summary.json")):
         summary = json.loads(summary_path.read_text())
         provenance = json.loads((summary_path.parent / "provenance.json").read_text())
-        key = (summary["agent"], str(provenance["git_commit"])[:7], str(provenance["packages"].get("mujoco")))
+        experiment = OmegaConf.load(summary_path.parent / "config.yaml").experiment_name
+        key = (
+            summary["agent"],
+            str(provenance["git_commit"])[:7],
+            str(provenance["packages"].get("mujoco")),
+            experiment,
+        )
         groups.setdefault(key, []).append(int(summary["seed"]))
     lines = ["| learner | seeds | commit | MuJoCo | command |", "|---|---|---|---|---|"]
-    for (agent, commit, mujoco), seeds in sorted(groups.items()):
+    for (agent, commit, mujoco, experiment), seeds in sorted(groups.items()):
         listed = ",".join(str(s) for s in sorted(seeds))
-        command = f"python -m devlearn.train -m +experiment=paper agent={agent} seed={listed} wandb.mode=disabled"
+        command = (
+            f"python -m devlearn.train -m +experiment={experiment} agent={agent} seed={listed} wandb.mode=disabled"
+        )
         lines.append(f"| `{agent}` | {listed} | {commit} | {mujoco} | `{command}` |")
     return "\n".join(lines) + "\n"
 

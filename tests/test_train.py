@@ -475,6 +475,26 @@ def test_the_worst_fall_is_read_from_the_runs_best_so_far():
     assert worst_falls(curves, "uniform") == []
 
 
+def test_a_sweep_of_another_world_inside_a_sweep_is_plotted_apart(tmp_path):
+    """results/serial_arm inside results: each sweep's figures hold only its own world's runs."""
+    from devlearn.plot import collect
+    from devlearn.results import write_curve
+
+    def run(directory, world, rate):
+        rows = [{"timestep": 20000, "regime": "hard", "successes": 1, "trials": 10, "success_rate": rate}]
+        write_curve(directory / "curve.csv", rows)
+        (directory / "summary.json").write_text(json.dumps({"agent": "dqn", "seed": 0}))
+        (directory / "config.yaml").write_text(f"seed: 0\nenv:\n  world: {world}\n")
+
+    run(tmp_path / "dqn" / "seed_0", "arm_block", 0.9)
+    run(tmp_path / "serial_arm" / "dqn" / "seed_0", "serial_arm", 0.3)
+    assert collect(tmp_path)["dqn"][0][0]["success_rate"] == 0.9
+    assert collect(tmp_path / "serial_arm")["dqn"][0][0]["success_rate"] == 0.3
+    run(tmp_path / "other" / "seed_0", "serial_arm", 0.3)  # two worlds side by side: refused
+    with pytest.raises(ValueError, match="runs of several worlds side by side"):
+        collect(tmp_path)
+
+
 def test_a_curve_without_its_summary_is_read_by_its_directories_only_when_asked(tmp_path):
     from devlearn.plot import collect
     from devlearn.results import write_curve
