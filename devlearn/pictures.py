@@ -186,7 +186,11 @@ class Arrow:
 def policy_arrows(abstraction: Abstraction, problem, geometry) -> tuple[list[Arrow], tuple[str, str], tuple]:
     """The paper's Figure 3: an RL problem's greedy action in every visited cell of its
     two-variable context, as the direction it moves the hand (each motor's qualitative value
-    at its middle, clipped to the motor's range; below the world's dead zone it moves nothing)."""
+    at its middle, clipped to the motor's range; below the world's dead zone it moves nothing).
+    In a world whose motors move nothing alone (`WorldDeclaration.motor_moves` empty: the serial
+    arm, where a torque's effect depends on the pose) the arrow is the motors' own, (first
+    motor, second motor), not the hand's motion."""
+    moved_by = motor_axes(abstraction)
     rule = _rule_of(abstraction, problem)
     if rule is None or len(problem.context) != 2:
         raise ValueError("Figure 3 needs a live rule with a two-variable context")
@@ -203,9 +207,11 @@ def policy_arrows(abstraction: Abstraction, problem, geometry) -> tuple[list[Arr
             low, high = max(low, geometry.motor_low), min(high, geometry.motor_high)
             middle = (low + high) / 2
             push.append(math.copysign(max(abs(middle) - geometry.dead_zone, 0.0), middle))
-        # the motors move the hand's x and y; the picture's axes are the context variables
-        hand = {"ux": push[0], "uy": push[1]}
-        along = [hand.get(_MOVED_BY.get(name, ""), 0.0) for name in names]
+        if moved_by:  # the motors move the picture's axes (the context's variables) on their own
+            pushed = dict(zip((abstraction.names[m] for m in problem.motors), push))
+            along = [sum(pushed.get(motor, 0.0) for motor in moved_by.get(name, ())) for name in names]
+        else:
+            along = push[:2]
         length = math.hypot(*along)
         direction = (along[0] / length, along[1] / length) if length else (0.0, 0.0)
         centre = ((cell.x[0] + cell.x[1]) / 2, (cell.y[0] + cell.y[1]) / 2)
@@ -213,7 +219,16 @@ def policy_arrows(abstraction: Abstraction, problem, geometry) -> tuple[list[Arr
     return arrows, names, bounds
 
 
-_MOVED_BY = {"cx": "ux", "hx": "ux", "cy": "uy", "hy": "uy"}  # which motor moves the axis's variable
+def motor_axes(abstraction: Abstraction) -> dict[str, tuple[str, ...]]:
+    """{variable: the motors that move it alone} in the abstraction's world (its declaration's
+    `motor_moves`); empty where no motor moves a variable alone."""
+    from devlearn.world.declaration import world_with_names
+
+    moved_by: dict[str, tuple[str, ...]] = {}
+    for motor, moved in world_with_names(abstraction.names).motor_moves.items():
+        for name in moved:
+            moved_by[name] = (*moved_by.get(name, ()), motor)
+    return moved_by
 
 
 def draw_policy(abstraction: Abstraction, problem, geometry, path: str | Path) -> Path:
@@ -260,5 +275,9 @@ def draw_policy(abstraction: Abstraction, problem, geometry, path: str | Path) -
     axes.set_ylim(*bounds[1])
     axes.set_xlabel(names[0])
     axes.set_ylabel(names[1])
-    axes.set_title(f"policy of {abstraction.describe_rule(rule)}", fontsize=8)
+    title = f"policy of {abstraction.describe_rule(rule)}"
+    if not motor_axes(abstraction):
+        motors = [abstraction.names[m] for m in problem.motors]
+        title += f"\narrows: ({motors[0]}, {motors[1]}) as (right, up), not the hand's motion"
+    axes.set_title(title, fontsize=8)
     return save_figure(figure, path)

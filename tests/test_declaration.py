@@ -55,6 +55,22 @@ def test_a_declared_world_other_than_the_arm_block_drives_the_abstraction_by_its
         WorldDeclaration("hinge", variables, None, None, None, {"motor": ("tau",), "joint": ("q",)})
 
 
+def test_a_world_says_which_variables_a_motor_moves_alone_and_the_pictures_read_it():
+    """The arm/block world's forces move the hand along one axis each; the serial arm's torques
+    move nothing alone (what a torque does to the hand depends on the pose), so Figure 3 draws
+    its actions as the torques themselves."""
+    from devlearn.pictures import motor_axes
+    from devlearn.world.serial_arm import SERIAL_ARM
+
+    assert ARM_BLOCK.motor_moves == {"ux": ("hx", "cx"), "uy": ("hy", "cy")} and SERIAL_ARM.motor_moves == {}
+    for world, expected in (
+        (ARM_BLOCK, {"hx": ("ux",), "cx": ("ux",), "hy": ("uy",), "cy": ("uy",)}),
+        (SERIAL_ARM, {}),
+    ):
+        model = Abstraction(AbstractionConfig(variable_ranges=world.ranges(world.geometry())), world.variables)
+        assert motor_axes(model) == expected
+
+
 def test_an_unknown_kind_world_or_env_world_is_refused_in_one_line():
     with pytest.raises(ValueError, match="unknown kind 'continuous'"):
         Variable("x", "x", "continuous", "a position")

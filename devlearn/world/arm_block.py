@@ -46,4 +46,6 @@ GROUPS = {
     "block motion": ("bx", "by", "bx_dot", "by_dot"),
     "block in view": ("ba",),
 }
-ARM_BLOCK = WorldDeclaration("arm_block", VARIABLES, spans, ArmBlockWorld, geometry, GROUPS)
+# each force moves the hand, and so the relation, along its own axis
+MOTOR_MOVES = {"ux": ("hx", "cx"), "uy": ("hy", "cy")}
+ARM_BLOCK = WorldDeclaration("arm_block", VARIABLES, spans, ArmBlockWorld, geometry, GROUPS, MOTOR_MOVES)

@@ -64,6 +64,9 @@ class WorldDeclaration:
     # its variables grouped by their distance from the motors, nearest first (the developmental
     # timeline's rows, devlearn/timeline.py); empty: one group per kind
     groups: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
+    # the variables each motor moves alone, whatever the rest (the arm/block world's forces move the
+    # hand along one axis); empty where a motor's effect depends on other variables (the serial arm)
+    motor_moves: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         grouped = sorted(name for names in self.groups.values() for name in names)
