@@ -13,7 +13,7 @@ from hydra import compose, initialize_config_dir
 from hydra.core.override_parser.overrides_parser import OverridesParser
 
 from devlearn.config import CONF_DIR
-from devlearn.plot import TABLE_END, TABLE_START, readme_table
+from devlearn.plot import TABLE_END, readme_table, table_start
 
 ROOT = Path(__file__).resolve().parent.parent
 README = ROOT / "README.md"
@@ -69,11 +69,12 @@ def test_a_readme_command_line_tool_knows_its_options(command):
         assert option in done.stdout, f"{command[0]} has no option {option}"
 
 
-def test_the_readme_results_table_is_what_results_holds():
-    text = README.read_text()
-    assert TABLE_START in text, "the README has no generated results table"
-    shown = text.split(TABLE_START, 1)[1].split(TABLE_END, 1)[0].strip()
-    assert shown == readme_table(ROOT / "results").strip(), "run `python -m devlearn.plot results --readme README.md`"
+@pytest.mark.parametrize("sweep", ["results", "results/serial_arm"])
+def test_the_readme_results_table_is_what_results_holds(sweep):
+    text, start = README.read_text(), table_start(sweep)
+    assert start in text, f"the README has no generated results table of {sweep}"
+    shown = text.split(start, 1)[1].split(TABLE_END, 1)[0].strip()
+    assert shown == readme_table(ROOT / sweep).strip(), f"run `python -m devlearn.plot {sweep} --readme README.md`"
 
 
 def test_the_results_readme_lists_every_committed_run_as_its_provenance_says():
