@@ -84,12 +84,14 @@ def write_block(path: str | Path, start: str, end: str, body: str) -> Path:
     return path
 
 
-# results/README.md's table of committed runs sits between these two lines; `python -m
-# devlearn.results results --write results/README.md` rewrites it, and a test checks it
-RUNS_START, RUNS_END = (
-    "<!-- runs table: python -m devlearn.results results --write results/README.md -->",
-    "<!-- end -->",
-)
+# a results directory's README.md holds its table of committed runs between these two lines;
+# `python -m devlearn.results DIR --write DIR/README.md` rewrites it, and a test checks it
+def runs_start(results_dir: str | Path) -> str:
+    directory = Path(results_dir).as_posix()
+    return f"<!-- runs table: python -m devlearn.results {directory} --write {directory}/README.md -->"
+
+
+RUNS_END = "<!-- end -->"
 
 
 def runs_table(results_dir: str | Path) -> str:
@@ -130,7 +132,7 @@ def main() -> None:
     parser.add_argument("--write", default=None, help="rewrite this markdown file's runs table instead of printing it")
     args = parser.parse_args()
     if args.write:
-        print(write_block(args.write, RUNS_START, RUNS_END, runs_table(args.results_dir)))
+        print(write_block(args.write, runs_start(args.results_dir), RUNS_END, runs_table(args.results_dir)))
     else:
         print(runs_table(args.results_dir), end="")
 

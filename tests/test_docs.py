@@ -77,12 +77,13 @@ def test_the_readme_results_table_is_what_results_holds(sweep):
     assert shown == readme_table(ROOT / sweep).strip(), f"run `python -m devlearn.plot {sweep} --readme README.md`"
 
 
-def test_the_results_readme_lists_every_committed_run_as_its_provenance_says():
-    from devlearn.results import RUNS_END, RUNS_START, runs_table
+@pytest.mark.parametrize("results", ["results", "results/serial_arm"])
+def test_the_results_readme_lists_every_committed_run_as_its_provenance_says(results):
+    from devlearn.results import RUNS_END, runs_start, runs_table
 
-    text = (ROOT / "results" / "README.md").read_text()
-    assert RUNS_START in text, "results/README.md has no generated table of runs"
-    shown = text.split(RUNS_START, 1)[1].split(RUNS_END, 1)[0].strip()
-    assert shown == runs_table(ROOT / "results").strip(), (
-        "run `python -m devlearn.results results --write results/README.md`"
+    text, start = (ROOT / results / "README.md").read_text(), runs_start(results)
+    assert start in text, f"{results}/README.md has no generated table of runs"
+    shown = text.split(start, 1)[1].split(RUNS_END, 1)[0].strip()
+    assert shown == runs_table(ROOT / results).strip(), (
+        f"run `python -m devlearn.results {results} --write {results}/README.md`"
     )

@@ -1,0 +1,10 @@
+# @package _global_
+# The serial arm's experiment (conf/experiment/serial_arm.yaml) with a longer budget for every
+# learner alike: at 340,000 timesteps the DQN and the tile coder are still rising there
+# (docs/serial_arm.md). Run it as a sweep: python -m devlearn.train -m +experiment=serial_arm_long
+defaults:
+  - serial_arm
+  - _self_
+experiment_name: serial_arm_long
+train:
+  steps: 1000000      # our choice: three times the paper's budget, for every learner alike
