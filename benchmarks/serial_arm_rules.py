@@ -27,12 +27,6 @@ HAND_MOTION = ("hx_dot", "hy_dot", "cx_dot", "cy_dot")
 POSE, HAND_PLACE = ("q1", "q2"), ("hx", "hy")
 
 
-def event_variables(rule: str, by_symbol: dict[str, str]) -> tuple[str, str]:
-    """(E1's variable, E2's variable) of a rule description `<C : E1 => E2>`."""
-    antecedent, consequent = rule.split(" : ", 1)[1].split(" => ", 1)
-    return by_symbol[antecedent.split(" -> ", 1)[0].strip()], by_symbol[consequent.split(" -> ", 1)[0].strip()]
-
-
 def checkpoint_at(run_dir: Path, step: int | None) -> Path:
     checkpoints = run_dir / "checkpoints"
     if step is None:
@@ -49,17 +43,17 @@ def read_run(run_dir: Path, step: int | None = None) -> dict:
     if world.name != "serial_arm":
         raise SystemExit(f"error: {run_dir} is a run on {world.name!r}, not the serial arm")
     knowledge = abstraction.knowledge()
-    by_symbol = {v.symbol: v.name for v in world.variables}
-    motors = set(world.motors)
+    motors, names, rules = set(world.motors), abstraction.names, abstraction.rules
+    touch = (world.index("d"), abstraction.spaces.code_value(world.index("d"), 0.0))  # E1 `d -> 0`
     joint_rules, hand_rules, contact_rules = [], [], []
-    for rule in knowledge["rules"]:
-        cause, effect = event_variables(rule["rule"], by_symbol)
+    for r, rule in enumerate(knowledge["rules"]):  # knowledge() lists the rules in their order
+        cause, effect = names[int(rules.e1[r, 0])], names[int(rules.e2[r, 0])]
         entry = {k: rule[k] for k in ("rule", "context", "best_reliability", "activations", "good")}
         if cause in motors and effect in ("q1_dot", "q2_dot"):
             joint_rules.append(entry)
         elif cause in motors and effect in HAND_MOTION:
             hand_rules.append(entry)
-        elif rule["rule"].split(" : ", 1)[1].startswith("d -> 0 =>") and effect in ("bx_dot", "by_dot"):
+        elif tuple(int(c) for c in rules.e1[r]) == (*touch, touch[1]) and effect in ("bx_dot", "by_dot"):
             contact_rules.append(entry)
     contact_uids = {r["rule"] for r in contact_rules}
     contact_problems = [

@@ -7,4 +7,4 @@ defaults:
   - _self_
 experiment_name: serial_arm_long
 train:
-  steps: 1000000      # our choice: three times the paper's budget, for every learner alike
+  steps: 1000000      # our choice: three times the paper's budget, for every learner alike (docs/interpretation.md)
