@@ -31,8 +31,10 @@ A failing rung says where the fault is.
 
 Prints one JSON line per evaluation (timestep 0 = before any practice) with `rung`, `seed`,
 `practice_steps`, `hard`, `uniform` and their wrong-direction and time-out counts (on the
-serial arm also the time-outs that end with a joint at its limit), and a last line with the
-final rates. Overrides are Hydra's (e.g. agent.rl.epsilon=0.1), on the
+serial arm also the time-outs that end with a joint at its limit and the faces the wrong-way
+hits first moved the block from), and a last line with the final rates. `--trace FILE` keeps
+the last evaluation's trials and every RL action the controller took in them (its cell, Q(s, .),
+command) for reading step by step. Overrides are Hydra's (e.g. agent.rl.epsilon=0.1), on the
 paper's configuration (`--agent autonomous_2008`, which the tables' rows name their switches
 against) unless `--agent autonomous` (the default agent, its measured switches on).
 
@@ -457,7 +459,25 @@ class JointMotions:
         Controller._motion_command = _motion_command
 
 
-def evaluation(learner, cfg, hand_commanded: bool = False) -> dict:
+def wrong_way_faces(result) -> dict[str, int]:
+    """How many wrong-way trials first moved the block from each face, by goal ("left goal, bottom
+    face": the hand's place relative to the block when the block first moved, 0.005 from its
+    start; the face across the larger of |cx|, |cy|). Needs the evaluation's paths."""
+    faces: dict[str, int] = {}
+    for trial in torch.nonzero(result.outcome == -1).flatten().tolist():
+        path = result.trial_path(trial)  # [steps + 1, (hx, hy, bx, by)]
+        moved = (path[:, 2:] - path[0, 2:]).norm(dim=1) > 0.005
+        hand, block = path[int(moved.int().argmax()), :2], path[int(moved.int().argmax()), 2:]
+        cx, cy = (hand - block).tolist()
+        face = ("right" if cx > 0 else "left") if abs(cx) > abs(cy) else ("top" if cy > 0 else "bottom")
+        key = f"{result.trials.goals[int(result.trials.goal[trial])].name} goal, {face} face"
+        faces[key] = faces.get(key, 0) + 1
+    return dict(sorted(faces.items()))
+
+
+def evaluation(learner, cfg, hand_commanded: bool = False, trace: dict | None = None) -> dict:
+    """One evaluation's row; `trace` (a dict) receives per regime each trial's outcome and path
+    and every RL action the controller took (Controller.trace)."""
     row = {}
     arm = getattr(learner.context.geometry, "arm", None)  # a serial arm: where its time-outs end
     for regime in ("hard", "uniform"):
@@ -467,13 +487,30 @@ def evaluation(learner, cfg, hand_commanded: bool = False) -> dict:
             world = HandCommandedSerialArm(
                 len(trials), dataclasses.replace(world_config, block_resets=False), trials.seed
             )
-        result = evaluate(learner, trials, world_config, project_config.task(cfg), world=world, record=arm is not None)
+        if trace is not None:
+            learner.reset(torch.ones(len(trials), dtype=torch.bool))  # the evaluation's controller, kept
+            learner.controller.trace, start = [], learner.controller.steps
+        record = arm is not None or trace is not None
+        result = evaluate(learner, trials, world_config, project_config.task(cfg), world=world, record=record)
         summary = result.summary()
         row[regime] = summary["success_rate"]
         row[f"{regime}_wrong"], row[f"{regime}_timeouts"] = summary["wrong_direction"], summary["timeouts"]
         if arm is not None:  # a joint against its limit, or not
             angles, _ = arm.inverse(result.path[-1, :, :2].numpy())
             row[f"{regime}_timeouts_at_limit"] = int((arm.at_limit(angles) & (result.outcome == 0).numpy()).sum())
+            row[f"{regime}_wrong_faces"] = wrong_way_faces(result)
+        if trace is not None:
+            actions = [{**a, "step": a["step"] - start} for a in learner.controller.trace]
+            learner.controller.trace = None
+            names = learner.abstraction.names
+            for action in actions:
+                action["context"] = [names[v] for v in action["context"]]
+            trace[regime] = {
+                "goal": [trials.goals[g].name for g in trials.goal.tolist()],
+                "outcome": result.outcome.tolist(),
+                "path": result.path,
+                "actions": actions,
+            }
     return row
 
 
@@ -653,9 +690,17 @@ def main(argv=None) -> None:
     parser.add_argument(
         "--figures", default=None, metavar="DIR", help="rungs 0, 1: draw the two-variable CPTs at the end"
     )
+    parser.add_argument(
+        "--trace",
+        default=None,
+        metavar="FILE",
+        help="rungs 0, 1: save the last evaluation's trials and every RL action taken in them (torch.save)",
+    )
     parser.add_argument("overrides", nargs="*", help="Hydra overrides, e.g. agent.rl.epsilon=0.1 eval.trials=50")
     args = parser.parse_intermixed_args(argv)
     if args.rung == 2:
+        if args.trace:
+            raise SystemExit("--trace is for rungs 0 and 1 (rung 2's runs are read by devlearn.evaluate --replay)")
         return rescore(args) if args.rescore else full_run(args)
     if args.hand_commanded and (args.rung != 0 or args.practice or "env=serial_arm" not in args.overrides):
         raise SystemExit("--hand-commanded is for rung 0 on the serial arm (env=serial_arm) with --practice 0")
@@ -708,7 +753,13 @@ def main(argv=None) -> None:
     session = AutonomousTraining(
         learner, TrainingSetup(project_config.world_config(cfg), project_config.task(cfg), args.seed)
     )
-    row = {"rung": args.rung, "seed": args.seed, "practice_steps": 0, **evaluation(learner, cfg, args.hand_commanded)}
+    trace = {} if args.trace else None  # each evaluation's replaces the last's
+    row = {
+        "rung": args.rung,
+        "seed": args.seed,
+        "practice_steps": 0,
+        **evaluation(learner, cfg, args.hand_commanded, trace),
+    }
     print(json.dumps(row), flush=True)
     bar = tqdm(total=args.practice, desc="practice", unit="step", mininterval=2.0)
     done = 0
@@ -722,11 +773,13 @@ def main(argv=None) -> None:
             "rung": args.rung,
             "seed": args.seed,
             "practice_steps": done,
-            **evaluation(learner, cfg, args.hand_commanded),
+            **evaluation(learner, cfg, args.hand_commanded, trace),
         }
         print(json.dumps(row), flush=True)
     bar.close()
     session.close()
+    if trace is not None:
+        torch.save({"practice_steps": done, **trace}, args.trace)
     if args.figures:
         from devlearn.pictures import draw_knowledge
 

@@ -11,6 +11,12 @@ torch.set_num_threads(1)  # as every entry point does (train.threads): the tests
 GOALS = PAPER_GOALS
 
 
+def pytest_collection_modifyitems(items):
+    """The slow tests first (a stable sort keeps the rest in order): with two workers a
+    multi-minute test that starts last is the suite's whole tail."""
+    items.sort(key=lambda item: item.get_closest_marker("slow") is None)
+
+
 @pytest.fixture(scope="session")
 def geometry():
     return Geometry.from_model(load_model())

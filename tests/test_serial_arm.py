@@ -154,16 +154,15 @@ def test_the_serial_task_env_passes_check_env_specs():
     assert env.observation_spec["observation"].shape == (3, 19 + 3)  # 21 variables less the two torques, the goal
 
 
-def test_the_default_agent_learns_the_serial_arms_motor_rules_with_env_serial_arm_alone(tmp_path):
-    """No change of code or conf beyond env=serial_arm: 4,000 steps give rules whose antecedent
-    is a torque on a joint angle's change."""
-    from devlearn.checkpoints import read_checkpoint
-    from devlearn.inspect import load_knowledge
+@pytest.fixture(scope="module")
+def serial_run(tmp_path_factory):
+    """4,000 timesteps of the default agent with env=serial_arm and nothing else changed."""
     from devlearn.train import run
     from tests.conftest import autonomous_config
 
+    run_dir = tmp_path_factory.mktemp("serial_run")
     cfg = autonomous_config(
-        tmp_path,
+        run_dir,
         "env=serial_arm",
         "train.steps=4000",
         "train.checkpoint_every=4000",
@@ -171,13 +170,60 @@ def test_the_default_agent_learns_the_serial_arms_motor_rules_with_env_serial_ar
         agent="autonomous",
     )
     run(cfg)
-    checkpoint = tmp_path / "checkpoints" / "step_0004000.pt"
+    return run_dir
+
+
+def test_the_default_agent_learns_the_serial_arms_motor_rules_with_env_serial_arm_alone(serial_run):
+    """No change of code or conf beyond env=serial_arm: 4,000 steps give rules whose antecedent
+    is a torque on a joint angle's change."""
+    from devlearn.checkpoints import read_checkpoint
+    from devlearn.inspect import load_knowledge
+
+    checkpoint = serial_run / "checkpoints" / "step_0004000.pt"
     assert read_checkpoint(checkpoint)["agent"] == "autonomous"
     abstraction, _ = load_knowledge(checkpoint)  # the world is the one whose variables it learned over
     assert tuple(abstraction.names) == SERIAL_ARM.names
     rules = [abstraction.describe_rule(r) for r in range(len(abstraction.rules))]
     assert any(": tau1 -> " in r and "=> q1' -> " in r for r in rules)
     assert any(": tau2 -> " in r and "=> q2' -> " in r for r in rules)
+
+
+def test_the_serial_arm_rules_benchmark_sorts_a_runs_rules_by_what_they_link(serial_run):
+    """benchmarks.serial_arm_rules, read from the run's checkpoint: its counts are those of the
+    rules' own descriptions (a torque on a joint's turn, a torque on the hand's motion, a touch
+    on the block's motion), its landmarks those of the quantity spaces, and a run of the
+    arm/block world or a missing checkpoint is refused."""
+    from benchmarks.serial_arm_rules import markdown, read_run
+    from devlearn.inspect import load_knowledge
+
+    row = read_run(serial_run)
+    abstraction, _ = load_knowledge(serial_run / "checkpoints" / "step_0004000.pt")
+    rules = [abstraction.describe_rule(r) for r in range(len(abstraction.rules))]
+    effect = [text.split("=> ", 1)[1] for text in rules]
+    cause = [text.split(" : ", 1)[1] for text in rules]
+    torque = [c.startswith("tau") for c in cause]
+    assert row["timestep"] == 4000 and row["rules"] == len(rules)
+    assert row["torque_joint_rules"] == sum(t and e[:3] in ("q1'", "q2'") for t, e in zip(torque, effect)) >= 2
+    hand = ("hx'", "hy'", "cx'", "cy'")
+    assert row["torque_hand_rules"] == sum(t and e.startswith(hand) for t, e in zip(torque, effect))
+    touches = sum(c.startswith("d -> 0 =>") and e.startswith(("bx'", "by'")) for c, e in zip(cause, effect))
+    assert len(row["contact_rules"]) == touches
+    assert row["best_torque_joint_rule"]["rule"] in rules
+    spaces = abstraction.spaces
+    assert row["landmarks"]["tau1"] == pytest.approx(spaces.values(SERIAL_ARM.index("tau1")))
+    assert f"| {serial_run.name} | {len(rules)} | {row['torque_joint_rules']} |" in markdown([row])
+    with pytest.raises(SystemExit, match="no checkpoint at 2000"):
+        read_run(serial_run, step=2000)
+
+
+def test_the_serial_arm_rules_benchmark_refuses_a_run_of_another_world(tmp_path):
+    from benchmarks.serial_arm_rules import read_run
+    from devlearn.train import run
+    from tests.conftest import autonomous_config
+
+    run(autonomous_config(tmp_path, "train.steps=500", "train.checkpoint_every=500", "eval.trials=2"))
+    with pytest.raises(SystemExit, match="not the serial arm"):
+        read_run(tmp_path)
 
 
 @pytest.mark.parametrize("regime", ["hard", "uniform"])
@@ -284,3 +330,53 @@ def test_the_hand_commanded_fixture_moves_the_hand_along_its_command_in_every_po
     assert torch.allclose(moved[:, 0], torch.full((3,), 10 * 0.05 * 500 / 70, dtype=torch.float64), atol=0.2)
     assert bool((moved[:, 1].abs() < 0.15).all())
     assert variables[:, SERIAL_ARM.indices(["tau1", "tau2"])].tolist() == [[800.0, 0.0]] * 3
+
+
+def test_wrong_way_faces_name_the_face_each_wrong_way_trial_first_moved_the_block_from():
+    """Planted paths: a right goal's hand rising under the block's bottom face, a left goal's
+    pushing its left face, a success and a time-out (neither counted)."""
+    from benchmarks.ladder import wrong_way_faces
+    from devlearn.task.evaluator import EvaluationResult
+
+    trials = make_trials(100, "hard", 4, TaskConfig(), GEOMETRY, SERIAL)
+    names = [goal.name for goal in trials.goals]
+    trials.goal[:] = torch.tensor([names.index("right"), names.index("left"), 0, 0])
+    steps = 5
+    path = torch.zeros(steps + 1, 4, 4, dtype=torch.float64)
+    path[:, :, 2:] = torch.tensor([3.0, 4.0])  # every block at (3, 4) ...
+    path[:, 0, :2] = torch.tensor([1.5, 2.0])  # trial 0: the hand under the bottom face, near its left corner
+    path[:, 1, :2] = torch.tensor([1.0, 4.3])  # trial 1: the hand at the left face
+    path[:, 2, :2] = torch.tensor([3.0, 6.0])
+    path[:, 3, :2] = torch.tensor([9.0, 9.0])
+    path[3:, 0, 2:] += torch.tensor([0.0, 0.02])  # ... until trial 0's moves up
+    path[2:, 1, 2:] += torch.tensor([0.02, 0.0])  # and trial 1's right
+    result = EvaluationResult(
+        outcome=torch.tensor([-1, -1, 1, 0]),
+        steps=torch.tensor([3, 2, 4, steps]),
+        block_motion=torch.zeros(4, 2, dtype=torch.float64),
+        trials=trials,
+        path=path,
+    )
+    assert wrong_way_faces(result) == {"left goal, left face": 1, "right goal, bottom face": 1}
+
+
+def test_the_ladders_trace_records_each_rl_action_where_its_trial_was(tmp_path):
+    """benchmarks.ladder --trace on the serial arm's rung 0: every RL action of the last
+    evaluation, its cell and real values those of the trial's path at that step."""
+    from benchmarks import ladder
+
+    trace_file = tmp_path / "trace.pt"
+    argv = ["--rung", "0", "--seed", "100", "--agent", "autonomous", "--fill", "12000", "--practice", "0"]
+    ladder.main([*argv, "--trace", str(trace_file), "env=serial_arm", "eval.trials=6"])
+    trace = torch.load(trace_file, weights_only=False)
+    assert trace["practice_steps"] == 0
+    for regime in ("hard", "uniform"):
+        run = trace[regime]
+        assert len(run["goal"]) == len(run["outcome"]) == 6 and run["actions"]
+        path = run["path"]  # [steps + 1, trials, (hx, hy, bx, by)]
+        for action in run["actions"]:
+            assert action["context"][:2] == ["cx", "cy"] and len(action["q"]) > 1
+            hand, block = path[action["step"], action["world"], :2], path[action["step"], action["world"], 2:]
+            assert action["values"][:2] == pytest.approx((hand - block).tolist(), abs=1e-9)
+    with pytest.raises(SystemExit, match="rungs 0 and 1"):
+        ladder.main(["--rung", "2", "--trace", str(trace_file)])

@@ -228,6 +228,8 @@ class Controller:
         # devlearn.timeline reads it per checkpoint)
         self.explored = torch.zeros(len(knowledge.abstraction.names), dtype=torch.long)
         self.babbles = 0
+        self.steps = 0  # calls of `act` so far
+        self.trace: list[dict] | None = None  # when a list, each RL action taken is appended (ladder --trace)
 
     def idle(self, worlds=None) -> None:
         """These worlds (all by default) choose what to do at their next step."""
@@ -300,6 +302,7 @@ class Controller:
             if self.mode[w] == IDLE:
                 self._choose(w, step, None if goals is None else goals[w], explore)
         self.age += 1
+        self.steps += 1
         return torch.from_numpy(self.command.copy())
 
     def _rl_reads(self, planning: np.ndarray, rule: np.ndarray, step: "_Step", explore: bool, decide: dict) -> None:
@@ -451,6 +454,21 @@ class Controller:
         self.age[w] = 0
         self.rl_problem[w], self.rl_state[w], self.rl_action[w], self.rl_taken[w] = problem, state, action, taken
         self.rl_still[w], self.rl_previous[w] = 0, None
+        if self.trace is not None:
+            self.trace.append(
+                {
+                    "step": self.steps,
+                    "world": w,
+                    "rule": int(knowledge.abstraction.rules.uid[rule]),
+                    "context": list(problem.context),
+                    "cell": step.codes_np[w, problem.context].tolist(),
+                    "values": step.values_np[w, problem.context].tolist(),
+                    "action": problem.action_codes(action),
+                    "q": knowledge.policy(problem, not explore).values(state).tolist(),
+                    "toward_good": toward is not None,
+                    "command": self.command[w].tolist(),
+                }
+            )
 
     def _motion_command(self, w: int, problem, action: int, step: "_Step") -> np.ndarray:
         """rl.actions motions: the command that makes the action's motion here, each moving
