@@ -467,8 +467,8 @@ def wrong_way_faces(result) -> dict[str, int]:
     for trial in torch.nonzero(result.outcome == -1).flatten().tolist():
         path = result.trial_path(trial)  # [steps + 1, (hx, hy, bx, by)]
         moved = (path[:, 2:] - path[0, 2:]).norm(dim=1) > 0.005
-        hand, block = path[int(moved.int().argmax()), :2], path[int(moved.int().argmax()), 2:]
-        cx, cy = (hand - block).tolist()
+        first = path[int(moved.int().argmax())]
+        cx, cy = (first[:2] - first[2:]).tolist()
         face = ("right" if cx > 0 else "left") if abs(cx) > abs(cy) else ("top" if cy > 0 else "bottom")
         key = f"{result.trials.goals[int(result.trials.goal[trial])].name} goal, {face} face"
         faces[key] = faces.get(key, 0) + 1

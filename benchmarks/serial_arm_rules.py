@@ -44,7 +44,8 @@ def read_run(run_dir: Path, step: int | None = None) -> dict:
         raise SystemExit(f"error: {run_dir} is a run on {world.name!r}, not the serial arm")
     knowledge = abstraction.knowledge()
     motors, names, rules = set(world.motors), abstraction.names, abstraction.rules
-    touch = (world.index("d"), abstraction.spaces.code_value(world.index("d"), 0.0))  # E1 `d -> 0`
+    d = world.index("d")
+    touch = (d, *[abstraction.spaces.code_value(d, 0.0)] * 2)  # E1 `d -> 0`: (variable, low code, high code)
     joint_rules, hand_rules, contact_rules = [], [], []
     for r, rule in enumerate(knowledge["rules"]):  # knowledge() lists the rules in their order
         cause, effect = names[int(rules.e1[r, 0])], names[int(rules.e2[r, 0])]
@@ -53,7 +54,7 @@ def read_run(run_dir: Path, step: int | None = None) -> dict:
             joint_rules.append(entry)
         elif cause in motors and effect in HAND_MOTION:
             hand_rules.append(entry)
-        elif tuple(int(c) for c in rules.e1[r]) == (*touch, touch[1]) and effect in ("bx_dot", "by_dot"):
+        elif tuple(rules.e1[r].tolist()) == touch and effect in ("bx_dot", "by_dot"):
             contact_rules.append(entry)
     contact_uids = {r["rule"] for r in contact_rules}
     contact_problems = [
