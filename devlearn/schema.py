@@ -37,6 +37,7 @@ class EvalConf:
 class TrainConf:
     steps: int = 340_000
     checkpoint_every: int = 20_000
+    keep_checkpoints: Optional[int] = None
     regimes: List[str] = field(default_factory=lambda: ["hard", "uniform"])
     evaluate_at_start: bool = True
     resume: bool = True

@@ -93,6 +93,9 @@ def check(cfg: DictConfig) -> None:
         raise ValueError(f"train.steps must be positive, got {cfg.train.steps}")
     if int(cfg.train.checkpoint_every) <= 0:
         raise ValueError(f"train.checkpoint_every must be positive, got {cfg.train.checkpoint_every}")
+    keep = cfg.train.get("keep_checkpoints")
+    if keep is not None and int(keep) < 1:
+        raise ValueError(f"train.keep_checkpoints must be null (keep all) or at least 1, got {keep}")
     for regime in cfg.train.regimes:
         if regime not in ("uniform", "hard"):
             raise ValueError(f"unknown regime {regime!r} in train.regimes; the regimes are uniform, hard")
@@ -231,6 +234,10 @@ class Checkpointing:
         checkpoints = self.run_dir / "checkpoints"
         save_checkpoint(checkpoints / name, self.learner, extra)
         atomic_write_text(checkpoints / "latest.json", json.dumps({"file": name, "step": at}))
+        keep = self.cfg.train.get("keep_checkpoints")
+        if keep is not None:  # removed only once latest.json names the newest, so a kill leaves a resumable run
+            for old in sorted(checkpoints.glob("step_*.pt"))[: -int(keep)]:
+                old.unlink()
         write_curve(self.run_dir / "curve.csv", progress.curve)
         if self.logger is not None:
             self.log(progress, replayed)

@@ -55,6 +55,21 @@ def test_a_stopped_run_resumes_and_ends_like_an_uninterrupted_one(tmp_path):
     assert read_curve(whole / "curve.csv") == read_curve(parted / "curve.csv")
 
 
+def test_a_run_keeping_its_last_checkpoints_resumes_and_ends_like_one_keeping_all(tmp_path):
+    whole = tmp_path / "whole"
+    run(config(whole, "train.steps=1200"))
+    lean = tmp_path / "lean"
+    run(config(lean, "train.steps=800", "train.keep_checkpoints=2"))
+    assert sorted(p.name for p in (lean / "checkpoints").glob("step_*.pt")) == ["step_0000400.pt", "step_0000800.pt"]
+    run(config(lean, "train.steps=1200", "train.keep_checkpoints=1"))  # resumes from step 800
+    assert [p.name for p in (lean / "checkpoints").glob("step_*.pt")] == ["step_0001200.pt"]
+    a = read_checkpoint(whole / "checkpoints" / "step_0001200.pt")
+    b = read_checkpoint(lean / "checkpoints" / "step_0001200.pt")
+    assert torch.equal(a["learner"]["weights"], b["learner"]["weights"])
+    assert read_curve(whole / "curve.csv") == read_curve(lean / "curve.csv")
+    assert (whole / "knowledge.jsonl").read_text() == (lean / "knowledge.jsonl").read_text()
+
+
 def test_same_seed_same_curve_other_seed_other_weights(tmp_path):
     run(config(tmp_path / "a", "train.steps=400", "train.evaluate_at_start=false"))
     run(config(tmp_path / "b", "train.steps=400", "train.evaluate_at_start=false"))
@@ -75,6 +90,10 @@ def test_bad_input_gives_one_clear_line(tmp_path, context):
         (cli("devlearn.train", "agent=nobody"), "unknown agent 'nobody'"),
         (cli("devlearn.train", "train.steps=-5", f"train.run_dir={tmp_path}/neg"), "train.steps must be positive"),
         (cli("devlearn.train", "agent=scripted", f"train.run_dir={tmp_path}/s"), "does not learn"),
+        (
+            cli("devlearn.train", "train.keep_checkpoints=0", f"train.run_dir={tmp_path}/k"),
+            "train.keep_checkpoints must be null",
+        ),
         (cli("devlearn.train", "train.stepz=5"), "Could not override 'train.stepz'"),
         (
             cli("devlearn.train", "agent=autonomous", "agent.rl.epsilon_typo=0.1", f"train.run_dir={tmp_path}/a"),
