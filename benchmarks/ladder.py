@@ -83,23 +83,109 @@ REST = 3  # steps at rest before each stroke
 STROKE_REACH = (6.0, 3.0)  # strokes start up to this far past a face and this far off its axis
 
 
+@dataclasses.dataclass
+class MotorMap:
+    """What turns a hand motion into the serial arm's torques: the Jacobian of the hand's place
+    on the joint angles at a pose, and the torque that turns a joint at a speed (`dead_zone` +
+    `gain` x rad/s)."""
+
+    jacobian: object  # [N, 2] joint angles -> [N, 2, 2] float64 tensor d(hx, hy) / d(q1, q2)
+    gain: float
+    dead_zone: float
+
+
+def kinematic_motor_map(world: SerialArmWorld) -> MotorMap:
+    """The arm's own: its kinematics, the asset's joint damping and dry friction (hand-built)."""
+    arm = world.geometry.arm
+    return MotorMap(
+        lambda angles: torch.from_numpy(arm.jacobian(angles.numpy())),
+        float(world.physics.model.dof_damping[0]),
+        world.geometry.dead_zone,
+    )
+
+
+class LearnedMotorMap:
+    """A motor map learned from motor babbling (each torque drawn uniformly in its range, held
+    6-12 steps, as the agent babbles): the Jacobian at a pose fitted by least squares to the
+    hand's moves over the joints' turns of the `neighbours` babbled steps nearest that pose, the
+    torque per joint speed fitted to the steps whose torques were held 3 steps or more and whose
+    joint turned away from the ends of its range, the two joints' fits averaged."""
+
+    def __init__(self, steps: int, seed: int, neighbours: int = 24):
+        world = SerialArmWorld(1, WorldConfig(world="serial_arm", block_resets=True), seed=seed + 307)
+        generator = torch.Generator().manual_seed(seed + 311)
+        angles, hands, torques = SERIAL_ARM.indices(["q1", "q2"]), SERIAL_ARM.indices(["hx", "hy"]), [0, 1]
+        low, high = world.geometry.motor_low, world.geometry.motor_high
+        variables = world.reset()
+        motors, left, held = torch.zeros(2, dtype=torch.float64), torch.zeros(2, dtype=torch.long), torch.zeros(2)
+        rows = []
+        for _ in range(steps):
+            redraw = left <= 0
+            draws = low + (high - low) * torch.rand(2, generator=generator, dtype=torch.float64)
+            holds = torch.randint(6, 13, (2,), generator=generator)
+            motors, left, held = torch.where(redraw, draws, motors), torch.where(redraw, holds, left - 1), held + 1
+            held[redraw] = 1
+            before = variables[0].clone()
+            variables = world.step(motors[None])
+            if bool(world.resets[0]):  # the block jumped; the arm did not, but keep the stream clean
+                continue
+            rows.append(
+                torch.cat(
+                    [
+                        before[angles],
+                        variables[0, angles] - before[angles],
+                        variables[0, hands] - before[hands],
+                        motors,
+                        held,
+                    ]
+                )
+            )
+        data = torch.stack(rows)
+        self.angles, turns, moves = data[:, 0:2], data[:, 2:4], data[:, 4:6]
+        self.turns, self.moves, self.neighbours = turns, moves, neighbours
+        dt = world.config.control_timestep
+        gains, dead_zones = [], []
+        for joint in torques:
+            seen = self.angles[:, joint]
+            inside = (seen > seen.min() + 0.1) & (seen < seen.max() - 0.1)
+            settled = inside & (data[:, 8 + joint] >= 3) & (turns[:, joint].abs() / dt > 0.05)
+            speed, torque = turns[settled, joint].abs() / dt, data[settled, 6 + joint].abs()
+            design = torch.stack([torch.ones_like(speed), speed], dim=1)
+            dead_zone, gain = torch.linalg.lstsq(design, torque[:, None]).solution[:, 0].tolist()
+            gains.append(gain)
+            dead_zones.append(dead_zone)
+        self.gains, self.dead_zones = gains, dead_zones
+        self.map = MotorMap(self.jacobian, sum(gains) / 2, sum(dead_zones) / 2)
+
+    def jacobian(self, angles: torch.Tensor) -> torch.Tensor:
+        """[N, 2] joint angles -> [N, 2, 2]: least squares of moves = J turns over the nearest
+        babbled steps."""
+        nearest = torch.cdist(angles.to(torch.float64), self.angles).topk(self.neighbours, largest=False).indices
+        turns, moves = self.turns[nearest], self.moves[nearest]  # [N, K, 2]
+        return torch.linalg.lstsq(turns, moves).solution.transpose(1, 2)
+
+
 class HandCommandedSerialArm(SerialArmWorld):
     """A fixture, not a world the learners are given: the serial arm whose two motors command the
     hand's motion along x and y as the arm/block world's forces do (speed (|u| - 300) / 70 a
-    second per axis), turned into torques each step through the inverse Jacobian (each joint
-    300 + 1000 x its speed, scaled down together within the motors' limit). What rung 0 scores
-    when a motor's effect no longer depends on the pose; the variables report the commands."""
+    second per axis), turned into torques each step through a motor map's inverse Jacobian (each
+    joint its dead zone + gain x its speed, scaled down together within the motors' limit): the
+    arm's own kinematics (hand-built) unless a learned one is given. What rung 0 scores when a
+    motor's effect no longer depends on the pose; the variables report the commands."""
 
     HAND_DAMPING = 70.0  # the arm/block hand's: force past the dead zone per unit of speed
 
+    def __init__(self, n_worlds: int, config: WorldConfig | None = None, seed: int = 0, motor_map=None):
+        super().__init__(n_worlds, config, seed)
+        self.motor_map = motor_map or kinematic_motor_map(self)
+
     def step(self, motors: torch.Tensor, live: torch.Tensor | None = None) -> torch.Tensor:
-        geometry, arm = self.geometry, self.geometry.arm
+        geometry, motor_map = self.geometry, self.motor_map
         commands = motors.to(torch.float64)
         speed = torch.sign(commands) * (commands.abs() - geometry.dead_zone).clamp(min=0.0) / self.HAND_DAMPING
-        jacobian = torch.from_numpy(arm.jacobian(self.variables[:, self.angle_columns].numpy()))
+        jacobian = motor_map.jacobian(self.variables[:, self.angle_columns])
         turn = torch.linalg.solve(jacobian, speed[:, :, None])[:, :, 0]  # rad/s per joint
-        damping = float(self.physics.model.dof_damping[0])  # the joints' (the asset's), torque per rad/s
-        torques = torques_for_turns(turn, damping, geometry.dead_zone, geometry.motor_high, turn != 0)
+        torques = torques_for_turns(turn, motor_map.gain, motor_map.dead_zone, geometry.motor_high, turn != 0)
         variables = super().step(torques, live)
         if live is not None:  # a world standing still keeps the commands it last saw
             commands = torch.where(live[:, None], commands, variables[:, self.motor_columns])
@@ -127,6 +213,7 @@ def perfect_knowledge(
     motion_pose: list[tuple[str, list[float]]] | None = None,
     sign_strokes: bool = False,
     stroke_reach: tuple[float, float] = STROKE_REACH,
+    motor_map: MotorMap | None = None,
 ) -> list[str]:
     """Write rung 0's landmarks and rules into the learner's abstraction, count their CPTs from
     `fill_steps` timesteps of experience, freeze the abstraction; returns the rules.
@@ -141,7 +228,8 @@ def perfect_knowledge(
     where its motion is seen to each way of cx' and cy' (`<{q1, q2} : tau1 -> (500, inf) => cx'
     -> (0, inf)>`: which torque moves the hand which way in which pose, for plans whose actions
     are motions, rl.actions motions); stroke_reach: how far from the block the strokes start
-    (scripted_strokes' reach)."""
+    (scripted_strokes' reach); motor_map: the hand-commanded arm's (the arm's kinematics
+    unless given)."""
     model, world = learner.abstraction, learner.context.world
     model.learning = False
     kind = "hand_commanded" if hand_commanded else world.name
@@ -199,7 +287,15 @@ def perfect_knowledge(
         model.rules.context[r, : len(context)] = torch.tensor(context, dtype=torch.long)
     if experience == "strokes":
         scripted_strokes(
-            model, world, fill_steps, seed, learner.knowledge.absorb, hand_commanded, sign_strokes, stroke_reach
+            model,
+            world,
+            fill_steps,
+            seed,
+            learner.knowledge.absorb,
+            hand_commanded,
+            sign_strokes,
+            stroke_reach,
+            motor_map,
         )
     else:
         babble_with(learner, fill_steps, seed)
@@ -269,6 +365,7 @@ def scripted_strokes(
     hand_commanded: bool = False,
     sign_strokes: bool = False,
     reach: tuple[float, float] = STROKE_REACH,
+    motor_map: MotorMap | None = None,
 ) -> None:
     """The world under straight strokes: the hand placed beside one of the block's four faces
     (0.2 to reach[0] beyond it, up to reach[1] off its axis: STROKE_REACH unless asked), a few steps
@@ -277,7 +374,8 @@ def scripted_strokes(
     hand that way), the other half one motor pushed past where its motion is seen (SEEN_MOTION),
     the other at rest, any way."""
     if hand_commanded:
-        batched = HandCommandedSerialArm(1, WorldConfig(world="serial_arm", block_resets=True), seed=seed + 211)
+        config = WorldConfig(world="serial_arm", block_resets=True)
+        batched = HandCommandedSerialArm(1, config, seed=seed + 211, motor_map=motor_map)
     else:
         batched = world.training_world(WorldConfig(), seed + 211)
     generator = torch.Generator().manual_seed(seed + 223)
@@ -475,7 +573,9 @@ def wrong_way_faces(result) -> dict[str, int]:
     return dict(sorted(faces.items()))
 
 
-def evaluation(learner, cfg, hand_commanded: bool = False, trace: dict | None = None) -> dict:
+def evaluation(
+    learner, cfg, hand_commanded: bool = False, trace: dict | None = None, motor_map: MotorMap | None = None
+) -> dict:
     """One evaluation's row; `trace` (a dict) receives per regime each trial's outcome and path
     and every RL action the controller took (Controller.trace)."""
     row = {}
@@ -485,7 +585,7 @@ def evaluation(learner, cfg, hand_commanded: bool = False, trace: dict | None = 
         world = None
         if hand_commanded:
             world = HandCommandedSerialArm(
-                len(trials), dataclasses.replace(world_config, block_resets=False), trials.seed
+                len(trials), dataclasses.replace(world_config, block_resets=False), trials.seed, motor_map
             )
         if trace is not None:
             learner.reset(torch.ones(len(trials), dtype=torch.bool))  # the evaluation's controller, kept
@@ -678,6 +778,13 @@ def main(argv=None) -> None:
         action="store_true",
         help="rung 0, serial arm, --practice 0: its motors command the hand's motion (HandCommandedSerialArm)",
     )
+    parser.add_argument(
+        "--learned-motor-map",
+        type=int,
+        default=0,
+        metavar="N",
+        help="with --hand-commanded: the motor map learned from N babbling steps (LearnedMotorMap), not the arm's own",
+    )
     parser.add_argument("--practice", type=int, default=100_000, help="timesteps the agent explores, knowledge frozen")
     parser.add_argument("--every", type=int, default=20_000, help="evaluate every this many practice timesteps")
     parser.add_argument("--run-dir", default=None, help="rung 2: the run directory (default runs/ladder/seed_K)")
@@ -704,6 +811,18 @@ def main(argv=None) -> None:
         return rescore(args) if args.rescore else full_run(args)
     if args.hand_commanded and (args.rung != 0 or args.practice or "env=serial_arm" not in args.overrides):
         raise SystemExit("--hand-commanded is for rung 0 on the serial arm (env=serial_arm) with --practice 0")
+    if args.learned_motor_map and not args.hand_commanded:
+        raise SystemExit("--learned-motor-map is for --hand-commanded")
+    motor_map = None
+    if args.learned_motor_map:
+        learned = LearnedMotorMap(args.learned_motor_map, args.seed)
+        motor_map = learned.map
+        print(
+            json.dumps(
+                {"motor_map_steps": args.learned_motor_map, "gains": learned.gains, "dead_zones": learned.dead_zones}
+            ),
+            flush=True,
+        )
     if args.fill <= 0 or args.practice < 0 or args.every <= 0:
         raise SystemExit("need --fill > 0, --practice >= 0 and --every > 0")
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
@@ -733,6 +852,7 @@ def main(argv=None) -> None:
             motion_pose,
             args.sign_strokes,
             tuple(args.stroke_reach),
+            motor_map,
         )
     else:
         rules = babbled_knowledge(learner, args.fill, args.seed)
@@ -758,7 +878,7 @@ def main(argv=None) -> None:
         "rung": args.rung,
         "seed": args.seed,
         "practice_steps": 0,
-        **evaluation(learner, cfg, args.hand_commanded, trace),
+        **evaluation(learner, cfg, args.hand_commanded, trace, motor_map),
     }
     print(json.dumps(row), flush=True)
     bar = tqdm(total=args.practice, desc="practice", unit="step", mininterval=2.0)
@@ -773,7 +893,7 @@ def main(argv=None) -> None:
             "rung": args.rung,
             "seed": args.seed,
             "practice_steps": done,
-            **evaluation(learner, cfg, args.hand_commanded, trace),
+            **evaluation(learner, cfg, args.hand_commanded, trace, motor_map),
         }
         print(json.dumps(row), flush=True)
     bar.close()

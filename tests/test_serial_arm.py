@@ -332,6 +332,30 @@ def test_the_hand_commanded_fixture_moves_the_hand_along_its_command_in_every_po
     assert variables[:, SERIAL_ARM.indices(["tau1", "tau2"])].tolist() == [[800.0, 0.0]] * 3
 
 
+def test_a_motor_map_learned_from_babbling_finds_the_arms_kinematics_and_joint_damping():
+    """benchmarks.ladder's LearnedMotorMap against the planted truth, the asset's: its Jacobian
+    at poses the babbling passed through is the arm's within a tenth (median), and the torque it
+    gives a joint for a speed is the asset's (dry friction 300 + damping 1000 x rad/s) within a
+    tenth; the hand-commanded arm driven through it moves the hand along its command."""
+    from benchmarks.ladder import HandCommandedSerialArm, LearnedMotorMap
+
+    learned = LearnedMotorMap(4000, seed=3)
+    for gain, dead_zone in zip(learned.gains, learned.dead_zones):  # the torque that turns a joint 0.2-0.7 rad/s
+        for speed in (0.2, 0.45, 0.7):
+            assert dead_zone + gain * speed == pytest.approx(300.0 + 1000.0 * speed, rel=0.1), (gain, dead_zone)
+    poses = learned.angles[torch.randperm(len(learned.angles), generator=torch.Generator().manual_seed(0))[:200]]
+    truth = torch.from_numpy(ARM.jacobian(poses.numpy()))
+    error = (learned.jacobian(poses) - truth).norm(dim=(1, 2)) / truth.norm(dim=(1, 2))
+    assert float(error.median()) < 0.1, float(error.median())
+    world = HandCommandedSerialArm(1, WorldConfig(world="serial_arm", block_resets=True), seed=1, motor_map=learned.map)
+    start = torch.tensor([[0.0, 0.0]], dtype=torch.float64)
+    world.reset(hand_xy=start, block_xy=torch.tensor([[9.0, 9.0]], dtype=torch.float64))
+    for _ in range(10):
+        variables = world.step(torch.tensor([[800.0, 0.0]], dtype=torch.float64))
+    moved = variables[0, SERIAL_ARM.indices(["hx", "hy"])] - start[0]
+    assert float(moved[0]) > 0.7 * 10 * 0.05 * 500 / 70 and abs(float(moved[1])) < 0.3 * float(moved[0])
+
+
 def test_wrong_way_faces_name_the_face_each_wrong_way_trial_first_moved_the_block_from():
     """Planted paths: a right goal's hand rising under the block's bottom face, a left goal's
     pushing its left face, a success and a time-out (neither counted)."""
