@@ -114,7 +114,7 @@ class LearnedMotorMap:
     def __init__(self, steps: int, seed: int, neighbours: int = 24):
         world = SerialArmWorld(1, WorldConfig(world="serial_arm", block_resets=True), seed=seed + 307)
         generator = torch.Generator().manual_seed(seed + 311)
-        angles, hands, torques = SERIAL_ARM.indices(["q1", "q2"]), SERIAL_ARM.indices(["hx", "hy"]), [0, 1]
+        angles, hands = SERIAL_ARM.indices(["q1", "q2"]), SERIAL_ARM.indices(["hx", "hy"])
         low, high = world.geometry.motor_low, world.geometry.motor_high
         variables = world.reset()
         motors, left, held = torch.zeros(2, dtype=torch.float64), torch.zeros(2, dtype=torch.long), torch.zeros(2)
@@ -127,7 +127,7 @@ class LearnedMotorMap:
             held[redraw] = 1
             before = variables[0].clone()
             variables = world.step(motors[None])
-            if bool(world.resets[0]):  # the block jumped; the arm did not, but keep the stream clean
+            if bool(world.resets[0]):  # left out, as the agent's stream breaks at a block reset
                 continue
             rows.append(
                 torch.cat(
@@ -145,7 +145,7 @@ class LearnedMotorMap:
         self.turns, self.moves, self.neighbours = turns, moves, neighbours
         dt = world.config.control_timestep
         gains, dead_zones = [], []
-        for joint in torques:
+        for joint in (0, 1):  # torque `joint` turns joint `joint`
             seen = self.angles[:, joint]
             inside = (seen > seen.min() + 0.1) & (seen < seen.max() - 0.1)
             settled = inside & (data[:, 8 + joint] >= 3) & (turns[:, joint].abs() / dt > 0.05)
