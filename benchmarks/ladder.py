@@ -27,7 +27,9 @@ A failing rung says where the fault is.
           --fill, --practice and --every do not apply. `--rescore RUN_DIR` trains nothing:
           it scores that run's checkpoints again under settings that act only when the agent
           acts for a goal (RESCORABLE; training is the same with or without them, tested), so
-          a row for such a setting costs evaluations, not runs.
+          a row for such a setting costs evaluations, not runs. On the serial arm
+          `--hand-commanded [--learned-motor-map N]` trains and scores the run on the arm
+          driven through a motor map (rung 0's fixture; a learned map is fitted before the run).
 
 Prints one JSON line per evaluation (timestep 0 = before any practice) with `rung`, `seed`,
 `practice_steps`, `hard`, `uniform` and their wrong-direction and time-out counts (on the
@@ -62,7 +64,7 @@ from devlearn.model.babble import babble
 from devlearn.qualitative import cells
 from devlearn.registry import make_learner
 from devlearn.task.evaluator import evaluate
-from devlearn.world.declaration import WorldDeclaration
+from devlearn.world.declaration import DECLARED, WorldDeclaration
 from devlearn.world.serial_arm import SERIAL_ARM, SerialArmWorld
 from devlearn.world.world import WorldConfig
 
@@ -614,12 +616,28 @@ def evaluation(
     return row
 
 
+HAND_COMMANDED_ARM: WorldDeclaration | None = None  # rung 2 --hand-commanded: this process's serial arm
+
+
+def declare_hand_commanded(motor_map: MotorMap | None) -> None:
+    """Rung 2 through a motor map: for the rest of this process the world named serial_arm, in
+    training and in the evaluator alike, is the hand-commanded arm (a fixture, never a setting)."""
+    global HAND_COMMANDED_ARM
+    HAND_COMMANDED_ARM = dataclasses.replace(
+        SERIAL_ARM, make=lambda n, config=None, seed=0: HandCommandedSerialArm(n, config, seed, motor_map)
+    )
+    DECLARED["serial_arm"] = "benchmarks.ladder:HAND_COMMANDED_ARM"
+
+
 def full_run(args) -> None:
     """Rung 2: a training run of the autonomous agent; one JSON line per checkpoint, then the final rates."""
     from devlearn.results import read_curve
     from devlearn.train import run
 
     run_dir = args.run_dir or f"runs/ladder/seed_{args.seed}"
+    if args.hand_commanded:
+        learned = LearnedMotorMap(args.learned_motor_map, args.seed).map if args.learned_motor_map else None
+        declare_hand_commanded(learned)
     overrides = [
         f"agent={args.agent}",
         f"seed={args.seed}",
@@ -776,7 +794,7 @@ def main(argv=None) -> None:
     parser.add_argument(
         "--hand-commanded",
         action="store_true",
-        help="rung 0, serial arm, --practice 0: its motors command the hand's motion (HandCommandedSerialArm)",
+        help="serial arm, rung 0 (--practice 0) or 2: its motors command the hand's motion (HandCommandedSerialArm)",
     )
     parser.add_argument(
         "--learned-motor-map",
@@ -805,14 +823,18 @@ def main(argv=None) -> None:
     )
     parser.add_argument("overrides", nargs="*", help="Hydra overrides, e.g. agent.rl.epsilon=0.1 eval.trials=50")
     args = parser.parse_intermixed_args(argv)
+    if args.learned_motor_map and not args.hand_commanded:
+        raise SystemExit("--learned-motor-map is for --hand-commanded")
+    if args.hand_commanded and (
+        "env=serial_arm" not in args.overrides or args.rung == 1 or (args.rung == 0 and args.practice) or args.rescore
+    ):
+        raise SystemExit(
+            "--hand-commanded is for the serial arm (env=serial_arm): rung 0 with --practice 0, or a rung 2 run"
+        )
     if args.rung == 2:
         if args.trace:
             raise SystemExit("--trace is for rungs 0 and 1 (rung 2's runs are read by devlearn.evaluate --replay)")
         return rescore(args) if args.rescore else full_run(args)
-    if args.hand_commanded and (args.rung != 0 or args.practice or "env=serial_arm" not in args.overrides):
-        raise SystemExit("--hand-commanded is for rung 0 on the serial arm (env=serial_arm) with --practice 0")
-    if args.learned_motor_map and not args.hand_commanded:
-        raise SystemExit("--learned-motor-map is for --hand-commanded")
     motor_map = None
     if args.learned_motor_map:
         learned = LearnedMotorMap(args.learned_motor_map, args.seed)

@@ -356,6 +356,28 @@ def test_a_motor_map_learned_from_babbling_finds_the_arms_kinematics_and_joint_d
     assert float(moved[0]) > 0.7 * 10 * 0.05 * 500 / 70 and abs(float(moved[1])) < 0.3 * float(moved[0])
 
 
+def test_rung_2_through_a_motor_map_trains_and_is_scored_on_the_hand_commanded_arm(monkeypatch):
+    """benchmarks.ladder --rung 2 --hand-commanded: the world named serial_arm becomes the
+    hand-commanded arm for training and the evaluator alike; the flag is refused where it has no
+    meaning."""
+    from benchmarks import ladder
+    from devlearn.world.declaration import DECLARED, world_named
+
+    monkeypatch.setitem(DECLARED, "serial_arm", DECLARED["serial_arm"])  # restored after the test
+    ladder.declare_hand_commanded(None)
+    declared = world_named("serial_arm")
+    assert isinstance(declared.training_world(WorldConfig(world="serial_arm"), 0), ladder.HandCommandedSerialArm)
+    assert isinstance(declared.task_worlds(3, WorldConfig(world="serial_arm"), 0), ladder.HandCommandedSerialArm)
+    for argv, message in [
+        (["--rung", "1", "--hand-commanded", "env=serial_arm"], "--hand-commanded is for the serial arm"),
+        (["--rung", "0", "--practice", "10", "--hand-commanded", "env=serial_arm"], "--hand-commanded is for"),
+        (["--rung", "2", "--hand-commanded"], "--hand-commanded is for"),
+        (["--rung", "0", "--learned-motor-map", "100", "env=serial_arm"], "is for --hand-commanded"),
+    ]:
+        with pytest.raises(SystemExit, match=message):
+            ladder.main(argv)
+
+
 def test_wrong_way_faces_name_the_face_each_wrong_way_trial_first_moved_the_block_from():
     """Planted paths: a right goal's hand rising under the block's bottom face, a left goal's
     pushing its left face, a success and a time-out (neither counted)."""
