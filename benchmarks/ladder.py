@@ -106,6 +106,20 @@ def kinematic_motor_map(world: SerialArmWorld) -> MotorMap:
     )
 
 
+def babbled_commands(geometry, steps: int, generator: torch.Generator):
+    """The agent's babbling as commands: each of the two motors drawn uniformly in its range and
+    held 6-12 steps; yields ([2] command, [2] steps each has been held) once per step."""
+    low, high = geometry.motor_low, geometry.motor_high
+    motors, left, held = torch.zeros(2, dtype=torch.float64), torch.zeros(2, dtype=torch.long), torch.zeros(2)
+    for _ in range(steps):
+        redraw = left <= 0
+        draws = low + (high - low) * torch.rand(2, generator=generator, dtype=torch.float64)
+        holds = torch.randint(6, 13, (2,), generator=generator)
+        motors, left, held = torch.where(redraw, draws, motors), torch.where(redraw, holds, left - 1), held + 1
+        held[redraw] = 1
+        yield motors, held
+
+
 class LearnedMotorMap:
     """A motor map learned from motor babbling (each torque drawn uniformly in its range, held
     6-12 steps, as the agent babbles): the Jacobian at a pose fitted by least squares to the
@@ -117,16 +131,9 @@ class LearnedMotorMap:
         world = SerialArmWorld(1, WorldConfig(world="serial_arm", block_resets=True), seed=seed + 307)
         generator = torch.Generator().manual_seed(seed + 311)
         angles, hands = SERIAL_ARM.indices(["q1", "q2"]), SERIAL_ARM.indices(["hx", "hy"])
-        low, high = world.geometry.motor_low, world.geometry.motor_high
         variables = world.reset()
-        motors, left, held = torch.zeros(2, dtype=torch.float64), torch.zeros(2, dtype=torch.long), torch.zeros(2)
         rows = []
-        for _ in range(steps):
-            redraw = left <= 0
-            draws = low + (high - low) * torch.rand(2, generator=generator, dtype=torch.float64)
-            holds = torch.randint(6, 13, (2,), generator=generator)
-            motors, left, held = torch.where(redraw, draws, motors), torch.where(redraw, holds, left - 1), held + 1
-            held[redraw] = 1
+        for motors, held in babbled_commands(world.geometry, steps, generator):
             before = variables[0].clone()
             variables = world.step(motors[None])
             if bool(world.resets[0]):  # left out, as the agent's stream breaks at a block reset

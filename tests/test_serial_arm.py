@@ -426,3 +426,18 @@ def test_the_ladders_trace_records_each_rl_action_where_its_trial_was(tmp_path):
             assert action["values"][:2] == pytest.approx((hand - block).tolist(), abs=1e-9)
     with pytest.raises(SystemExit, match="rungs 0 and 1"):
         ladder.main(["--rung", "2", "--trace", str(trace_file)])
+
+
+def test_babbling_contacts_count_what_the_worlds_hold():
+    """benchmarks.babble_contacts: the arm/block hand never leaves its box (its walls), a touch
+    is a step within 3 of the block too, every count is of steps babbled; --steps 0 refused."""
+    from benchmarks.babble_contacts import babble_contacts, main
+
+    for name in ("arm_block", "serial_arm"):
+        row = babble_contacts(name, 600, seed=2)
+        assert row["touching"] <= row["within_3"] <= row["steps"] == 600
+        assert 0 <= row["hand_outside_box"] <= 600 and sum(row["block_resets"].values()) <= 600
+        if name == "arm_block":
+            assert row["hand_outside_box"] == 0
+    with pytest.raises(SystemExit, match="--steps > 0"):
+        main(["--steps", "0"])
