@@ -184,14 +184,29 @@ class HandCommandedSerialArm(SerialArmWorld):
 
     HAND_DAMPING = 70.0  # the arm/block hand's: force past the dead zone per unit of speed
 
-    def __init__(self, n_worlds: int, config: WorldConfig | None = None, seed: int = 0, motor_map=None):
+    def __init__(
+        self,
+        n_worlds: int,
+        config: WorldConfig | None = None,
+        seed: int = 0,
+        motor_map=None,
+        hand_box: float | None = None,
+    ):
         super().__init__(n_worlds, config, seed)
         self.motor_map = motor_map or kinematic_motor_map(self)
+        self.hand_box = hand_box  # a command that would carry the hand past this on either axis moves it no further
+
+    @property
+    def hand_columns(self) -> list[int]:
+        return SERIAL_ARM.indices(["hx", "hy"])
 
     def step(self, motors: torch.Tensor, live: torch.Tensor | None = None) -> torch.Tensor:
         geometry, motor_map = self.geometry, self.motor_map
         commands = motors.to(torch.float64)
         speed = torch.sign(commands) * (commands.abs() - geometry.dead_zone).clamp(min=0.0) / self.HAND_DAMPING
+        if self.hand_box is not None:  # a wall round the tray, as the arm/block hand has
+            hand = self.variables[:, self.hand_columns]
+            speed = torch.where((hand * torch.sign(speed) >= self.hand_box), torch.zeros_like(speed), speed)
         jacobian = motor_map.jacobian(self.variables[:, self.angle_columns])
         turn = torch.linalg.solve(jacobian, speed[:, :, None])[:, :, 0]  # rad/s per joint
         torques = torques_for_turns(turn, motor_map.gain, motor_map.dead_zone, geometry.motor_high, turn != 0)
@@ -626,14 +641,14 @@ def evaluation(
 HAND_COMMANDED_ARM: WorldDeclaration | None = None  # rung 2 --hand-commanded: this process's serial arm
 
 
-def declare_hand_commanded(motor_map: MotorMap | None) -> None:
+def declare_hand_commanded(motor_map: MotorMap | None, hand_box: float | None = None) -> None:
     """Rung 2 through a motor map: for the rest of this process the world named serial_arm, in
     training and in the evaluator alike, is the hand-commanded arm (a fixture, never a setting)."""
     global HAND_COMMANDED_ARM
     HAND_COMMANDED_ARM = dataclasses.replace(
-        SERIAL_ARM, make=lambda n, config=None, seed=0: HandCommandedSerialArm(n, config, seed, motor_map)
+        SERIAL_ARM, make=lambda n, config=None, seed=0: HandCommandedSerialArm(n, config, seed, motor_map, hand_box)
     )
-    DECLARED["serial_arm"] = "benchmarks.ladder:HAND_COMMANDED_ARM"
+    DECLARED["serial_arm"] = f"{__name__}:HAND_COMMANDED_ARM"  # this module, run as __main__ or imported
 
 
 def full_run(args) -> None:
@@ -644,7 +659,7 @@ def full_run(args) -> None:
     run_dir = args.run_dir or f"runs/ladder/seed_{args.seed}"
     if args.hand_commanded:
         learned = LearnedMotorMap(args.learned_motor_map, args.seed).map if args.learned_motor_map else None
-        declare_hand_commanded(learned)
+        declare_hand_commanded(learned, args.hand_box)
     overrides = [
         f"agent={args.agent}",
         f"seed={args.seed}",
@@ -804,6 +819,13 @@ def main(argv=None) -> None:
         help="serial arm, rung 0 (--practice 0) or 2: its motors command the hand's motion (HandCommandedSerialArm)",
     )
     parser.add_argument(
+        "--hand-box",
+        type=float,
+        default=None,
+        metavar="B",
+        help="rung 2 --hand-commanded: the hand moves no further than B from the tray's centre on either axis",
+    )
+    parser.add_argument(
         "--learned-motor-map",
         type=int,
         default=0,
@@ -832,6 +854,8 @@ def main(argv=None) -> None:
     args = parser.parse_intermixed_args(argv)
     if args.learned_motor_map and not args.hand_commanded:
         raise SystemExit("--learned-motor-map is for --hand-commanded")
+    if args.hand_box is not None and not (args.hand_commanded and args.rung == 2 and args.hand_box > 0):
+        raise SystemExit("--hand-box is for rung 2 --hand-commanded, and positive")
     if args.hand_commanded and (
         "env=serial_arm" not in args.overrides or args.rung == 1 or (args.rung == 0 and args.practice) or args.rescore
     ):

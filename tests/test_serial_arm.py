@@ -373,9 +373,24 @@ def test_rung_2_through_a_motor_map_trains_and_is_scored_on_the_hand_commanded_a
         (["--rung", "0", "--practice", "10", "--hand-commanded", "env=serial_arm"], "--hand-commanded is for"),
         (["--rung", "2", "--hand-commanded"], "--hand-commanded is for"),
         (["--rung", "0", "--learned-motor-map", "100", "env=serial_arm"], "is for --hand-commanded"),
+        (["--rung", "0", "--practice", "0", "--hand-commanded", "--hand-box", "11", "env=serial_arm"], "--hand-box"),
     ]:
         with pytest.raises(SystemExit, match=message):
             ladder.main(argv)
+
+
+def test_the_hand_commanded_arm_with_a_hand_box_stops_at_its_wall_and_comes_back():
+    from benchmarks.ladder import HandCommandedSerialArm
+
+    world = HandCommandedSerialArm(1, WorldConfig(world="serial_arm", block_resets=True), seed=1, hand_box=6.0)
+    world.reset(hand_xy=torch.tensor([[3.0, 0.0]], dtype=torch.float64), block_xy=torch.tensor([[-8.0, 8.0]]))
+    hand = SERIAL_ARM.indices(["hx", "hy"])
+    for _ in range(30):  # 10.7 units a second toward +x: 16 units in 1.5 s without the wall
+        variables = world.step(torch.tensor([[1000.0, 0.0]], dtype=torch.float64))
+    assert 6.0 <= float(variables[0, hand[0]]) < 7.0
+    for _ in range(10):
+        variables = world.step(torch.tensor([[-1000.0, 0.0]], dtype=torch.float64))
+    assert float(variables[0, hand[0]]) < 3.0
 
 
 def test_wrong_way_faces_name_the_face_each_wrong_way_trial_first_moved_the_block_from():
