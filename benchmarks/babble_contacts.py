@@ -24,12 +24,13 @@ HAND_BOX = 11.0  # the arm/block world's hand stays within this of the tray's ce
 NEAR = 3.0  # "within reach of a touch": a hand's width and a half
 
 
-def babble_contacts(world_name: str, steps: int, seed: int) -> dict:
-    """One world's counts (world_name: arm_block, serial_arm or hand_commanded)."""
+def babble_contacts(world_name: str, steps: int, seed: int, hand_box: float | None = None) -> dict:
+    """One world's counts (world_name: arm_block, serial_arm or hand_commanded; hand_box: the
+    hand-commanded arm's wall round the tray)."""
     declared = world_named("serial_arm" if world_name == "hand_commanded" else world_name)
     config = WorldConfig(world=declared.name)
     if world_name == "hand_commanded":
-        world = HandCommandedSerialArm(1, WorldConfig(world="serial_arm", block_resets=True), seed=seed)
+        world = HandCommandedSerialArm(1, WorldConfig(world="serial_arm", block_resets=True), seed, None, hand_box)
     else:
         world = declared.training_world(config, seed)
     gap, hand = declared.index("d"), declared.indices(["hx", "hy"])
@@ -60,11 +61,12 @@ def main(argv=None) -> None:
     parser.add_argument("--steps", type=int, default=30_000, help="babbling timesteps per world")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--worlds", nargs="+", default=["arm_block", "serial_arm", "hand_commanded"])
+    parser.add_argument("--hand-box", type=float, default=None, help="hand_commanded: a wall round the tray at B")
     parser.add_argument("--markdown", action="store_true", help="one markdown table instead of JSON lines")
     args = parser.parse_args(argv)
     if args.steps <= 0:
         raise SystemExit("need --steps > 0")
-    rows = [babble_contacts(name, args.steps, args.seed) for name in args.worlds]
+    rows = [babble_contacts(name, args.steps, args.seed, args.hand_box) for name in args.worlds]
     if not args.markdown:
         for row in rows:
             print(json.dumps(row), flush=True)
