@@ -8,4 +8,4 @@ defaults:
 experiment_name: serial_arm_long
 train:
   steps: 1000000      # our choice: three times the paper's budget, for every learner alike (docs/interpretation.md)
-  keep_checkpoints: 1 # our choice: the last checkpoint only (resuming needs no other; an autonomous run's are 0.35 GB each by 340,000 and grow)
+  keep_checkpoints: 1 # our choice: the last checkpoint only, 0.95 GB for an autonomous run at 1,000,000 (docs/interpretation.md#the-training-loop)
