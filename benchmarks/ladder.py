@@ -50,6 +50,7 @@ import dataclasses
 import json
 import math
 import time
+from typing import Callable
 
 import torch
 from hydra import compose, initialize_config_dir
@@ -91,7 +92,7 @@ class MotorMap:
     on the joint angles at a pose, and the torque that turns a joint at a speed (`dead_zone` +
     `gain` x rad/s)."""
 
-    jacobian: object  # [N, 2] joint angles -> [N, 2, 2] float64 tensor d(hx, hy) / d(q1, q2)
+    jacobian: Callable[[torch.Tensor], torch.Tensor]  # [N, 2] joint angles -> [N, 2, 2] d(hx, hy) / d(q1, q2)
     gain: float
     dead_zone: float
 
@@ -651,15 +652,26 @@ def declare_hand_commanded(motor_map: MotorMap | None, hand_box: float | None = 
     DECLARED["serial_arm"] = f"{__name__}:HAND_COMMANDED_ARM"  # this module, run as __main__ or imported
 
 
-def full_run(args) -> None:
-    """Rung 2: a training run of the autonomous agent; one JSON line per checkpoint, then the final rates."""
+def fitted_motor_map(args) -> MotorMap | None:
+    """--learned-motor-map N: the map fitted to N babbling steps, its fits printed as a JSON line;
+    None otherwise (the hand-commanded arm then takes the arm's own)."""
+    if not args.learned_motor_map:
+        return None
+    learned = LearnedMotorMap(args.learned_motor_map, args.seed)
+    fits = {"motor_map_steps": args.learned_motor_map, "gains": learned.gains, "dead_zones": learned.dead_zones}
+    print(json.dumps(fits), flush=True)
+    return learned.map
+
+
+def full_run(args, motor_map: MotorMap | None = None) -> None:
+    """Rung 2: a training run of the autonomous agent; one JSON line per checkpoint, then the
+    final rates. With --hand-commanded, on the arm driven through `motor_map`."""
     from devlearn.results import read_curve
     from devlearn.train import run
 
     run_dir = args.run_dir or f"runs/ladder/seed_{args.seed}"
     if args.hand_commanded:
-        learned = LearnedMotorMap(args.learned_motor_map, args.seed).map if args.learned_motor_map else None
-        declare_hand_commanded(learned, args.hand_box)
+        declare_hand_commanded(motor_map, args.hand_box)
     overrides = [
         f"agent={args.agent}",
         f"seed={args.seed}",
@@ -865,19 +877,10 @@ def main(argv=None) -> None:
     if args.rung == 2:
         if args.trace:
             raise SystemExit("--trace is for rungs 0 and 1 (rung 2's runs are read by devlearn.evaluate --replay)")
-        return rescore(args) if args.rescore else full_run(args)
-    motor_map = None
-    if args.learned_motor_map:
-        learned = LearnedMotorMap(args.learned_motor_map, args.seed)
-        motor_map = learned.map
-        print(
-            json.dumps(
-                {"motor_map_steps": args.learned_motor_map, "gains": learned.gains, "dead_zones": learned.dead_zones}
-            ),
-            flush=True,
-        )
+        return rescore(args) if args.rescore else full_run(args, fitted_motor_map(args))
     if args.fill <= 0 or args.practice < 0 or args.every <= 0:
         raise SystemExit("need --fill > 0, --practice >= 0 and --every > 0")
+    motor_map = fitted_motor_map(args)
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
         cfg = compose(config_name="config", overrides=[f"agent={args.agent}", f"seed={args.seed}", *args.overrides])
     project_config.apply_threads(cfg)
