@@ -66,7 +66,7 @@ from devlearn.qualitative import cells
 from devlearn.registry import make_learner
 from devlearn.task.evaluator import evaluate
 from devlearn.world.declaration import DECLARED, WorldDeclaration
-from devlearn.world.serial_arm import SERIAL_ARM, SerialArmWorld
+from devlearn.world.serial_arm import ELBOW, SERIAL_ARM, SHOULDER, SerialArmWorld
 from devlearn.world.world import WorldConfig
 
 # Rung 0's knowledge of what each motor moves whatever the pose: in the arm/block world each
@@ -192,10 +192,18 @@ class HandCommandedSerialArm(SerialArmWorld):
         seed: int = 0,
         motor_map=None,
         hand_box: float | None = None,
+        joints_seen: bool = True,
     ):
         super().__init__(n_worlds, config, seed)
         self.motor_map = motor_map or kinematic_motor_map(self)
         self.hand_box = hand_box  # a command that would carry the hand past this on either axis moves it no further
+        self.joints_seen = joints_seen  # False: the variables report the joints' angles and turns as 0
+
+    def perceive(self, qpos: torch.Tensor, motors: torch.Tensor, previous: torch.Tensor | None) -> torch.Tensor:
+        variables = super().perceive(qpos, motors, previous)
+        if not self.joints_seen:  # the joints are the motor map's: the learner sees them stand at 0
+            variables[:, SERIAL_ARM.indices(["q1", "q2", "q1_dot", "q2_dot"])] = 0.0
+        return variables
 
     @property
     def hand_columns(self) -> list[int]:
@@ -208,7 +216,8 @@ class HandCommandedSerialArm(SerialArmWorld):
         if self.hand_box is not None:  # a wall round the tray, as the arm/block hand has
             hand = self.variables[:, self.hand_columns]
             speed = torch.where((hand * torch.sign(speed) >= self.hand_box), torch.zeros_like(speed), speed)
-        jacobian = motor_map.jacobian(self.variables[:, self.angle_columns])
+        angles = torch.from_numpy(self.physics.qpos[:, SHOULDER : ELBOW + 1].copy())  # seen or not
+        jacobian = motor_map.jacobian(angles)
         turn = torch.linalg.solve(jacobian, speed[:, :, None])[:, :, 0]  # rad/s per joint
         torques = torques_for_turns(turn, motor_map.gain, motor_map.dead_zone, geometry.motor_high, turn != 0)
         variables = super().step(torques, live)
@@ -216,10 +225,6 @@ class HandCommandedSerialArm(SerialArmWorld):
             commands = torch.where(live[:, None], commands, variables[:, self.motor_columns])
         variables[:, self.motor_columns] = commands
         return variables
-
-    @property
-    def angle_columns(self) -> list[int]:
-        return SERIAL_ARM.indices(["q1", "q2"])
 
     @property
     def motor_columns(self) -> list[int]:
@@ -642,13 +647,15 @@ def evaluation(
 HAND_COMMANDED_ARM: WorldDeclaration | None = None  # rung 2 --hand-commanded: this process's serial arm
 
 
-def declare_hand_commanded(motor_map: MotorMap | None, hand_box: float | None = None) -> None:
+def declare_hand_commanded(motor_map: MotorMap | None, hand_box: float | None = None, joints_seen: bool = True) -> None:
     """Rung 2 through a motor map: for the rest of this process the world named serial_arm, in
     training and in the evaluator alike, is the hand-commanded arm (a fixture, never a setting)."""
     global HAND_COMMANDED_ARM
-    HAND_COMMANDED_ARM = dataclasses.replace(
-        SERIAL_ARM, make=lambda n, config=None, seed=0: HandCommandedSerialArm(n, config, seed, motor_map, hand_box)
-    )
+
+    def make(n, config=None, seed=0):
+        return HandCommandedSerialArm(n, config, seed, motor_map, hand_box, joints_seen)
+
+    HAND_COMMANDED_ARM = dataclasses.replace(SERIAL_ARM, make=make)
     DECLARED["serial_arm"] = f"{__name__}:HAND_COMMANDED_ARM"  # this module, run as __main__ or imported
 
 
@@ -671,7 +678,7 @@ def full_run(args, motor_map: MotorMap | None = None) -> None:
 
     run_dir = args.run_dir or f"runs/ladder/seed_{args.seed}"
     if args.hand_commanded:
-        declare_hand_commanded(motor_map, args.hand_box)
+        declare_hand_commanded(motor_map, args.hand_box, not args.joints_unseen)
     overrides = [
         f"agent={args.agent}",
         f"seed={args.seed}",
@@ -838,6 +845,11 @@ def main(argv=None) -> None:
         help="rung 2 --hand-commanded: the hand moves no further than B from the tray's centre on either axis",
     )
     parser.add_argument(
+        "--joints-unseen",
+        action="store_true",
+        help="rung 2 --hand-commanded: the variables report the joints' angles and turns as 0 (the map's alone)",
+    )
+    parser.add_argument(
         "--learned-motor-map",
         type=int,
         default=0,
@@ -868,6 +880,8 @@ def main(argv=None) -> None:
         raise SystemExit("--learned-motor-map is for --hand-commanded")
     if args.hand_box is not None and not (args.hand_commanded and args.rung == 2 and args.hand_box > 0):
         raise SystemExit("--hand-box is for rung 2 --hand-commanded, and positive")
+    if args.joints_unseen and not (args.hand_commanded and args.rung == 2):
+        raise SystemExit("--joints-unseen is for rung 2 --hand-commanded")
     if args.hand_commanded and (
         "env=serial_arm" not in args.overrides or args.rung == 1 or (args.rung == 0 and args.practice) or args.rescore
     ):

@@ -332,6 +332,23 @@ def test_the_hand_commanded_fixture_moves_the_hand_along_its_command_in_every_po
     assert variables[:, SERIAL_ARM.indices(["tau1", "tau2"])].tolist() == [[800.0, 0.0]] * 3
 
 
+def test_the_hand_commanded_arm_with_its_joints_unseen_reports_them_at_0_and_moves_as_the_seen_one():
+    """joints_seen=False: the joints' angles and turns read 0 in every step, while the hand, the
+    block and the relation move exactly as on the arm that shows its joints."""
+    from benchmarks.ladder import HandCommandedSerialArm
+
+    config = WorldConfig(world="serial_arm", block_resets=False)
+    seen, unseen = HandCommandedSerialArm(3, config, seed=1), HandCommandedSerialArm(3, config, 1, joints_seen=False)
+    seen.reset(), unseen.reset()
+    joints = SERIAL_ARM.indices(["q1", "q2", "q1_dot", "q2_dot"])
+    others = [i for i in range(len(SERIAL_ARM.names)) if i not in joints]
+    commands = torch.tensor([[800.0, 0.0], [0.0, -800.0], [600.0, 600.0]], dtype=torch.float64)
+    for _ in range(20):
+        shown, hidden = seen.step(commands), unseen.step(commands)
+        assert bool((hidden[:, joints] == 0).all()) and torch.equal(shown[:, others], hidden[:, others])
+    assert bool((shown[:, SERIAL_ARM.indices(["q1_dot", "q2_dot"])] != 0).any())  # the seen joints did turn
+
+
 def test_a_motor_map_learned_from_babbling_finds_the_arms_kinematics_and_joint_damping():
     """benchmarks.ladder's LearnedMotorMap against the planted truth, the asset's: its Jacobian
     at poses the babbling passed through is the arm's within a tenth (median), and the torque it
@@ -374,6 +391,11 @@ def test_rung_2_through_a_motor_map_trains_and_is_scored_on_the_hand_commanded_a
         (["--rung", "2", "--hand-commanded"], "--hand-commanded is for"),
         (["--rung", "0", "--learned-motor-map", "100", "env=serial_arm"], "is for --hand-commanded"),
         (["--rung", "0", "--practice", "0", "--hand-commanded", "--hand-box", "11", "env=serial_arm"], "--hand-box"),
+        (
+            ["--rung", "0", "--practice", "0", "--hand-commanded", "--joints-unseen", "env=serial_arm"],
+            "--joints-unseen",
+        ),
+        (["--rung", "2", "--joints-unseen", "env=serial_arm"], "--joints-unseen"),
     ]:
         with pytest.raises(SystemExit, match=message):
             ladder.main(argv)
