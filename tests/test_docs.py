@@ -69,7 +69,7 @@ def test_a_readme_command_line_tool_knows_its_options(command):
         assert option in done.stdout, f"{command[0]} has no option {option}"
 
 
-@pytest.mark.parametrize("sweep", ["results", "results/serial_arm"])
+@pytest.mark.parametrize("sweep", ["results", "results/serial_arm", "results/serial_arm_long"])
 def test_the_readme_results_table_is_what_results_holds(sweep):
     text, start = README.read_text(), table_start(sweep)
     assert start in text, f"the README has no generated results table of {sweep}"
@@ -77,7 +77,7 @@ def test_the_readme_results_table_is_what_results_holds(sweep):
     assert shown == readme_table(ROOT / sweep).strip(), f"run `python -m devlearn.plot {sweep} --readme README.md`"
 
 
-@pytest.mark.parametrize("results", ["results", "results/serial_arm"])
+@pytest.mark.parametrize("results", ["results", "results/serial_arm", "results/serial_arm_long"])
 def test_the_results_readme_lists_every_committed_run_as_its_provenance_says(results):
     from devlearn.results import RUNS_END, runs_start, runs_table
 
