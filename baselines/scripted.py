@@ -14,6 +14,7 @@ from __future__ import annotations
 import torch
 
 from devlearn.learner import HeldActions, Learner, LearnerContext
+from devlearn.model.motor_map import torques_for_turns
 
 
 def force_towards(error: torch.Tensor, dead_zone: float, gain: float, tolerance: float, high: float) -> torch.Tensor:
@@ -29,17 +30,6 @@ def torques_along(jacobian: torch.Tensor, direction: torch.Tensor, dead_zone: fl
     way = torch.linalg.solve(jacobian, direction[:, :, None])[:, :, 0]
     most = way.abs().amax(dim=1, keepdim=True).clamp(min=1e-9)
     return torch.sign(way) * (dead_zone + strength * way.abs() / most)
-
-
-def torques_for_turns(
-    turn: torch.Tensor, gain: float, dead_zone: float, high: float, moving: torch.Tensor
-) -> torch.Tensor:
-    """[N, 2] joint turns -> torques: each `moving` joint past the dead zone by `gain` x its
-    turn, both scaled down together when one would pass `high`, so the hand keeps its direction."""
-    room = high - dead_zone
-    speed = gain * turn.abs()
-    speed = speed * (room / speed.amax(dim=1, keepdim=True).clamp(min=room))
-    return torch.where(moving, torch.sign(turn) * (dead_zone + speed), torch.zeros_like(turn))
 
 
 class ScriptedController(Learner):

@@ -50,18 +50,18 @@ import dataclasses
 import json
 import math
 import time
-from typing import Callable
 
 import torch
 from hydra import compose, initialize_config_dir
 from tqdm import tqdm
 
-from baselines.scripted import torques_along, torques_for_turns
+from baselines.scripted import torques_along
 from devlearn import config as project_config
 from devlearn.agent import AutonomousLearner, AutonomousTraining
 from devlearn.config import CONF_DIR
 from devlearn.learner import TrainingSetup
 from devlearn.model.babble import babble
+from devlearn.model.motor_map import LearnedMotorMap, MotorMap, TorqueBabble, babbled_row
 from devlearn.qualitative import cells
 from devlearn.registry import make_learner
 from devlearn.task.evaluator import evaluate
@@ -86,17 +86,6 @@ REST = 3  # steps at rest before each stroke
 STROKE_REACH = (6.0, 3.0)  # strokes start up to this far past a face and this far off its axis
 
 
-@dataclasses.dataclass
-class MotorMap:
-    """What turns a hand motion into the serial arm's torques: the Jacobian of the hand's place
-    on the joint angles at a pose, and the torque that turns a joint at a speed (`dead_zone` +
-    `gain` x rad/s)."""
-
-    jacobian: Callable[[torch.Tensor], torch.Tensor]  # [N, 2] joint angles -> [N, 2, 2] d(hx, hy) / d(q1, q2)
-    gain: float
-    dead_zone: float
-
-
 def kinematic_motor_map(world: SerialArmWorld) -> MotorMap:
     """The arm's own: its kinematics, the asset's joint damping and dry friction (hand-built)."""
     arm = world.geometry.arm
@@ -108,71 +97,28 @@ def kinematic_motor_map(world: SerialArmWorld) -> MotorMap:
 
 
 def babbled_commands(geometry, steps: int, generator: torch.Generator):
-    """The agent's babbling as commands: each of the two motors drawn uniformly in its range and
-    held 6-12 steps; yields ([2] command, [2] steps each has been held) once per step."""
-    low, high = geometry.motor_low, geometry.motor_high
-    motors, left, held = torch.zeros(2, dtype=torch.float64), torch.zeros(2, dtype=torch.long), torch.zeros(2)
+    """The agent's babbling as commands (`TorqueBabble`: each of the two motors drawn uniformly in
+    its range and held 6-12 steps); yields ([2] command, [2] steps each has been held) per step."""
+    babble = TorqueBabble(geometry.motor_low, geometry.motor_high, 2)
     for _ in range(steps):
-        redraw = left <= 0
-        draws = low + (high - low) * torch.rand(2, generator=generator, dtype=torch.float64)
-        holds = torch.randint(6, 13, (2,), generator=generator)
-        motors, left, held = torch.where(redraw, draws, motors), torch.where(redraw, holds, left - 1), held + 1
-        held[redraw] = 1
-        yield motors, held
+        yield babble.next(generator)
 
 
-class LearnedMotorMap:
-    """A motor map learned from motor babbling (each torque drawn uniformly in its range, held
-    6-12 steps, as the agent babbles): the Jacobian at a pose fitted by least squares to the
-    hand's moves over the joints' turns of the `neighbours` babbled steps nearest that pose, the
-    torque per joint speed fitted to the steps whose torques were held 3 steps or more and whose
-    joint turned away from the ends of its range, the two joints' fits averaged."""
-
-    def __init__(self, steps: int, seed: int, neighbours: int = 24):
-        world = SerialArmWorld(1, WorldConfig(world="serial_arm", block_resets=True), seed=seed + 307)
-        generator = torch.Generator().manual_seed(seed + 311)
-        angles, hands = SERIAL_ARM.indices(["q1", "q2"]), SERIAL_ARM.indices(["hx", "hy"])
-        variables = world.reset()
-        rows = []
-        for motors, held in babbled_commands(world.geometry, steps, generator):
-            before = variables[0].clone()
-            variables = world.step(motors[None])
-            if bool(world.resets[0]):  # left out, as the agent's stream breaks at a block reset
-                continue
-            rows.append(
-                torch.cat(
-                    [
-                        before[angles],
-                        variables[0, angles] - before[angles],
-                        variables[0, hands] - before[hands],
-                        motors,
-                        held,
-                    ]
-                )
-            )
-        data = torch.stack(rows)
-        self.angles, turns, moves = data[:, 0:2], data[:, 2:4], data[:, 4:6]
-        self.turns, self.moves, self.neighbours = turns, moves, neighbours
-        dt = world.config.control_timestep
-        gains, dead_zones = [], []
-        for joint in (0, 1):  # torque `joint` turns joint `joint`
-            seen = self.angles[:, joint]
-            inside = (seen > seen.min() + 0.1) & (seen < seen.max() - 0.1)
-            settled = inside & (data[:, 8 + joint] >= 3) & (turns[:, joint].abs() / dt > 0.05)
-            speed, torque = turns[settled, joint].abs() / dt, data[settled, 6 + joint].abs()
-            design = torch.stack([torch.ones_like(speed), speed], dim=1)
-            dead_zone, gain = torch.linalg.lstsq(design, torque[:, None]).solution[:, 0].tolist()
-            gains.append(gain)
-            dead_zones.append(dead_zone)
-        self.gains, self.dead_zones = gains, dead_zones
-        self.map = MotorMap(self.jacobian, sum(gains) / 2, sum(dead_zones) / 2)
-
-    def jacobian(self, angles: torch.Tensor) -> torch.Tensor:
-        """[N, 2] joint angles -> [N, 2, 2]: least squares of moves = J turns over the nearest
-        babbled steps."""
-        nearest = torch.cdist(angles.to(torch.float64), self.angles).topk(self.neighbours, largest=False).indices
-        turns, moves = self.turns[nearest], self.moves[nearest]  # [N, K, 2]
-        return torch.linalg.lstsq(turns, moves).solution.transpose(1, 2)
+def babbled_motor_map(steps: int, seed: int, neighbours: int = 24) -> LearnedMotorMap:
+    """The motor map (devlearn/model/motor_map.py) fitted to `steps` babbling steps on the serial
+    arm, outside any run (rungs 0 and 2 --learned-motor-map); a step across a block reset is left
+    out, as the agent's stream breaks there."""
+    world = SerialArmWorld(1, WorldConfig(world="serial_arm", block_resets=True), seed=seed + 307)
+    generator = torch.Generator().manual_seed(seed + 311)
+    angles, hands = SERIAL_ARM.indices(["q1", "q2"]), SERIAL_ARM.indices(["hx", "hy"])
+    variables = world.reset()
+    rows = []
+    for motors, held in babbled_commands(world.geometry, steps, generator):
+        before = variables[0].clone()
+        variables = world.step(motors[None])
+        if not bool(world.resets[0]):
+            rows.append(babbled_row(before, variables[0], motors, held, angles, hands))
+    return LearnedMotorMap(torch.stack(rows), world.config.control_timestep, neighbours)
 
 
 class HandCommandedSerialArm(SerialArmWorld):
@@ -217,9 +163,7 @@ class HandCommandedSerialArm(SerialArmWorld):
             hand = self.variables[:, self.hand_columns]
             speed = torch.where((hand * torch.sign(speed) >= self.hand_box), torch.zeros_like(speed), speed)
         angles = torch.from_numpy(self.physics.qpos[:, SHOULDER : ELBOW + 1].copy())  # seen or not
-        jacobian = motor_map.jacobian(angles)
-        turn = torch.linalg.solve(jacobian, speed[:, :, None])[:, :, 0]  # rad/s per joint
-        torques = torques_for_turns(turn, motor_map.gain, motor_map.dead_zone, geometry.motor_high, turn != 0)
+        torques = motor_map.torques(speed, angles, geometry.motor_high)
         variables = super().step(torques, live)
         if live is not None:  # a world standing still keeps the commands it last saw
             commands = torch.where(live[:, None], commands, variables[:, self.motor_columns])
@@ -664,7 +608,7 @@ def fitted_motor_map(args) -> MotorMap | None:
     None otherwise (the hand-commanded arm then takes the arm's own)."""
     if not args.learned_motor_map:
         return None
-    learned = LearnedMotorMap(args.learned_motor_map, args.seed)
+    learned = babbled_motor_map(args.learned_motor_map, args.seed)
     fits = {"motor_map_steps": args.learned_motor_map, "gains": learned.gains, "dead_zones": learned.dead_zones}
     print(json.dumps(fits), flush=True)
     return learned.map
@@ -854,7 +798,7 @@ def main(argv=None) -> None:
         type=int,
         default=0,
         metavar="N",
-        help="with --hand-commanded: the motor map learned from N babbling steps (LearnedMotorMap), not the arm's own",
+        help="with --hand-commanded: the motor map fitted to N babbling steps (babbled_motor_map), not the arm's",
     )
     parser.add_argument("--practice", type=int, default=100_000, help="timesteps the agent explores, knowledge frozen")
     parser.add_argument("--every", type=int, default=20_000, help="evaluate every this many practice timesteps")

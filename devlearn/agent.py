@@ -24,6 +24,7 @@ from devlearn.control.explore import Controller, ExploreSettings, Knowledge
 from devlearn.control.rl_problem import RLSettings
 from devlearn.learner import Learner, LearnerContext, TrainingSession, TrainingSetup
 from devlearn.model.abstraction import Abstraction, AbstractionConfig, LearningPass
+from devlearn.model.motor_map import EffectorCommands, MotorMapSettings, TorqueBabble, babbled_row
 
 
 def _settings(cls, values: dict | None, section: str):
@@ -36,7 +37,12 @@ def _settings(cls, values: dict | None, section: str):
 class AutonomousLearner(Learner):
     name = "autonomous"
     also_loads = ("abstraction",)  # the abstraction alone (benchmarks.abstraction --out): problems posed afresh
-    config_sections = {"abstraction": AbstractionConfig, "rl": RLSettings, "explore": ExploreSettings}
+    config_sections = {
+        "abstraction": AbstractionConfig,
+        "rl": RLSettings,
+        "explore": ExploreSettings,
+        "motor_map": MotorMapSettings,
+    }
 
     def __init__(
         self,
@@ -44,6 +50,7 @@ class AutonomousLearner(Learner):
         abstraction: dict | None = None,
         rl: dict | None = None,
         explore: dict | None = None,
+        motor_map: dict | None = None,
     ):
         super().__init__(context)
         try:
@@ -62,6 +69,12 @@ class AutonomousLearner(Learner):
             _settings(ExploreSettings, explore, "explore"),
         )
         self.controller: Controller | None = None  # the evaluation worlds', drawing from evaluation_generator
+        # agent.motor_map: the motors command the effector's motion through a map babbled first
+        map_settings = _settings(MotorMapSettings, motor_map, "motor_map")
+        self.effector_commands = (
+            EffectorCommands(context.world, geometry, map_settings) if map_settings.babble_steps else None
+        )
+        self.commands = torch.zeros(0, len(context.world.motors), dtype=torch.float64)  # each world's last
 
     # ------------------------------------------------------------------ acting on a goal
     def goal_event(self, goal: int) -> tuple[int, int, int]:
@@ -74,6 +87,9 @@ class AutonomousLearner(Learner):
         if self.controller is None or self.controller.n_worlds != len(worlds):
             self.controller = Controller(self.knowledge, self.evaluation_generator, len(worlds))
         self.controller.idle(worlds.nonzero().reshape(-1).numpy())
+        if len(self.commands) != len(worlds):
+            self.commands = torch.zeros(len(worlds), self.commands.shape[1], dtype=torch.float64)
+        self.commands[worlds] = 0.0
 
     def end_trials(self, worlds: torch.Tensor) -> None:
         if self.controller is not None:
@@ -82,9 +98,15 @@ class AutonomousLearner(Learner):
     def act(self, variables: torch.Tensor, goals: torch.Tensor, explore: bool = False) -> torch.Tensor:
         if self.controller is None or self.controller.n_worlds != len(variables):
             self.reset(torch.ones(len(variables), dtype=torch.bool))
-        codes = self.abstraction.spaces.code(variables)
         events = {g: self.goal_event(g) for g in goals.unique().tolist()}
-        return self.controller.act(codes, variables, [events[g] for g in goals.tolist()], explore)
+        mapped = self.effector_commands
+        if mapped is None or not mapped.fitted:
+            codes = self.abstraction.spaces.code(variables)
+            return self.controller.act(codes, variables, [events[g] for g in goals.tolist()], explore)
+        seen = mapped.seen(variables, self.commands)
+        codes = self.abstraction.spaces.code(seen)
+        self.commands = self.controller.act(codes, seen, [events[g] for g in goals.tolist()], explore)
+        return mapped.torques(self.commands, variables)
 
     # ------------------------------------------------------------------ knowledge
     def statistics(self) -> dict[str, Any]:
@@ -128,11 +150,14 @@ class AutonomousLearner(Learner):
 
     def state_dict(self) -> dict[str, Any]:
         self.knowledge.absorb(self.abstraction.flush())  # rows still buffered are learned from first
-        return {
+        state = {
             "abstraction": self.abstraction.state_dict(),
             "problems": self.knowledge.problems.state_dict(),
             "attempts": {uid: list(outcomes) for uid, outcomes in self.knowledge.attempts.items()},
         }
+        if self.effector_commands is not None:
+            state["motor_map"] = self.effector_commands.state_dict()
+        return state
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         self._check_learned_alike(state["abstraction"].get("config", {}))
@@ -143,6 +168,12 @@ class AutonomousLearner(Learner):
             for succeeded in outcomes:
                 self.knowledge.record_attempt(int(uid), bool(succeeded))
         self.knowledge.refresh()
+        if self.effector_commands is not None:
+            if "motor_map" not in state:
+                raise ValueError("the checkpoint has no motor map: it was trained with agent.motor_map.babble_steps=0")
+            self.effector_commands.load_state_dict(state["motor_map"])
+        elif state.get("motor_map"):
+            raise ValueError("the checkpoint acts through a motor map: load it with its agent.motor_map settings")
 
     def _check_learned_alike(self, saved: dict) -> None:
         """Refuse knowledge learned under other abstraction settings: loaded into this config it
@@ -178,6 +209,18 @@ class AutonomousTraining(TrainingSession):
         self.needs_reset = True
         self.block_resets = 0
         self.block_resets_by_cause = dict.fromkeys(self.world.reset_cause_names, 0)
+        self.control_timestep = setup.world_config.control_timestep
+        self.command = torch.zeros(len(learner.context.world.motors), dtype=torch.float64)  # the last issued
+        mapped = learner.effector_commands
+        if mapped is not None:  # agent.motor_map: the stage's babbling, its rows, the block's widest place
+            geometry = learner.context.geometry
+            explore = learner.knowledge.explore
+            hold = (explore.babble_hold_min, explore.babble_hold_max)
+            self.map_babble = TorqueBabble(geometry.motor_low, geometry.motor_high, len(mapped.motors), *hold)
+            self.map_generator = torch.Generator().manual_seed(setup.seed + 13)
+            self.map_rows: list[torch.Tensor] = []
+            self.map_steps = 0
+            self.targets_seen = torch.zeros(len(mapped.targets), dtype=torch.float64)
 
     def advance(self, steps: int) -> dict[str, Any]:
         model = self.learner.abstraction
@@ -185,8 +228,12 @@ class AutonomousTraining(TrainingSession):
             self.world.reset()
             self.needs_reset = False
         variables = self.world.variables[0]
+        mapped = self.learner.effector_commands
         for _ in range(steps):
-            variables = self.step(variables)
+            if mapped is not None and not mapped.fitted:
+                variables = self.babble_map(variables)
+            else:
+                variables = self.step(variables)
         names = model.names
         return {
             "activations": self.controller.activations,
@@ -198,18 +245,38 @@ class AutonomousTraining(TrainingSession):
         }
 
     def step(self, variables: torch.Tensor) -> torch.Tensor:
-        """One timestep: act, observe, move; route what a learning pass changed."""
-        model = self.learner.abstraction
-        command = self.controller.act(model.spaces.code(variables)[None], variables[None], None, explore=True)[0]
-        for learned in model.observe(variables, command):  # the command issued now; its effect shows next step
+        """One timestep: act, observe, move; route what a learning pass changed. Through a motor
+        map the rules see the world as `EffectorCommands.seen` gives it, and the command is the
+        effector's, turned into torques."""
+        model, mapped = self.learner.abstraction, self.learner.effector_commands
+        seen = variables if mapped is None else mapped.seen(variables[None], self.command[None])[0]
+        command = self.controller.act(model.spaces.code(seen)[None], seen[None], None, explore=True)[0]
+        for learned in model.observe(seen, command):  # the command issued now; its effect shows next step
             self.learned(learned)
-        variables = self.world.step(command[None])[0]
+        self.command = command
+        torques = command[None] if mapped is None else mapped.torques(command[None], variables[None])
+        variables = self.world.step(torques)[0]
         if bool(self.world.resets[0]):
             self.block_resets += 1
             self.block_resets_by_cause[self.world.reset_cause_names[int(self.world.reset_causes[0]) - 1]] += 1
             if model.config.stream.break_at_resets:  # the jump is nobody's doing: no event spans it
                 self.learned(model.restart_stream())
         return variables
+
+    def babble_map(self, variables: torch.Tensor) -> torch.Tensor:
+        """One timestep of the motor map's stage: babbled torques, unseen by the rules; the last
+        fits the map (a step across a block reset is left out, as the stream breaks there)."""
+        mapped = self.learner.effector_commands
+        torques, held = self.map_babble.next(self.map_generator)
+        after = self.world.step(torques[None])[0]
+        if not bool(self.world.resets[0]):
+            self.map_rows.append(babbled_row(variables, after, torques, held, mapped.joints, mapped.effector))
+            self.targets_seen = torch.maximum(self.targets_seen, after[mapped.targets].abs())
+        self.map_steps += 1
+        if self.map_steps == mapped.settings.babble_steps:
+            mapped.fit(torch.stack(self.map_rows), self.targets_seen, self.control_timestep)
+            self.map_rows = []
+        return after
 
     def learned(self, changes: LearningPass) -> None:
         """A learning pass's changes: to the plans first, then to the controller that reads them."""
@@ -222,6 +289,7 @@ class AutonomousTraining(TrainingSession):
         self.learned(self.learner.abstraction.restart_stream())
         self.needs_reset = True  # at the next advance: the generators' state is saved before it
         self.controller.idle()
+        self.command = torch.zeros_like(self.command)
 
     def state_dict(self) -> dict:
         return {
@@ -232,6 +300,20 @@ class AutonomousTraining(TrainingSession):
             "block_resets": self.block_resets,
             "block_resets_by_cause": dict(self.block_resets_by_cause),
             "explored": self.controller.explored.clone(),
+            **self._map_stage_state(),
+        }
+
+    def _map_stage_state(self) -> dict:
+        if self.learner.effector_commands is None:
+            return {}
+        return {
+            "map_stage": {
+                "babble": self.map_babble.state_dict(),
+                "generator": self.map_generator.get_state(),
+                "rows": torch.stack(self.map_rows) if self.map_rows else torch.zeros(0, 10, dtype=torch.float64),
+                "steps": self.map_steps,
+                "targets_seen": self.targets_seen.clone(),
+            }
         }
 
     def load_state_dict(self, state: dict) -> None:
@@ -247,8 +329,15 @@ class AutonomousTraining(TrainingSession):
         self.block_resets_by_cause = dict(state["block_resets_by_cause"])
         if "explored" in state:  # checkpoints before the developmental timeline have none
             self.controller.explored = state["explored"].clone()
+        if self.learner.effector_commands is not None:
+            stage = state["map_stage"]
+            self.map_babble.load_state_dict(stage["babble"])
+            self.map_generator.set_state(stage["generator"])
+            self.map_rows, self.map_steps = list(stage["rows"]), stage["steps"]
+            self.targets_seen = stage["targets_seen"].clone()
         self.needs_reset = True
         self.controller.idle()
+        self.command = torch.zeros_like(self.command)
 
     def close(self) -> None:
         self.world.close()

@@ -350,13 +350,14 @@ def test_the_hand_commanded_arm_with_its_joints_unseen_reports_them_at_0_and_mov
 
 
 def test_a_motor_map_learned_from_babbling_finds_the_arms_kinematics_and_joint_damping():
-    """benchmarks.ladder's LearnedMotorMap against the planted truth, the asset's: its Jacobian
-    at poses the babbling passed through is the arm's within a tenth (median), and the torque it
-    gives a joint for a speed is the asset's (dry friction 300 + damping 1000 x rad/s) within a
-    tenth; the hand-commanded arm driven through it moves the hand along its command."""
-    from benchmarks.ladder import HandCommandedSerialArm, LearnedMotorMap
+    """The motor map babbled on the serial arm (benchmarks.ladder.babbled_motor_map) against the
+    planted truth, the asset's: its Jacobian at poses the babbling passed through is the arm's
+    within a tenth (median), and the torque it gives a joint for a speed is the asset's (dry
+    friction 300 + damping 1000 x rad/s) within a tenth; the hand-commanded arm driven through it
+    moves the hand along its command."""
+    from benchmarks.ladder import HandCommandedSerialArm, babbled_motor_map
 
-    learned = LearnedMotorMap(4000, seed=3)
+    learned = babbled_motor_map(4000, seed=3)
     for gain, dead_zone in zip(learned.gains, learned.dead_zones):  # the torque that turns a joint 0.2-0.7 rad/s
         for speed in (0.2, 0.45, 0.7):
             assert dead_zone + gain * speed == pytest.approx(300.0 + 1000.0 * speed, rel=0.1), (gain, dead_zone)

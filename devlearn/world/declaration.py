@@ -67,6 +67,12 @@ class WorldDeclaration:
     # the variables each motor moves alone, whatever the rest (the arm/block world's forces move the
     # hand along one axis); empty where a motor's effect depends on other variables (the serial arm)
     motor_moves: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
+    # a world whose motors each turn a joint: the joints' angles, the effector they move and the
+    # positions it acts on in the effector's axes (agent.motor_map, devlearn/model/motor_map.py);
+    # empty where each motor moves the effector itself (the arm/block world)
+    joints: tuple[str, ...] = ()
+    effector: tuple[str, ...] = ()
+    effector_targets: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         grouped = sorted(name for names in self.groups.values() for name in names)

@@ -195,4 +195,14 @@ GROUPS = {
     "block motion": ("bx", "by", "bx_dot", "by_dot"),
     "block in view": ("ba",),
 }
-SERIAL_ARM = WorldDeclaration("serial_arm", VARIABLES, spans, SerialArmWorld, geometry, GROUPS)
+SERIAL_ARM = WorldDeclaration(
+    "serial_arm",
+    VARIABLES,
+    spans,
+    SerialArmWorld,
+    geometry,
+    GROUPS,
+    joints=("q1", "q2"),
+    effector=("hx", "hy"),
+    effector_targets=("bx", "by"),
+)
