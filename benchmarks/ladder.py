@@ -97,8 +97,8 @@ def kinematic_motor_map(world: SerialArmWorld) -> MotorMap:
 
 
 def babbled_commands(geometry, steps: int, generator: torch.Generator):
-    """The agent's babbling as commands (`TorqueBabble`: each of the two motors drawn uniformly in
-    its range and held 6-12 steps); yields ([2] command, [2] steps each has been held) per step."""
+    """The motor map's babbling as commands (`TorqueBabble`: each of the two motors drawn uniformly in
+    its range and held 7-13 steps); yields ([2] command, [2] steps each has been held) per step."""
     babble = TorqueBabble(geometry.motor_low, geometry.motor_high, 2)
     for _ in range(steps):
         yield babble.next(generator)

@@ -3,7 +3,7 @@ each turn a joint (the serial arm, where what a torque does to the hand depends 
 the paper's next step, section 6).
 
 A developmental stage before any rule (docs/serial_arm.md#where-it-breaks): the agent babbles
-its torques for `babble_steps` timesteps, each drawn uniformly in its range and held 6-12
+its torques for `babble_steps` timesteps, each drawn uniformly in its range and held 7-13
 steps (`TorqueBabble`), and fits from them (`LearnedMotorMap`)
 
 * the Jacobian of the effector's place on the joint angles at a pose: least squares of the
@@ -60,8 +60,9 @@ class MotorMap:
 
 
 class TorqueBabble:
-    """Motor babbling as the agent babbles: each motor drawn uniformly in [low, high] and held
-    `hold_min`-`hold_max` steps; `next()` gives ([M] torques, [M] steps each has been held)."""
+    """Motor babbling: each motor drawn uniformly in [low, high] and held `hold_min` + 1 to
+    `hold_max` + 1 steps (a step longer than `devlearn.model.babble`'s hold); `next()` gives
+    ([M] torques, [M] steps each has been held)."""
 
     def __init__(self, low: float, high: float, n_motors: int, hold_min: int = 6, hold_max: int = 12):
         self.low, self.high, self.hold_min, self.hold_max = low, high, hold_min, hold_max
