@@ -61,7 +61,7 @@ from devlearn.agent import AutonomousLearner, AutonomousTraining
 from devlearn.config import CONF_DIR
 from devlearn.learner import TrainingSetup
 from devlearn.model.babble import babble
-from devlearn.model.motor_map import LearnedMotorMap, MotorMap, TorqueBabble, babbled_row
+from devlearn.model.motor_map import LearnedMotorMap, MotorMap, TorqueBabble, babbled_row, effector_speed
 from devlearn.qualitative import cells
 from devlearn.registry import make_learner
 from devlearn.task.evaluator import evaluate
@@ -158,10 +158,8 @@ class HandCommandedSerialArm(SerialArmWorld):
     def step(self, motors: torch.Tensor, live: torch.Tensor | None = None) -> torch.Tensor:
         geometry, motor_map = self.geometry, self.motor_map
         commands = motors.to(torch.float64)
-        speed = torch.sign(commands) * (commands.abs() - geometry.dead_zone).clamp(min=0.0) / self.HAND_DAMPING
-        if self.hand_box is not None:  # a wall round the tray, as the arm/block hand has
-            hand = self.variables[:, self.hand_columns]
-            speed = torch.where((hand * torch.sign(speed) >= self.hand_box), torch.zeros_like(speed), speed)
+        hand = self.variables[:, self.hand_columns]  # hand_box: a wall round the tray, as the arm/block hand has
+        speed = effector_speed(commands, geometry.dead_zone, self.HAND_DAMPING, hand, self.hand_box)
         angles = torch.from_numpy(self.physics.qpos[:, SHOULDER : ELBOW + 1].copy())  # seen or not
         torques = motor_map.torques(speed, angles, geometry.motor_high)
         variables = super().step(torques, live)

@@ -43,6 +43,17 @@ def torques_for_turns(
     return torch.where(moving, torch.sign(turn) * (dead_zone + speed), torch.zeros_like(turn))
 
 
+def effector_speed(commands, dead_zone: float, hand_damping: float, effector=None, bound=None) -> torch.Tensor:
+    """[N, E] effector commands -> speeds (units a second): (|u| - dead zone) / `hand_damping`
+    along each axis, as the arm/block world's forces move its hand; with `bound`, none that
+    would carry the [N, E] `effector` further out than it on that axis."""
+    commands = commands.to(torch.float64)
+    speed = torch.sign(commands) * (commands.abs() - dead_zone).clamp(min=0.0) / hand_damping
+    if bound is not None:
+        speed = torch.where(effector * torch.sign(speed) >= bound, torch.zeros_like(speed), speed)
+    return speed
+
+
 @dataclass
 class MotorMap:
     """What turns an effector motion into torques: the Jacobian of the effector's place on the
@@ -194,12 +205,9 @@ class EffectorCommands:
         """[N, M] effector commands at [N, V] variables (the world's own) -> [N, M] torques."""
         if not self.fitted:
             return commands
-        commands = commands.to(torch.float64)
-        excess = (commands.abs() - self.dead_zone).clamp(min=0.0)
-        speed = torch.sign(commands) * excess / self.settings.hand_damping
-        if self.workspace is not None:  # no further out than where the block has been seen
-            effector = variables[:, self.effector].to(torch.float64)
-            speed = torch.where(effector * torch.sign(speed) >= self.workspace, torch.zeros_like(speed), speed)
+        effector = variables[:, self.effector].to(torch.float64)
+        # the workspace: no further out than where the block has been seen
+        speed = effector_speed(commands, self.dead_zone, self.settings.hand_damping, effector, self.workspace)
         angles = variables[:, self.joints].to(torch.float64)
         return self.learned.map.torques(speed, angles, self.high)
 
