@@ -626,6 +626,8 @@ def full_run(args, motor_map: MotorMap | None = None) -> None:
         f"seed={args.seed}",
         f"train.run_dir={run_dir}",
         "wandb.mode=disabled",
+        # the hand-commanded arm is the map: the agent babbles none of its own
+        *(["agent.motor_map.babble_steps=0"] if args.hand_commanded else []),
         *args.overrides,
     ]
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):

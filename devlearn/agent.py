@@ -71,6 +71,10 @@ class AutonomousLearner(Learner):
         self.controller: Controller | None = None  # the evaluation worlds', drawing from evaluation_generator
         # agent.motor_map: the motors command the effector's motion through a map babbled first
         map_settings = _settings(MotorMapSettings, motor_map, "motor_map")
+        try:
+            map_settings = map_settings.for_world(context.world.name)
+        except ValueError as error:
+            raise ValueError(f"agent.motor_map: {error}") from None
         self.effector_commands = (
             EffectorCommands(context.world, geometry, map_settings) if map_settings.babble_steps else None
         )

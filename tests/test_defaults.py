@@ -38,6 +38,7 @@ VARIANTS = {  # what each variant changes
         "rl.inherit_splits",
         "rl.shelve_plans",
         "explore.competence_progress",
+        "motor_map.babble_steps",
     },
 }
 

@@ -144,3 +144,26 @@ def test_a_motor_map_is_refused_where_it_has_nothing_to_map_and_with_bad_setting
     for bad in ({"babble_steps": -1}, {"babble_steps": 10}, {"neighbours": 2}, {"hand_damping": 0.0}):
         with pytest.raises(ValueError):
             MotorMapSettings(**bad)
+
+
+def test_the_default_agent_babbles_a_map_on_the_serial_arm_alone():
+    """agent.motor_map.babble_steps per world: the default agent maps the serial arm's joints
+    (20,000 steps) and acts by the arm/block world's own motors; a world the mapping does not
+    name is refused, one number is every world's."""
+    from devlearn import config as project_config
+    from devlearn.registry import make_learner
+
+    def learner(*overrides):
+        cfg = autonomous_config("unused", *overrides, agent="autonomous")
+        return make_learner(cfg.agent, project_config.learner_context(cfg))
+
+    assert learner("env=serial_arm").effector_commands.settings.babble_steps == 20000
+    assert learner("env=arm_block").effector_commands is None
+    assert learner("env=serial_arm", "agent.motor_map.babble_steps.serial_arm=0").effector_commands is None
+    assert learner("env=serial_arm", "agent.motor_map.babble_steps=500").effector_commands.settings.babble_steps == 500
+    settings = MotorMapSettings(babble_steps={"serial_arm": 100})
+    assert settings.for_world("serial_arm").babble_steps == 100
+    with pytest.raises(ValueError, match="not for world 'arm_block'"):
+        settings.for_world("arm_block")
+    with pytest.raises(ValueError):
+        MotorMapSettings(babble_steps={"serial_arm": 10})

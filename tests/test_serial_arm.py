@@ -167,20 +167,20 @@ def serial_run(tmp_path_factory):
         "train.steps=4000",
         "train.checkpoint_every=4000",
         "eval.trials=4",
-        agent="autonomous",
+        agent="autonomous_2008",
     )
     run(cfg)
     return run_dir
 
 
-def test_the_default_agent_learns_the_serial_arms_motor_rules_with_env_serial_arm_alone(serial_run):
-    """No change of code or conf beyond env=serial_arm: 4,000 steps give rules whose antecedent
-    is a torque on a joint angle's change."""
+def test_the_papers_agent_learns_the_serial_arms_motor_rules_with_env_serial_arm_alone(serial_run):
+    """No change of code or conf beyond env=serial_arm: 4,000 steps give the paper's agent (no
+    motor map) rules whose antecedent is a torque on a joint angle's change."""
     from devlearn.checkpoints import read_checkpoint
     from devlearn.inspect import load_knowledge
 
     checkpoint = serial_run / "checkpoints" / "step_0004000.pt"
-    assert read_checkpoint(checkpoint)["agent"] == "autonomous"
+    assert read_checkpoint(checkpoint)["agent"] == "autonomous_2008"
     abstraction, _ = load_knowledge(checkpoint)  # the world is the one whose variables it learned over
     assert tuple(abstraction.names) == SERIAL_ARM.names
     rules = [abstraction.describe_rule(r) for r in range(len(abstraction.rules))]

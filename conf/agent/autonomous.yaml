@@ -30,3 +30,7 @@ rl:
   inherit_splits: true           # a split cell's new cells take its transitions; measured: docs/ablations.md#inherit-splits
   shelve_plans: true             # a plan given up for a new context is taken back when the context returns; measured: docs/ablations.md#judge-and-shelve
   goal_prior_failures: 1.0       # acting for a goal, each (state, action) counts one phantom failure; measured: docs/ablations.md#goal-prior-failures
+motor_map:
+  babble_steps:                  # timesteps babbling torques for a motor map before any rule, per world; measured: docs/ablations.md#motor-map
+    arm_block: 0                 # its motors move the hand along one axis each: nothing to map
+    serial_arm: 20000

@@ -81,7 +81,7 @@ explore:                       # the activation loop (paper §4)
   competence_window: 10        # training attempts per window of the competence progress CP_r; our choice
   avoid_stuck: false           # off: a plan may retake, from the same state, an action that ended there (moved nothing or ran out its time); our choice; measured: docs/ladder.md, docs/ablations.md#avoid-stuck-tray
 motor_map:                     # a motor map babbled before any rule, on a world whose motors turn joints (devlearn/model/motor_map.py)
-  babble_steps: 0              # off (0): the motors are the world's own; N: the first N timesteps babble torques to learn the map, then the motors command the effector's motion; our choice; measured: docs/ladder.md#the-serial-arm-envserial_arm-rungs-0-and-2-on-tuning-seeds
+  babble_steps: 0              # off (0): the motors are the world's own; N (or per world): the first N timesteps babble torques to learn the map, then the motors command the effector's motion; our choice; measured: docs/ladder.md#the-serial-arm-envserial_arm-rungs-0-and-2-on-tuning-seeds
   neighbours: 24               # babbled steps nearest a pose that its Jacobian is fitted to; our choice
   hand_damping: 70.0           # an effector command past the dead zone per unit of speed: the arm/block hand's; our choice
   workspace: true              # the effector moves no further out than where the block was seen in the stage; our choice; measured: docs/ladder.md

@@ -20,7 +20,8 @@ effector no further than where the block was seen during the stage.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
 from typing import Callable
 
 import torch
@@ -143,20 +144,31 @@ class LearnedMotorMap:
 
 @dataclass
 class MotorMapSettings:
-    """agent.motor_map (conf/agent/autonomous_2008.yaml documents each)."""
+    """agent.motor_map (conf/agent/autonomous_2008.yaml documents each). `babble_steps` is one
+    number for every world or a mapping from world names (`for_world` picks one)."""
 
-    babble_steps: int = 0
+    babble_steps: int | Mapping[str, int] = 0
     neighbours: int = 24
     hand_damping: float = 70.0
     workspace: bool = True
 
     def __post_init__(self) -> None:
-        if self.babble_steps < 0 or (self.babble_steps and self.babble_steps < self.neighbours):
-            raise ValueError(
-                f"babble_steps must be 0 (off) or at least neighbours ({self.neighbours}), got {self.babble_steps}"
-            )
+        steps = self.babble_steps.values() if isinstance(self.babble_steps, Mapping) else [self.babble_steps]
+        for babble_steps in steps:
+            if not isinstance(babble_steps, int) or babble_steps < 0 or 0 < babble_steps < self.neighbours:
+                raise ValueError(
+                    f"babble_steps must be 0 (off) or at least neighbours ({self.neighbours}), got {babble_steps!r}"
+                )
         if self.neighbours < 3 or self.hand_damping <= 0:
             raise ValueError(f"need neighbours >= 3 and hand_damping > 0, got {self.neighbours}, {self.hand_damping}")
+
+    def for_world(self, world: str) -> MotorMapSettings:
+        """These settings with `babble_steps` that of `world` (given per world, one must name it)."""
+        if not isinstance(self.babble_steps, Mapping):
+            return self
+        if world not in self.babble_steps:
+            raise ValueError(f"babble_steps given for {', '.join(self.babble_steps)}, not for world {world!r}")
+        return replace(self, babble_steps=int(self.babble_steps[world]))
 
 
 class EffectorCommands:
