@@ -917,9 +917,8 @@ def main(argv=None) -> None:
     if args.figures:
         from devlearn.pictures import draw_knowledge
 
-        draw_knowledge(
-            learner.abstraction, args.figures, learner.knowledge.problems.problems.values(), learner.context.geometry
-        )
+        problems, geometry = learner.knowledge.problems.problems.values(), learner.context.geometry
+        draw_knowledge(learner.abstraction, args.figures, problems, geometry, mapped=args.hand_commanded)
     problems = learner.knowledge.problems.problems.values()
     print(
         json.dumps(

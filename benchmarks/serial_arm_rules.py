@@ -3,7 +3,9 @@
 What the autonomous agent learned on the serial arm (docs/serial_arm.md), read from each run's
 checkpoint at timestep N (default: its last):
 
-* the torque rules: a torque turning its own joint (`tau1 -> ... => q1' -> ...`), and a torque
+* what the motors are: the torques, or (the default agent, `agent.motor_map`) commands of the
+  hand's motion through its motor map, the joints then reading 0 to the rules;
+* the motor rules: a motor turning its own joint (`tau1 -> ... => q1' -> ...`), and a motor
   moving the hand (`tau2 -> ... => hy' -> ...`, E2 on hx', hy', cx' or cy'), with how many of
   the latter hold a joint angle (q1, q2) or the hand's place (hx, hy) in their context: where
   the same torque moves the hand another way, a rule needs the pose to be reliable;
@@ -20,7 +22,7 @@ import argparse
 import json
 from pathlib import Path
 
-from devlearn.inspect import describe_problems, load_knowledge
+from devlearn.inspect import acts_through_motor_map, describe_problems, load_knowledge
 from devlearn.world.declaration import world_with_names
 
 HAND_MOTION = ("hx_dot", "hy_dot", "cx_dot", "cy_dot")
@@ -38,7 +40,8 @@ def checkpoint_at(run_dir: Path, step: int | None) -> Path:
 
 
 def read_run(run_dir: Path, step: int | None = None) -> dict:
-    abstraction, problems = load_knowledge(checkpoint_at(run_dir, step))
+    checkpoint = checkpoint_at(run_dir, step)
+    abstraction, problems = load_knowledge(checkpoint)
     world = world_with_names(abstraction.names)
     if world.name != "serial_arm":
         raise SystemExit(f"error: {run_dir} is a run on {world.name!r}, not the serial arm")
@@ -69,6 +72,7 @@ def read_run(run_dir: Path, step: int | None = None) -> dict:
     return {
         "run": str(run_dir),
         "timestep": knowledge["timestep"],
+        "motors": "hand motion (map)" if acts_through_motor_map(checkpoint) else "torques",
         "rules": len(knowledge["rules"]),
         "torque_joint_rules": len(joint_rules),
         "best_torque_joint_rule": best(joint_rules),
@@ -88,13 +92,14 @@ def rounded(values: list[float], digits: int) -> str:
 
 
 def markdown(rows: list[dict]) -> str:
-    header = "| run | rules | torque → joint | torque → hand (with q1/q2; hx/hy; none) | its most reliable |"
-    lines = [header, "|---|---:|---:|---|---|"]
+    header = "| run | motors | rules | motor → joint | motor → hand (with q1/q2; hx/hy; none) | its most reliable |"
+    lines = [header, "|---|---|---:|---:|---|---|"]
     for row in rows:
         best = row["best_torque_hand_rule"]
         told = f"`{best['rule']}` ({best['best_reliability']:.2f}, {best['activations']:,})" if best else "none"
         lines.append(
-            f"| {Path(row['run']).name} | {row['rules']} | {row['torque_joint_rules']} | {row['torque_hand_rules']} "
+            f"| {Path(row['run']).name} | {row['motors']} | {row['rules']} | {row['torque_joint_rules']} "
+            f"| {row['torque_hand_rules']} "
             f"({row['torque_hand_rules_with_joint_angle']}; {row['torque_hand_rules_with_hand_place']}; "
             f"{row['torque_hand_rules_without_context']}) | {told} |"
         )

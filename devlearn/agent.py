@@ -148,8 +148,15 @@ class AutonomousLearner(Learner):
         from devlearn.pictures import draw_knowledge
 
         problems = list(self.knowledge.problems.problems.values())
+        mapped = self.effector_commands is not None and self.effector_commands.fitted
         return draw_knowledge(
-            self.abstraction, directory, problems, self.context.geometry, first=self.goal_rules(), limit=limit
+            self.abstraction,
+            directory,
+            problems,
+            self.context.geometry,
+            first=self.goal_rules(),
+            limit=limit,
+            mapped=mapped,
         )
 
     def state_dict(self) -> dict[str, Any]:

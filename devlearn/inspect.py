@@ -37,6 +37,13 @@ def load_knowledge(path, world: WorldDeclaration | None = None) -> tuple[Abstrac
     return abstraction, [RLProblem.from_state(p, RLSettings()) for p in problems]
 
 
+def acts_through_motor_map(path) -> bool:
+    """Whether a checkpoint's agent acts through a fitted motor map (agent.motor_map): its motors
+    then command the effector's motion."""
+    learner = read_checkpoint(path)["learner"]
+    return isinstance(learner, dict) and bool(learner.get("motor_map"))
+
+
 def describe_problems(abstraction: Abstraction, problems: list[RLProblem]) -> list[dict]:
     """Each RL problem as plain data: its rule, state space, episodes and greedy policy."""
     rule_of = {uid: r for r, uid in enumerate(abstraction.rules.uid.tolist())}
@@ -130,7 +137,8 @@ def main(argv=None) -> None:
         from devlearn.pictures import draw_knowledge
 
         geometry = world_with_names(abstraction.names).geometry()
-        for path in draw_knowledge(abstraction, args.figures, problems, geometry):
+        mapped = acts_through_motor_map(args.checkpoint)
+        for path in draw_knowledge(abstraction, args.figures, problems, geometry, mapped=mapped):
             print(path, file=sys.stderr)
     if args.json:
         print(json.dumps(knowledge))

@@ -149,11 +149,12 @@ def draw_knowledge(
     geometry=None,
     first: Sequence[int] = (),
     limit: int | None = None,
+    mapped: bool = False,
 ) -> list[Path]:
     """Figure 2(c) of every rule with a two-variable context: the rules in `first` (e.g. the
     goals' rules), then the contact rules (E1 on d), then the rest, `limit` rules at most;
     with `problems` and the world's `geometry`, Figure 3 of each RL problem over a
-    two-variable context beside its rule's CPT."""
+    two-variable context beside its rule's CPT (`mapped`: the agent acted through its motor map)."""
     rules = abstraction.rules
     two = [r for r in range(len(rules)) if len(rules.context_of(r)) == 2]
     contact = [r for r in two if abstraction.names[int(rules.e1[r, 0])] == "d"]
@@ -165,7 +166,8 @@ def draw_knowledge(
         paths.append(draw_cpt(abstraction, r, Path(directory) / f"cpt_{i:03d}_rule{uid}.png"))
         problem = problem_of.get(uid)
         if problem is not None and geometry is not None and problem.greedy_policy():
-            paths.append(draw_policy(abstraction, problem, geometry, Path(directory) / f"policy_{i:03d}_rule{uid}.png"))
+            policy = Path(directory) / f"policy_{i:03d}_rule{uid}.png"
+            paths.append(draw_policy(abstraction, problem, geometry, policy, mapped))
     return paths
 
 
@@ -183,14 +185,17 @@ class Arrow:
     good: bool
 
 
-def policy_arrows(abstraction: Abstraction, problem, geometry) -> tuple[list[Arrow], tuple[str, str], tuple]:
+def policy_arrows(
+    abstraction: Abstraction, problem, geometry, mapped: bool = False
+) -> tuple[list[Arrow], tuple[str, str], tuple]:
     """The paper's Figure 3: an RL problem's greedy action in every visited cell of its
     two-variable context, as the direction it moves the hand (each motor's qualitative value
     at its middle, clipped to the motor's range; below the world's dead zone it moves nothing).
     In a world whose motors move nothing alone (`WorldDeclaration.motor_moves` empty: the serial
     arm, where a torque's effect depends on the pose) the arrow is the motors' own, (first
-    motor, second motor), not the hand's motion."""
-    moved_by = motor_axes(abstraction)
+    motor, second motor), not the hand's motion; `mapped`: the agent acted through its motor map
+    (agent.motor_map), its motors the hand's motion (`mapped_motor_moves`)."""
+    moved_by = motor_axes(abstraction, mapped)
     rule = _rule_of(abstraction, problem)
     if rule is None or len(problem.context) != 2:
         raise ValueError("Figure 3 needs a live rule with a two-variable context")
@@ -219,27 +224,30 @@ def policy_arrows(abstraction: Abstraction, problem, geometry) -> tuple[list[Arr
     return arrows, names, bounds
 
 
-def motor_axes(abstraction: Abstraction) -> dict[str, tuple[str, ...]]:
+def motor_axes(abstraction: Abstraction, mapped: bool = False) -> dict[str, tuple[str, ...]]:
     """{variable: the motors that move it alone} in the abstraction's world (its declaration's
-    `motor_moves`); empty where no motor moves a variable alone."""
+    `motor_moves`, or `mapped_motor_moves` for an agent acting through its motor map); empty
+    where no motor moves a variable alone."""
     from devlearn.world.declaration import world_with_names
 
+    world = world_with_names(abstraction.names)
     moved_by: dict[str, tuple[str, ...]] = {}
-    for motor, moved in world_with_names(abstraction.names).motor_moves.items():
+    for motor, moved in (world.mapped_motor_moves if mapped else world.motor_moves).items():
         for name in moved:
             moved_by[name] = (*moved_by.get(name, ()), motor)
     return moved_by
 
 
-def draw_policy(abstraction: Abstraction, problem, geometry, path: str | Path) -> Path:
-    """Figure 3 for one RL problem: Good shaded, an arrow per visited cell."""
+def draw_policy(abstraction: Abstraction, problem, geometry, path: str | Path, mapped: bool = False) -> Path:
+    """Figure 3 for one RL problem: Good shaded, an arrow per visited cell (`mapped`: as
+    `policy_arrows`)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.patches import Rectangle
 
-    arrows, names, bounds = policy_arrows(abstraction, problem, geometry)
+    arrows, names, bounds = policy_arrows(abstraction, problem, geometry, mapped)
     rule = _rule_of(abstraction, problem)
     drawn, _, _ = cpt_cells(abstraction, rule)
     figure, axes = plt.subplots(figsize=FIGURE_SIZE)
@@ -276,7 +284,9 @@ def draw_policy(abstraction: Abstraction, problem, geometry, path: str | Path) -
     axes.set_xlabel(names[0])
     axes.set_ylabel(names[1])
     title = f"policy of {abstraction.describe_rule(rule)}"
-    if not motor_axes(abstraction):
+    if mapped:
+        title += "\narrows: the hand's motion, through the motor map"
+    elif not motor_axes(abstraction):
         motors = [abstraction.names[m] for m in problem.motors]
         title += f"\narrows: ({motors[0]}, {motors[1]}) as (right, up), not the hand's motion"
     axes.set_title(title, fontsize=8)

@@ -122,8 +122,13 @@ def load_run(path: str | Path) -> tuple[list[dict], list[dict], WorldDeclaration
             f"{path} is not an autonomous agent's run (knowledge.jsonl, checkpoints/) nor a checkpoint"
         )
     rows = [json.loads(line) for line in rows_path.read_text().splitlines() if line.strip()]
-    abstraction, _ = load_knowledge(path / "checkpoints" / json.loads(latest.read_text())["file"])
-    return rows, abstraction.history, world_with_names(abstraction.names)
+    last = json.loads(latest.read_text())
+    abstraction, _ = load_knowledge(path / "checkpoints" / last["file"])
+    # the abstraction's clock starts after the steps it did not see (agent.motor_map's stage):
+    # its history goes on the run's timesteps
+    unseen = int(last["step"]) - int(abstraction.timestep)
+    history = [{**entry, "timestep": int(entry["timestep"]) + unseen} for entry in abstraction.history]
+    return rows, history, world_with_names(abstraction.names)
 
 
 def draw_timeline(

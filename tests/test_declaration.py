@@ -58,7 +58,7 @@ def test_a_declared_world_other_than_the_arm_block_drives_the_abstraction_by_its
 def test_a_world_says_which_variables_a_motor_moves_alone_and_the_pictures_read_it():
     """The arm/block world's forces move the hand along one axis each; the serial arm's torques
     move nothing alone (what a torque does to the hand depends on the pose), so Figure 3 draws
-    its actions as the torques themselves."""
+    its actions as the torques themselves, unless the agent acts through its motor map."""
     from devlearn.pictures import motor_axes
     from devlearn.world.serial_arm import SERIAL_ARM
 
@@ -69,6 +69,8 @@ def test_a_world_says_which_variables_a_motor_moves_alone_and_the_pictures_read_
     ):
         model = Abstraction(AbstractionConfig(variable_ranges=world.ranges(world.geometry())), world.variables)
         assert motor_axes(model) == expected
+    # through the agent's motor map the serial arm's motors move the hand as the forces do
+    assert motor_axes(model, mapped=True) == {"hx": ("tau1",), "cx": ("tau1",), "hy": ("tau2",), "cy": ("tau2",)}
 
 
 def test_an_unknown_kind_world_or_env_world_is_refused_in_one_line():

@@ -134,6 +134,13 @@ def test_a_run_with_the_motor_map_learns_from_the_effectors_commands_and_resumes
     )
     saved = read_checkpoint(tmp_path / "whole" / "checkpoints" / "step_0004000.pt")["learner"]["motor_map"]
     assert len(saved["rows"]) <= 1500 and math.isclose(saved["timestep"], DT)
+    from benchmarks.serial_arm_rules import read_run
+
+    assert read_run(tmp_path / "whole")["motors"] == "hand motion (map)"
+    from devlearn.timeline import load_run
+
+    _, history, _ = load_run(tmp_path / "whole")  # on the run's timesteps: all after the stage
+    assert history and 1500 <= min(e["timestep"] for e in history) <= max(e["timestep"] for e in history) <= 4000
 
 
 def test_a_motor_map_is_refused_where_it_has_nothing_to_map_and_with_bad_settings():

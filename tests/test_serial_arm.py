@@ -211,7 +211,8 @@ def test_the_serial_arm_rules_benchmark_sorts_a_runs_rules_by_what_they_link(ser
     assert row["best_torque_joint_rule"]["rule"] in rules
     spaces = abstraction.spaces
     assert row["landmarks"]["tau1"] == pytest.approx(spaces.values(SERIAL_ARM.index("tau1")))
-    assert f"| {serial_run.name} | {len(rules)} | {row['torque_joint_rules']} |" in markdown([row])
+    assert row["motors"] == "torques"  # the paper's agent: no motor map
+    assert f"| {serial_run.name} | torques | {len(rules)} | {row['torque_joint_rules']} |" in markdown([row])
     with pytest.raises(SystemExit, match="no checkpoint at 2000"):
         read_run(serial_run, step=2000)
 

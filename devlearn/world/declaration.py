@@ -73,6 +73,9 @@ class WorldDeclaration:
     joints: tuple[str, ...] = ()
     effector: tuple[str, ...] = ()
     effector_targets: tuple[str, ...] = ()
+    # the variables each motor moves alone once the motor map makes it a command of the effector's
+    # motion (the serial arm's tau1: hx and cx), as `motor_moves` for a world without joints
+    mapped_motor_moves: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         grouped = sorted(name for names in self.groups.values() for name in names)

@@ -205,4 +205,5 @@ SERIAL_ARM = WorldDeclaration(
     joints=("q1", "q2"),
     effector=("hx", "hy"),
     effector_targets=("bx", "by"),
+    mapped_motor_moves={"tau1": ("hx", "cx"), "tau2": ("hy", "cy")},
 )

@@ -63,12 +63,13 @@ task:
 train:
   steps: 340000
   checkpoint_every: 20000
+  keep_checkpoints: null
   regimes:
   - hard
   - uniform
   evaluate_at_start: true
   resume: true
-  progress: false
+  progress: true
   threads: 1
   run_dir: runs/serial_arm/autonomous/seed_1
 wandb:
@@ -158,6 +159,13 @@ agent:
     competence_progress: true
     competence_window: 10
     avoid_stuck: false
+  motor_map:
+    babble_steps:
+      arm_block: 0
+      serial_arm: 20000
+    neighbours: 24
+    hand_damping: 70.0
+    workspace: true
 seed: 1
 checkpoint: null
 experiment_name: serial_arm
