@@ -24,7 +24,7 @@ from devlearn.control.explore import Controller, ExploreSettings, Knowledge
 from devlearn.control.rl_problem import RLSettings
 from devlearn.learner import Learner, LearnerContext, TrainingSession, TrainingSetup
 from devlearn.model.abstraction import Abstraction, AbstractionConfig, LearningPass
-from devlearn.model.motor_map import EffectorCommands, MotorMapSettings, TorqueBabble, babbled_row
+from devlearn.model.motor_map import ROW_WIDTH, EffectorCommands, MotorMapSettings, TorqueBabble, babbled_row
 
 
 def _settings(cls, values: dict | None, section: str):
@@ -103,14 +103,14 @@ class AutonomousLearner(Learner):
         if self.controller is None or self.controller.n_worlds != len(variables):
             self.reset(torch.ones(len(variables), dtype=torch.bool))
         events = {g: self.goal_event(g) for g in goals.unique().tolist()}
-        mapped = self.effector_commands
-        if mapped is None or not mapped.fitted:
-            codes = self.abstraction.spaces.code(variables)
-            return self.controller.act(codes, variables, [events[g] for g in goals.tolist()], explore)
-        seen = mapped.seen(variables, self.commands)
+        mapped = self.effector_commands  # as in training (AutonomousTraining.step)
+        seen = variables if mapped is None else mapped.seen(variables, self.commands)
         codes = self.abstraction.spaces.code(seen)
-        self.commands = self.controller.act(codes, seen, [events[g] for g in goals.tolist()], explore)
-        return mapped.torques(self.commands, variables)
+        commands = self.controller.act(codes, seen, [events[g] for g in goals.tolist()], explore)
+        if mapped is None:
+            return commands
+        self.commands = commands
+        return mapped.torques(commands, variables)
 
     # ------------------------------------------------------------------ knowledge
     def statistics(self) -> dict[str, Any]:
@@ -321,7 +321,7 @@ class AutonomousTraining(TrainingSession):
             "map_stage": {
                 "babble": self.map_babble.state_dict(),
                 "generator": self.map_generator.get_state(),
-                "rows": torch.stack(self.map_rows) if self.map_rows else torch.zeros(0, 10, dtype=torch.float64),
+                "rows": torch.stack(self.map_rows) if self.map_rows else torch.zeros(0, ROW_WIDTH, dtype=torch.float64),
                 "steps": self.map_steps,
                 "targets_seen": self.targets_seen.clone(),
             }

@@ -33,4 +33,4 @@ rl:
 motor_map:
   babble_steps:                  # timesteps babbling torques for a motor map before any rule, per world; measured: docs/ablations.md#motor-map
     arm_block: 0                 # its motors move the hand along one axis each: nothing to map
-    serial_arm: 20000
+    serial_arm: 20000            # its torques turn joints; measured: docs/ablations.md#motor-map

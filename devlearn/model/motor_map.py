@@ -31,6 +31,7 @@ from devlearn.world.declaration import WorldDeclaration, rates_of
 # one babbled step: angles before (J), the joints' turns (J), the effector's move (E), the
 # torques (J) and how many steps each had been held (J); J = E = 2
 ROW_FIELDS = ("angles", "turns", "moves", "torques", "held")
+ROW_WIDTH = 2 * len(ROW_FIELDS)
 
 
 def torques_for_turns(
@@ -108,7 +109,7 @@ def babbled_row(before: torch.Tensor, after: torch.Tensor, torques, held, joints
 
 
 class LearnedMotorMap:
-    """A motor map fitted to babbled rows ([N, 10], ROW_FIELDS), `control_timestep` seconds a step:
+    """A motor map fitted to babbled rows ([N, ROW_WIDTH], ROW_FIELDS), `control_timestep` seconds a step:
     the Jacobian at a pose by least squares of the moves on the turns of the `neighbours` rows
     nearest it; per joint, torque = dead zone + gain x rad/s over the rows whose torque had been
     held 3 steps or more and whose joint lay 0.1 rad inside its seen range, the joints' fits
