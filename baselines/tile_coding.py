@@ -30,6 +30,7 @@ import torch
 
 from devlearn.learner import HeldActions, Learner, LearnerContext, TrainingSession, TrainingSetup
 from devlearn.task.envs import motor_choices
+from devlearn.world.declaration import for_world
 
 _HASH_PRIME = 2_147_483_647  # 2^31 - 1: every product below stays inside int64
 
@@ -186,7 +187,9 @@ class TileSarsa(Learner):
         self.traces = traces
         # The inputs may be given per world (a mapping from the world's name: what a designer
         # tells the tile coder of that world) or as "all", every variable of the world.
-        state_variables, tile_groups = self._for_world(state_variables), self._for_world(tile_groups)
+        world = context.world.name
+        state_variables = for_world(state_variables, world, "tile_sarsa: inputs")
+        tile_groups = for_world(tile_groups, world, "tile_sarsa: tile groups")
         self.state_variables = list(context.world.names) if state_variables == "all" else list(state_variables)
         # Each group of variables is tiled jointly by its own 16 tilings; one group of all the
         # state variables is the paper's learner, several groups sum their values (linear).
@@ -200,15 +203,6 @@ class TileSarsa(Learner):
         self.direction_threshold = direction_threshold
         self.generator = torch.Generator().manual_seed(context.seed)
         self.held = HeldActions(1, action_hold)
-
-    def _for_world(self, setting):
-        """A setting given per world (a mapping from world names) -> this world's; else as given."""
-        if not isinstance(setting, Mapping):
-            return setting
-        world = self.context.world.name
-        if world not in setting:
-            raise ValueError(f"tile_sarsa: no inputs given for world {world!r} (given for {', '.join(setting)})")
-        return setting[world]
 
     def _group_columns(self, names: Sequence[str], tile_widths: dict) -> dict:
         world = self.context.world

@@ -267,7 +267,7 @@ def test_the_tile_coder_takes_its_inputs_for_the_world_it_is_in():
     assert TileSarsa(context).state_variables == ["cx", "cy", "q1", "q2"]
     everything = TileSarsa(context, state_variables={"serial_arm": "all"})
     assert everything.state_variables == list(SERIAL_ARM.names)
-    with pytest.raises(ValueError, match="no inputs given for world 'serial_arm'"):
+    with pytest.raises(ValueError, match="tile_sarsa: inputs given for arm_block, not for world 'serial_arm'"):
         TileSarsa(context, state_variables={"arm_block": ["cx", "cy"]})
 
 

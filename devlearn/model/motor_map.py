@@ -26,7 +26,7 @@ from typing import Callable
 
 import torch
 
-from devlearn.world.declaration import WorldDeclaration, rates_of
+from devlearn.world.declaration import WorldDeclaration, for_world, rates_of
 
 # one babbled step: angles before (J), the joints' turns (J), the effector's move (E), the
 # torques (J) and how many steps each had been held (J); J = E = 2
@@ -165,11 +165,7 @@ class MotorMapSettings:
 
     def for_world(self, world: str) -> MotorMapSettings:
         """These settings with `babble_steps` that of `world` (given per world, one must name it)."""
-        if not isinstance(self.babble_steps, Mapping):
-            return self
-        if world not in self.babble_steps:
-            raise ValueError(f"babble_steps given for {', '.join(self.babble_steps)}, not for world {world!r}")
-        return replace(self, babble_steps=int(self.babble_steps[world]))
+        return replace(self, babble_steps=int(for_world(self.babble_steps, world, "babble_steps")))
 
 
 class EffectorCommands:

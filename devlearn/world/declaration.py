@@ -127,6 +127,16 @@ class WorldDeclaration:
         return ranges
 
 
+def for_world(setting, world: str, what: str):
+    """A setting given per world (a mapping from world names) -> `world`'s value; any other
+    setting as given. A per-world setting that does not name `world` is refused in one line."""
+    if not isinstance(setting, Mapping):
+        return setting
+    if world not in setting:
+        raise ValueError(f"{what} given for {', '.join(setting)}, not for world {world!r}")
+    return setting[world]
+
+
 def world_named(name: str) -> WorldDeclaration:
     """The declared world of that name; a clear error for an unknown one."""
     if name not in DECLARED:
