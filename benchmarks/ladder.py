@@ -914,12 +914,12 @@ def main(argv=None) -> None:
     session.close()
     if trace is not None:
         torch.save({"practice_steps": done, **trace}, args.trace)
+    problems = learner.knowledge.problems.problems.values()
     if args.figures:
         from devlearn.pictures import draw_knowledge
 
-        problems, geometry = learner.knowledge.problems.problems.values(), learner.context.geometry
+        geometry = learner.context.geometry
         draw_knowledge(learner.abstraction, args.figures, problems, geometry, mapped=args.hand_commanded)
-    problems = learner.knowledge.problems.problems.values()
     print(
         json.dumps(
             {

@@ -22,6 +22,7 @@ import argparse
 import json
 from pathlib import Path
 
+from devlearn.checkpoints import read_checkpoint
 from devlearn.inspect import acts_through_motor_map, describe_problems, load_knowledge
 from devlearn.world.declaration import world_with_names
 
@@ -41,7 +42,8 @@ def checkpoint_at(run_dir: Path, step: int | None) -> Path:
 
 def read_run(run_dir: Path, step: int | None = None) -> dict:
     checkpoint = checkpoint_at(run_dir, step)
-    abstraction, problems = load_knowledge(checkpoint)
+    payload = read_checkpoint(checkpoint)
+    abstraction, problems = load_knowledge(checkpoint, payload=payload)
     world = world_with_names(abstraction.names)
     if world.name != "serial_arm":
         raise SystemExit(f"error: {run_dir} is a run on {world.name!r}, not the serial arm")
@@ -72,7 +74,7 @@ def read_run(run_dir: Path, step: int | None = None) -> dict:
     return {
         "run": str(run_dir),
         "timestep": knowledge["timestep"],
-        "motors": "hand motion (map)" if acts_through_motor_map(checkpoint) else "torques",
+        "motors": "hand motion (map)" if acts_through_motor_map(payload) else "torques",
         "rules": len(knowledge["rules"]),
         "torque_joint_rules": len(joint_rules),
         "best_torque_joint_rule": best(joint_rules),

@@ -20,10 +20,11 @@ from devlearn.qualitative import cells
 from devlearn.world.declaration import WorldDeclaration, world_with_names
 
 
-def load_knowledge(path, world: WorldDeclaration | None = None) -> tuple[Abstraction, list[RLProblem]]:
+def load_knowledge(path, world: WorldDeclaration | None = None, payload=None) -> tuple[Abstraction, list[RLProblem]]:
     """A checkpoint's abstraction and RL problems, read with `world`'s variables (when not given, the
-    declared world whose variables the abstraction was learned over)."""
-    payload = read_checkpoint(path)
+    declared world whose variables the abstraction was learned over); `payload`: the file at `path`
+    already read (`read_checkpoint`), so a caller that needs more of it reads it once."""
+    payload = read_checkpoint(path) if payload is None else payload
     state = payload["learner"].get("abstraction") if isinstance(payload["learner"], dict) else None
     if state is None:
         raise ValueError(f"checkpoint {path} holds a {payload['agent']!r} learner, which has no learned abstraction")
@@ -37,10 +38,10 @@ def load_knowledge(path, world: WorldDeclaration | None = None) -> tuple[Abstrac
     return abstraction, [RLProblem.from_state(p, RLSettings()) for p in problems]
 
 
-def acts_through_motor_map(path) -> bool:
-    """Whether a checkpoint's agent acts through a fitted motor map (agent.motor_map): its motors
-    then command the effector's motion."""
-    learner = read_checkpoint(path)["learner"]
+def acts_through_motor_map(payload: dict) -> bool:
+    """Whether a checkpoint's agent (its `read_checkpoint` payload) acts through a fitted motor map
+    (agent.motor_map): its motors then command the effector's motion."""
+    learner = payload["learner"]
     return isinstance(learner, dict) and bool(learner.get("motor_map"))
 
 
@@ -128,7 +129,8 @@ def main(argv=None) -> None:
     )
     args = parser.parse_args(argv)
     try:
-        abstraction, problems = load_knowledge(args.checkpoint)
+        payload = read_checkpoint(args.checkpoint)
+        abstraction, problems = load_knowledge(args.checkpoint, payload=payload)
         knowledge = {**abstraction.knowledge(), "rl_problems": describe_problems(abstraction, problems)}
     except (ValueError, FileNotFoundError) as error:
         print(f"error: {error}", file=sys.stderr)
@@ -137,7 +139,7 @@ def main(argv=None) -> None:
         from devlearn.pictures import draw_knowledge
 
         geometry = world_with_names(abstraction.names).geometry()
-        mapped = acts_through_motor_map(args.checkpoint)
+        mapped = acts_through_motor_map(payload)
         for path in draw_knowledge(abstraction, args.figures, problems, geometry, mapped=mapped):
             print(path, file=sys.stderr)
     if args.json:
