@@ -510,34 +510,6 @@ def test_a_plan_keeps_its_variables_while_its_rules_context_lies_within_them_whe
     assert plans(keep=False) == [[CX, CY], [CX, HX], False, False]
 
 
-def test_a_widened_plan_keeps_its_added_variable_while_a_siblings_context_holds_it_when_asked():
-    """rl.keep_widening (rl.plan_variables = 2): the one-variable rule {cx} gets a plan over
-    [cx, cy] from its sibling's context {cy}; the sibling's context becomes {hx, cy}, a tie the
-    lower index (hx) wins. With the switch the plan stays over [cx, cy] (the same problem),
-    cy still in a sibling's context; without, it is posed again over [cx, hx]. Once no sibling
-    holds cy ({hx}), the plan goes to [cx, hx] either way."""
-    HX = perception.index("hx")
-
-    def plans(keep: bool) -> list:
-        settings = RLSettings(learner="model", reward="e2", plan_variables=2, keep_widening=keep)
-        model, knowledge = knowledge_with([CX], movable=True, rl=settings)  # the sibling: cx' -> (0, inf)
-        model.rules.context[1, 0] = CY
-        knowledge.refresh()
-        uid = int(model.rules.uid[0])
-        first = knowledge.problems.get(uid)
-        seen = [first.context]
-        model.rules.context[1, :2] = torch.tensor([HX, CY])
-        knowledge.refresh()
-        seen += [knowledge.problems.get(uid).context, knowledge.problems.get(uid) is first]
-        model.rules.context[1, :2] = torch.tensor([HX, -1])
-        knowledge.refresh()
-        seen.append(knowledge.problems.get(uid).context)
-        return seen
-
-    assert plans(keep=True) == [[CX, CY], [CX, CY], True, [CX, HX]]
-    assert plans(keep=False) == [[CX, CY], [CX, HX], False, [CX, HX]]
-
-
 def context_searched_on_hx(model) -> list[int]:
     """Rule 0's context after a learning pass over 200 activations that succeed exactly when
     hx > 0 (cx spread, cy fixed): a free search picks {hx}."""

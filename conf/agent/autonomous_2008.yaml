@@ -65,7 +65,6 @@ rl:                            # the RL problem of each rule with |C| > 1 and Go
   inherit_splits: false        # off: a split cell's transitions are dropped; measured: docs/ablations.md#inherit-splits
   shelve_plans: false          # off: a plan given up for a new context is gone; measured: docs/ablations.md#judge-and-shelve
   keep_plan_variables: false   # off: a plan is posed again when its variables change; measured: docs/ablations.md#keep-plans
-  keep_widening: false         # off: a widened plan takes the siblings' most-used variable each time; measured: docs/ablations.md#keep-widening
   actions: motors              # a plan's actions: the motors' values (paper 3); motions: its variables' directions, our choice; measured: docs/ladder.md
 explore:                       # the activation loop (paper §4)
   babble_probability: 0.2      # a random motor babbling action with this probability; paper §4

@@ -58,7 +58,6 @@ class RLSettings:
     inherit_splits: bool = False  # model: a landmark's new cells take the transitions of the cell it split
     shelve_plans: bool = False  # a rule's plan given up for a new context is kept, and taken back if it returns
     keep_plan_variables: bool = False  # a rule's plan keeps its variables while the rule's context lies within them
-    keep_widening: bool = False  # a widened plan keeps its added variables while a sibling's context holds them
     actions: str = "motors"  # a plan's actions: "motors" (a qualitative value per motor, paper 3) or "motions" (below)
 
     @property
@@ -384,23 +383,8 @@ class RLProblems:
                 v for s in by_antecedent[tuple(rules.e1[r].tolist())] if s != r for v in contexts[s] if v not in own
             )
             extra = sorted(uses, key=lambda v: (-uses[v], v))[: want - len(context)]
-            if self.settings.keep_widening:
-                extra = self.kept_widening(int(rules.uid[r]), context, uses) or extra
             widened.append(context + extra)
         return widened
-
-    def kept_widening(self, rule_uid: int, context: list[int], uses: Counter) -> list[int] | None:
-        """rl.keep_widening: the variables a rule's plan added to its context, kept while the rule's
-        context lies within the plan and some sibling's context still holds each of them, so a
-        sibling's context changing does not pose the plan again over another most-used variable;
-        None where the plan is not kept (no plan, the context left it, or a sibling dropped one)."""
-        existing = self.problems.get(rule_uid)
-        if existing is None or not set(context) <= set(existing.context):
-            return None
-        added = [v for v in existing.context if v not in context]
-        if len(added) != self.settings.plan_variables - len(context) or any(uses[v] == 0 for v in added):
-            return None
-        return added
 
     def sync(self, rules, tables, spaces) -> list[RLProblem]:
         """Pose and drop problems as the rules stand; returns the problems newly posed."""
